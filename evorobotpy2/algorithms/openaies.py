@@ -1,0 +1,140 @@
+"""OpenAI-ES (Salimans et al. 2017) as evorobotpy2's ``openaies.py`` runs it, with ask/tell.
+
+Each generation draws ``samplesize`` gaussian vectors ε, one per mirrored pair, each from a
+generator seeded with (run seed, generation, pair): any process can regenerate any sample
+from three integers, so evaluators never need the noise matrix sent to them. The population
+is ``center + σ·ε_b`` (even index ``2b``) and ``center - σ·ε_b`` (odd index ``2b+1``).
+Fitnesses are turned into centered ranks in [-0.5, 0.5]; the gradient is
+``Σ_b (u⁺_b − u⁻_b)·ε_b / popsize``; ``wdecay = 1`` adds ``0.005·center``; Adam
+(β1 0.9, β2 0.999, ε 1e-8, ``stepsize``) moves the center.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..config import OpenAIESConfig
+
+ADAM_BETA1 = 0.9
+ADAM_BETA2 = 0.999
+ADAM_EPSILON = 1e-8
+WEIGHT_DECAY = 0.005
+
+
+def noise_vector(run_seed: int, generation: int, pair: int, nparams: int) -> np.ndarray:
+    """The perturbation ε of one mirrored pair, regenerated from integers alone."""
+    return np.random.default_rng([run_seed, generation, pair]).standard_normal(nparams)
+
+
+@dataclass(frozen=True)
+class MirroredSamples:
+    """One generation's population, described compactly (center, σ and seeds).
+
+    ``genotype(i)`` rebuilds individual ``i``; the object is small enough to broadcast.
+    """
+
+    center: np.ndarray
+    sigma: float
+    run_seed: int
+    generation: int
+    npairs: int
+
+    def __len__(self) -> int:
+        return 2 * self.npairs
+
+    def noise(self, pair: int) -> np.ndarray:
+        return noise_vector(self.run_seed, self.generation, pair, self.center.size)
+
+    def genotype(self, index: int) -> np.ndarray:
+        if not 0 <= index < len(self):
+            raise IndexError(f"individual {index} outside a population of {len(self)}")
+        eps = self.noise(index // 2)
+        sign = 1.0 if index % 2 == 0 else -1.0
+        return self.center + sign * self.sigma * eps
+
+
+def centered_ranks(fitness: np.ndarray) -> np.ndarray:
+    """Utilities in [-0.5, 0.5] from the fitness ranks (ties broken by index, stably)."""
+    n = fitness.size
+    order = np.argsort(fitness, kind="stable")
+    ranks = np.empty(n, dtype=np.float64)
+    ranks[order] = np.arange(n, dtype=np.float64)
+    return ranks / (n - 1) - 0.5
+
+
+class OpenAIES:
+    """The optimiser: ``ask()`` a population, evaluate it, ``tell()`` its fitnesses."""
+
+    def __init__(self, config: OpenAIESConfig, center: np.ndarray, run_seed: int) -> None:
+        center = np.asarray(center, dtype=np.float64)
+        if center.ndim != 1 or center.size == 0:
+            raise ValueError(f"center must be a non-empty vector, got shape {center.shape}")
+        if not isinstance(run_seed, (int, np.integer)) or run_seed < 0:
+            raise ValueError(f"run_seed must be a non-negative integer, got {run_seed!r}")
+        self.config = config
+        self.run_seed = int(run_seed)
+        self.center = center.copy()
+        self.m = np.zeros_like(self.center)
+        self.v = np.zeros_like(self.center)
+        self.generation = 0  # generations told so far
+        self._asked: MirroredSamples | None = None
+
+    @property
+    def popsize(self) -> int:
+        return 2 * self.config.samplesize
+
+    def ask(self) -> MirroredSamples:
+        self._asked = MirroredSamples(
+            center=self.center.copy(),
+            sigma=self.config.noisestddev,
+            run_seed=self.run_seed,
+            generation=self.generation,
+            npairs=self.config.samplesize,
+        )
+        return self._asked
+
+    def gradient(self, samples: MirroredSamples, fitness: np.ndarray) -> np.ndarray:
+        utilities = centered_ranks(fitness)
+        weights = utilities[0::2] - utilities[1::2]
+        g = np.zeros_like(self.center)
+        for pair in range(samples.npairs):
+            if weights[pair] != 0.0:
+                g += weights[pair] * samples.noise(pair)
+        return g / len(samples)
+
+    def tell(self, fitness: np.ndarray) -> None:
+        """Move the center with Adam along the estimated gradient of the asked population."""
+        if self._asked is None:
+            raise RuntimeError("tell() without a preceding ask()")
+        fitness = np.asarray(fitness, dtype=np.float64)
+        if fitness.shape != (self.popsize,):
+            raise ValueError(f"expected {self.popsize} fitness values, got shape {fitness.shape}")
+        g = self.gradient(self._asked, fitness)
+        globalg = -g
+        if self.config.wdecay == 1:
+            globalg = globalg + WEIGHT_DECAY * self.center
+        self.generation += 1
+        t = self.generation
+        a = self.config.stepsize * np.sqrt(1.0 - ADAM_BETA2**t) / (1.0 - ADAM_BETA1**t)
+        self.m = ADAM_BETA1 * self.m + (1.0 - ADAM_BETA1) * globalg
+        self.v = ADAM_BETA2 * self.v + (1.0 - ADAM_BETA2) * (globalg * globalg)
+        self.center = self.center - a * self.m / (np.sqrt(self.v) + ADAM_EPSILON)
+        self._asked = None
+
+    # Checkpointing: everything that the next generation depends on.
+    def state_dict(self) -> dict[str, np.ndarray | int]:
+        return {
+            "center": self.center.copy(),
+            "m": self.m.copy(),
+            "v": self.v.copy(),
+            "generation": self.generation,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.center = np.array(state["center"], dtype=np.float64)
+        self.m = np.array(state["m"], dtype=np.float64)
+        self.v = np.array(state["v"], dtype=np.float64)
+        self.generation = int(state["generation"])
+        self._asked = None

@@ -1,0 +1,107 @@
+"""The command line of es.py. Only this module (through bin/) turns errors into exit
+statuses: 2 for bad input, 1 for failures, 0 for success; no tracebacks unless
+EVOROBOTPY2_TRACEBACK=1 is set."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from collections.abc import Callable, Sequence
+
+from .errors import EvorobotError, InputError
+
+EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+
+
+def guarded(prog: str, main: Callable[[], int]) -> int:
+    """Run ``main`` and map exceptions to exit statuses with a one-line message."""
+    try:
+        return main()
+    except InputError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # every other failure: one line, no traceback
+        if os.environ.get("EVOROBOTPY2_TRACEBACK") == "1":
+            raise
+        kind = "" if isinstance(exc, EvorobotError) else f"{type(exc).__name__}: "
+        print(f"{prog}: failed: {kind}{exc}", file=sys.stderr)
+        return EXIT_FAILURE
+
+
+def es_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="es.py",
+        description="Train an agent from an evorobotpy2 ini file, or replay a saved one.",
+        epilog="Train: es.py -f hopper.ini -s 1   Replay: es.py -f hopper.ini -t bestgS1.npy",
+    )
+    p.add_argument("-f", "--fileini", required=True, metavar="INI", help="the ini file")
+    p.add_argument("-s", "--seed", type=int, default=1, help="random seed (default 1)")
+    p.add_argument(
+        "-n", "--nreplications", type=int, default=1, metavar="N",
+        help="train N replications, seeds s .. s+N-1 (default 1)",
+    )
+    p.add_argument(
+        "-o", "--outdir", default=".", metavar="DIR", help="folder of the output files (default .)"
+    )
+    p.add_argument(
+        "-w", "--workers", type=int, default=1, metavar="N",
+        help="evaluate on N processes (default 1)",
+    )
+    p.add_argument("-t", "--testfile", metavar="FILE", help="replay the genotype in FILE")
+    p.add_argument(
+        "-p", "--postevaluate", action="store_true", help="replay the genotype given with -g"
+    )
+    p.add_argument("-g", "--genotype", metavar="FILE", help="genotype file for -p")
+    p.add_argument("--render", action="store_true", help="show the replay in a window")
+    return p
+
+
+def es_main(argv: Sequence[str] | None = None) -> int:
+    args = es_parser().parse_args(argv)
+    return guarded("es.py", lambda: _es(args))
+
+
+def _es(args: argparse.Namespace) -> int:
+    from .config import load_config
+
+    if args.seed < 0:
+        raise InputError(f"-s {args.seed}: the seed must be >= 0")
+    if args.nreplications < 1:
+        raise InputError(f"-n {args.nreplications}: the number of replications must be >= 1")
+    if args.workers < 1:
+        raise InputError(f"-w {args.workers}: the number of workers must be >= 1")
+    if args.postevaluate and not args.genotype:
+        raise InputError("-p needs the genotype file: es.py -f INI -p -g FILE")
+    if args.genotype and not args.postevaluate and not args.testfile:
+        args.postevaluate = True
+    config = load_config(args.fileini)
+    testfile = args.testfile or (args.genotype if args.postevaluate else None)
+    if testfile:
+        from .replay import replay
+
+        replay(config, args.seed, testfile, render=args.render)
+        return EXIT_OK
+    if args.render:
+        raise InputError("--render applies to a replay (-t FILE)")
+    if args.workers > 1:
+        raise InputError("-w N > 1 needs the MPI evaluator, which is not available yet")
+    from .algorithms import find_algorithm
+
+    trainer = find_algorithm(config.exp.algo).load_trainer()
+    os.makedirs(args.outdir, exist_ok=True)
+    for seed in range(args.seed, args.seed + args.nreplications):
+        print(header(config, seed), flush=True)
+        trainer(config, seed, args.outdir, progress=lambda r: print(r.line(), flush=True))
+    return EXIT_OK
+
+
+def header(config, seed: int) -> str:
+    a = config.algo
+    fields = " ".join(
+        f"{name} {getattr(a, name)}" for name in a.__dataclass_fields__
+    )
+    return f"{config.exp.algo}: seed {seed} environment {config.exp.environment} {fields}"

@@ -1,0 +1,97 @@
+"""Evaluators: they run evaluation tasks and return their results, in task order.
+
+The algorithm never runs episodes itself: it builds :class:`Task` lists and hands them, with
+a compact description of the candidates (anything with ``genotype(i)``), to an evaluator.
+:class:`SerialEvaluator` runs them here; the MPI evaluator spreads them over processes. Every
+random number a task needs comes from its seeds, never from where it runs, so both give the
+same results.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from .policy import Policy
+
+
+class Candidates(Protocol):
+    def genotype(self, index: int) -> np.ndarray: ...
+
+
+@dataclass(frozen=True)
+class FixedGenotypes:
+    """Candidates given explicitly (a post-evaluation, a replay)."""
+
+    genotypes: tuple[np.ndarray, ...]
+
+    def genotype(self, index: int) -> np.ndarray:
+        return self.genotypes[index]
+
+
+@dataclass(frozen=True)
+class Task:
+    """Evaluate candidate ``individual`` for one episode per seed."""
+
+    individual: int
+    seeds: tuple[int, ...]
+    collect_normalization: bool = False
+
+
+@dataclass(frozen=True)
+class Result:
+    fitness: float  # mean reward over the episodes
+    steps: int
+    distance: float  # mean info["distance"] over the episodes (NaN when not reported)
+    finite: bool  # False when an episode met a NaN or infinite observation or reward
+    normalization_data: np.ndarray | None  # collected sums, when the task collected them
+
+
+def run_task(policy: Policy, candidates: Candidates, task: Task) -> Result:
+    """One task on one policy: the body that every evaluator shares."""
+    net = policy.net
+    net.set_genotype(candidates.genotype(task.individual))
+    if task.collect_normalization:
+        net.clear_normalization_data()
+        net.collect_normalization(True)
+    try:
+        episodes = [policy.episode(seed) for seed in task.seeds]
+    finally:
+        net.collect_normalization(False)
+    rewards = [ep.reward for ep in episodes]
+    return Result(
+        fitness=float(np.mean(rewards)),
+        steps=sum(ep.steps for ep in episodes),
+        distance=float(np.mean([ep.distance for ep in episodes])),
+        finite=all(ep.finite for ep in episodes),
+        normalization_data=net.normalization_data if task.collect_normalization else None,
+    )
+
+
+class Evaluator(Protocol):
+    def evaluate(
+        self, candidates: Candidates, tasks: Sequence[Task], normalization: np.ndarray | None
+    ) -> list[Result]: ...
+
+    def close(self) -> None: ...
+
+
+class SerialEvaluator:
+    """Runs every task in this process, on one policy (one environment)."""
+
+    def __init__(self, policy: Policy) -> None:
+        self.policy = policy
+        self.nworkers = 1
+
+    def evaluate(
+        self, candidates: Candidates, tasks: Sequence[Task], normalization: np.ndarray | None
+    ) -> list[Result]:
+        if normalization is not None:
+            self.policy.net.set_normalization(normalization)
+        return [run_task(self.policy, candidates, task) for task in tasks]
+
+    def close(self) -> None:
+        pass

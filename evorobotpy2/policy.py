@@ -1,0 +1,132 @@
+"""An evonet policy acting in a gymnasium environment: the one rollout loop that training,
+post-evaluation, replay and analysis all use."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import gymnasium as gym
+import numpy as np
+
+from .config import Config
+from .envs import make_env, space_sizes
+from .errors import GenotypeError
+from .net import Evonet
+
+
+@dataclass(frozen=True)
+class Episode:
+    """What one episode gave."""
+
+    reward: float
+    steps: int
+    distance: float  # info["distance"] at the end (NaN where the environment has none)
+    finite: bool  # False when a reward or an observation was NaN or infinite
+
+
+def build_net(config: Config, ninputs: int, noutputs: int) -> Evonet:
+    p = config.policy
+    return Evonet(
+        ninputs,
+        p.nhiddens,
+        noutputs,
+        nlayers=p.nlayers,
+        bias=p.bias,
+        afunction=p.afunction,
+        out_type=p.out_type,
+        winit=p.winit,
+        wrange=p.wrange,
+        clip=p.clip,
+        normalize=p.normalize,
+        action_noise=p.action_noise,
+        action_noise_range=p.action_noise_range,
+    )
+
+
+class Policy:
+    """The network of ``config`` wired to an environment (made from the ini unless given)."""
+
+    def __init__(
+        self, config: Config, env: gym.Env | None = None, render_mode: str | None = None
+    ) -> None:
+        self.config = config
+        self.env = env if env is not None else make_env(
+            config.exp.environment, render_mode=render_mode, ini=config.path
+        )
+        self.ninputs, self.noutputs, self.discrete = space_sizes(self.env)
+        self.net = build_net(config, self.ninputs, self.noutputs)
+        self.maxsteps = config.policy.maxsteps
+
+    @property
+    def nparams(self) -> int:
+        return self.net.nparams
+
+    @property
+    def normalize(self) -> bool:
+        return self.config.policy.normalize == 1
+
+    def episode(self, env_seed: int | None) -> Episode:
+        """Run one episode with the current genotype.
+
+        ``env_seed`` seeds the environment's reset and the network's action noise; None
+        continues both generators (evorobotpy2's replay after its first episode).
+        """
+        env, net = self.env, self.net
+        if env_seed is not None:
+            net.seed(env_seed)
+        obs, info = env.reset(seed=env_seed)
+        activate, step, discrete = net.activate, env.step, self.discrete
+        bad_before = net.nonfinite_inputs
+        total = 0.0
+        steps = 0
+        finite = True
+        for _ in range(self.maxsteps):
+            out = activate(obs)
+            if net.nonfinite_inputs != bad_before:
+                finite = False
+                break
+            obs, reward, terminated, truncated, info = step(int(out.argmax()) if discrete else out)
+            steps += 1
+            if not math.isfinite(reward):
+                finite = False
+                break
+            total += reward
+            if terminated or truncated:
+                break
+        return Episode(float(total), steps, float(info.get("distance", math.nan)), finite)
+
+    # Genotype files: the genotype, then the normalisation vector when normalize = 1.
+    def file_vector(self, genotype: np.ndarray) -> np.ndarray:
+        genotype = np.asarray(genotype, dtype=np.float64)
+        if self.normalize:
+            return np.concatenate([genotype, self.net.normalization])
+        return genotype.copy()
+
+    def load_vector(self, vector: np.ndarray, source: str = "genotype") -> None:
+        """Install a genotype file's contents (checked against the ini's network)."""
+        vector = np.asarray(vector, dtype=np.float64).ravel()
+        expected = self.nparams + (2 * self.ninputs if self.normalize else 0)
+        if vector.size != expected:
+            what = (
+                f"{self.nparams} parameters + {2 * self.ninputs} normalisation values"
+                if self.normalize
+                else f"{self.nparams} parameters"
+            )
+            raise GenotypeError(
+                f"{source}: holds {vector.size} values, but the network of {self.config.path} "
+                f"needs {expected} ({what}; environment {self.config.exp.environment}, "
+                f"nhiddens {self.config.policy.nhiddens}, nlayers {self.config.policy.nlayers}, "
+                f"bias {self.config.policy.bias})"
+            )
+        if not np.all(np.isfinite(vector)):
+            raise GenotypeError(f"{source}: holds non-finite values")
+        self.net.set_genotype(vector[: self.nparams])
+        if self.normalize:
+            try:
+                self.net.set_normalization(vector[self.nparams :])
+            except ValueError as exc:
+                raise GenotypeError(f"{source}: {exc}") from None
+
+    def close(self) -> None:
+        self.env.close()

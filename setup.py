@@ -1,0 +1,44 @@
+"""Build and install evorobotpy2: the library, its Cython network, the xenvs environments
+and the command-line scripts in bin/."""
+
+import numpy as np
+from Cython.Build import cythonize
+from setuptools import Extension, find_packages, setup
+
+extensions = [
+    Extension(
+        "evorobotpy2.net",
+        ["evorobotpy2/net.pyx"],
+        include_dirs=[np.get_include()],
+        extra_compile_args=["-O3"],
+        define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")],
+    )
+]
+
+setup(
+    name="evorobotpy2",
+    version="0.1.0",
+    description=(
+        "evorobotpy2-compatible evolutionary robotics: OpenAI-ES (standard and super-symmetric), "
+        "Cython evonet, gymnasium PyBullet locomotors"
+    ),
+    long_description=open("README.md", encoding="utf-8").read(),
+    long_description_content_type="text/markdown",
+    python_requires=">=3.10",
+    packages=find_packages(include=["evorobotpy2", "evorobotpy2.*", "xenvs", "xenvs.*"]),
+    ext_modules=cythonize(
+        extensions,
+        language_level=3,
+        compiler_directives={"boundscheck": False, "wraparound": False, "cdivision": True},
+    ),
+    package_data={"evorobotpy2": ["*.pyx"]},
+    scripts=["bin/es.py"],
+    install_requires=[
+        "numpy>=1.23",
+        "gymnasium>=1.0",
+        "pybullet>=3.2.5",
+        "matplotlib>=3.5",
+    ],
+    extras_require={"test": ["pytest>=7", "ruff"]},
+    zip_safe=False,
+)
