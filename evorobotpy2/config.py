@@ -252,8 +252,8 @@ def read_section(cls: type, items: dict[str, str], file: str, section: str) -> A
     return cls(**values)
 
 
-def algo_config_class(algo: str, file: str) -> type:
-    """The [ALGO] dataclass of an algorithm name (its registry lives in ``algorithms``)."""
+def find_algorithm_spec(algo: str, file: str) -> Any:
+    """The registry entry of an algorithm name (the registry lives in ``algorithms``)."""
     from .algorithms import ALGORITHMS, find_algorithm
 
     spec = find_algorithm(algo)
@@ -265,7 +265,7 @@ def algo_config_class(algo: str, file: str) -> type:
             key="algo",
             value=algo,
         )
-    return spec.config_class
+    return spec
 
 
 def load_config(path: str | os.PathLike) -> Config:
@@ -307,7 +307,9 @@ def load_config(path: str | os.PathLike) -> Config:
             section="EXP",
         )
     policy = read_section(PolicyConfig, raw.get("POLICY", {}), path, "POLICY")
-    algo = read_section(algo_config_class(exp.algo, path), raw.get("ALGO", {}), path, "ALGO")
+    spec = find_algorithm_spec(exp.algo, path)
+    exp.algo = spec.name
+    algo = read_section(spec.config_class, raw.get("ALGO", {}), path, "ALGO")
     return Config(path=path, exp=exp, policy=policy, algo=algo)
 
 

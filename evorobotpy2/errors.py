@@ -35,8 +35,7 @@ class ConfigError(InputError):
             where.append(f"[{section}]")
         if key is not None:
             where.append(f"{key} = {value}" if value is not None else key)
-        prefix = ": ".join([" ".join(where)]) if where else ""
-        super().__init__(f"{prefix}: {message}" if prefix else message)
+        super().__init__(f"{' '.join(where)}: {message}" if where else message)
         self.file, self.section, self.key, self.value = file, section, key, value
 
 
