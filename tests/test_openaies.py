@@ -26,10 +26,10 @@ def test_mirrored_population_and_regenerated_noise():
 
 
 def test_first_step_is_stepsize_along_the_gradient_sign():
-    cfg = OpenAIESConfig(samplesize=10, stepsize=0.01)
+    cfg = OpenAIESConfig(samplesize=100, stepsize=0.01)
     es = OpenAIES(cfg, np.zeros(4), run_seed=1)
     pop = es.ask()
-    target = np.array([1.0, -1.0, 2.0, 0.5])
+    target = np.array([1.0, -1.0, 2.0, -2.0])
     es.tell(np.array([-np.sum((pop.genotype(i) - target) ** 2) for i in range(len(pop))]))
     # Adam's first step moves each coordinate by the stepsize, in the direction of its gradient.
     np.testing.assert_allclose(np.abs(es.center), 0.01, rtol=1e-3)
