@@ -41,14 +41,22 @@ def es_parser() -> argparse.ArgumentParser:
     p.add_argument("-f", "--fileini", required=True, metavar="INI", help="the ini file")
     p.add_argument("-s", "--seed", type=int, default=1, help="random seed (default 1)")
     p.add_argument(
-        "-n", "--nreplications", type=int, default=1, metavar="N",
+        "-n",
+        "--nreplications",
+        type=int,
+        default=1,
+        metavar="N",
         help="train N replications, seeds s .. s+N-1 (default 1)",
     )
     p.add_argument(
         "-o", "--outdir", default=".", metavar="DIR", help="folder of the output files (default .)"
     )
     p.add_argument(
-        "-w", "--workers", type=int, default=1, metavar="N",
+        "-w",
+        "--workers",
+        type=int,
+        default=1,
+        metavar="N",
         help="evaluate on N processes (default 1)",
     )
     p.add_argument("-t", "--testfile", metavar="FILE", help="replay the genotype in FILE")
@@ -101,7 +109,5 @@ def _es(args: argparse.Namespace) -> int:
 
 def header(config, seed: int) -> str:
     a = config.algo
-    fields = " ".join(
-        f"{name} {getattr(a, name)}" for name in a.__dataclass_fields__
-    )
+    fields = " ".join(f"{name} {getattr(a, name)}" for name in a.__dataclass_fields__)
     return f"{config.exp.algo}: seed {seed} environment {config.exp.environment} {fields}"

@@ -61,7 +61,8 @@ def check_spaces(env: gym.Env, where: dict[str, Any]) -> None:
     ):
         env.close()
         raise ConfigError(
-            f"actions must be a 1-D Box or Discrete for an evonet policy, this environment has {act}",
+            "actions must be a 1-D Box or Discrete for an evonet policy, "
+            f"this environment has {act}",
             **where,
         )
 

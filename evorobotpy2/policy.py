@@ -51,8 +51,10 @@ class Policy:
         self, config: Config, env: gym.Env | None = None, render_mode: str | None = None
     ) -> None:
         self.config = config
-        self.env = env if env is not None else make_env(
-            config.exp.environment, render_mode=render_mode, ini=config.path
+        self.env = (
+            env
+            if env is not None
+            else make_env(config.exp.environment, render_mode=render_mode, ini=config.path)
         )
         self.ninputs, self.noutputs, self.discrete = space_sizes(self.env)
         self.net = build_net(config, self.ninputs, self.noutputs)

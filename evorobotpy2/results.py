@@ -63,8 +63,15 @@ def run_paths(outdir: str, seed: int) -> dict[str, str]:
 
 
 def fit_line(
-    seed: int, progress: float, gen: int, steps: int, bestfit: float, bestgfit: float,
-    bestsam: float, avgfit: float, weightsize: float,
+    seed: int,
+    progress: float,
+    gen: int,
+    steps: int,
+    bestfit: float,
+    bestgfit: float,
+    bestsam: float,
+    avgfit: float,
+    weightsize: float,
 ) -> str:
     """The summary line of ``S{seed}.fit``, worded as evorobotpy2 words it."""
     return (

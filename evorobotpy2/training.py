@@ -151,9 +151,7 @@ class EvolutionRun:
         cfg, st = self.config, self.state
         samples = self.es.ask()
         gen = self.es.generation
-        tasks = training_tasks(
-            self.seed, gen, self.popsize, cfg.policy.episodes, cfg.algo.symseed
-        )
+        tasks = training_tasks(self.seed, gen, self.popsize, cfg.policy.episodes, cfg.algo.symseed)
         norm = self.normalization if self.policy.normalize else None
         t_eval = time.perf_counter()
         results = self.evaluator.evaluate(samples, tasks, norm)
@@ -248,8 +246,15 @@ class EvolutionRun:
         save_text(
             self.paths["fit"],
             fit_line(
-                self.seed, st.steps / float(self.maxsteps) * 100, self.es.generation, st.steps,
-                st.bestfit, st.bestgfit, self.bestsam, self.avgfit, self.weightsize,
+                self.seed,
+                st.steps / float(self.maxsteps) * 100,
+                self.es.generation,
+                st.steps,
+                st.bestfit,
+                st.bestgfit,
+                self.bestsam,
+                self.avgfit,
+                self.weightsize,
             ),
         )
 

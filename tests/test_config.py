@@ -3,8 +3,8 @@
 import dataclasses
 
 import pytest
-from conftest import ROOT, run_es
 
+from conftest import ROOT, run_es
 from evorobotpy2.config import (
     OpenAIESConfig,
     PolicyConfig,
@@ -32,7 +32,11 @@ def test_defaults_are_evorobotpy2s(write_ini):
     assert (p.episodes, p.pepisodes, p.maxsteps, p.nhiddens, p.nlayers) == (1, 0, 1000, 50, 1)
     assert (p.bias, p.out_type, p.architecture, p.afunction, p.winit) == (0, 2, 0, 2, 0)
     assert (p.action_noise, p.action_noise_range, p.normalize, p.clip, p.wrange) == (
-        0, 0.01, 0, 0, 1.0,
+        0,
+        0.01,
+        0,
+        0,
+        1.0,
     )
     assert (p.nrobots, p.heterogeneous, p.nbins) == (1, 0, 1)
     assert (a.maxmsteps, a.stepsize, a.noisestddev, a.samplesize) == (1.0, 0.01, 0.02, 20)
@@ -57,8 +61,10 @@ def test_keys_are_case_insensitive_and_decimals_allowed(write_ini):
     [
         (GOOD + "bogus = 3\n", ["[POLICY]", "bogus = 3", "unknown key", "nhiddens", "episodes"]),
         (GOOD + "nhidens = 3\n", ["did you mean nhiddens"]),
-        (GOOD.replace("sampleSize = 5", "sampleSize = lots"), ["[ALGO]", "sampleSize = lots",
-                                                               "integer"]),
+        (
+            GOOD.replace("sampleSize = 5", "sampleSize = lots"),
+            ["[ALGO]", "sampleSize = lots", "integer"],
+        ),
         (GOOD.replace("maxmsteps = 0.05", "maxmsteps = -1"), ["maxmsteps = -1", "> 0"]),
         (GOOD + "architecture = 1\n", ["architecture = 1", "recurrent", "valid values: 0"]),
         (GOOD + "nrobots = 2\n", ["nrobots = 2", "valid values: 1"]),
@@ -66,8 +72,7 @@ def test_keys_are_case_insensitive_and_decimals_allowed(write_ini):
         (GOOD + "heterogeneous = 1\n", ["heterogeneous = 1"]),
         (GOOD + "action_noise = 3\n", ["action_noise = 3", "valid values: 0, 1, 2"]),
         (GOOD + "[EXTRA]\nx = 1\n", ["unknown section [EXTRA]", "[EXP], [POLICY], [ALGO]"]),
-        (GOOD.replace("CartPole-v1", "CartPole-v1\nalgo = CMA-ES"), ["algo = CMA-ES",
-                                                                     "OpenAI-ES"]),
+        (GOOD.replace("CartPole-v1", "CartPole-v1\nalgo = CMA-ES"), ["algo = CMA-ES", "OpenAI-ES"]),
         ("[POLICY]\nnhiddens = 5\n", ["[EXP] is missing"]),
         ("[EXP]\nalgo = OpenAI-ES\n", ["environment is missing"]),
         (GOOD + "nhiddens = 6\n", ["cannot be read", "nhiddens"]),

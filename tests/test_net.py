@@ -2,8 +2,8 @@
 
 import numpy as np
 import pytest
-from conftest import DATA
 
+from conftest import DATA
 from evorobotpy2.net import Evonet
 
 RECORDINGS = sorted((DATA / "net").glob("net_*.npz"))

@@ -2,8 +2,8 @@
 
 import numpy as np
 import pytest
-from conftest import CARTPOLE_INI, run_es
 
+from conftest import CARTPOLE_INI, run_es
 from evorobotpy2.config import load_config
 from evorobotpy2.envs import make_env
 from evorobotpy2.results import STAT_COLUMNS, read_stat
@@ -25,7 +25,7 @@ def test_symseed_decides_who_shares_environment_conditions(symseed):
     obs = [initial_observations(t.seeds) for t in tasks]
     for pair in range(4):
         plus, minus = obs[2 * pair], obs[2 * pair + 1]
-        same = all(np.array_equal(a, b) for a, b in zip(plus, minus))
+        same = all(np.array_equal(a, b) for a, b in zip(plus, minus, strict=True))
         assert same == (symseed == 1)
     # Different pairs (and the episodes of one individual) always differ.
     firsts = [o[0].tobytes() for o in obs[::2]] + [o[1].tobytes() for o in obs[::2]]
