@@ -229,7 +229,9 @@ cdef class Evonet:
                     v = 5.0
                 elif v < -5.0:
                     v = -5.0
-            act[i] = v
+            # evonet keeps its (normalised) inputs in single precision; rounding here too
+            # makes replays of evorobotpy2 genotypes follow the same trajectories.
+            act[i] = <float>v
         if self._collect:
             self._count += 1.0
         for layer in range(1, self._nlayersw):

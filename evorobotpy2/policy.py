@@ -106,12 +106,27 @@ class Policy:
         return genotype.copy()
 
     def load_vector(self, vector: np.ndarray, source: str = "genotype") -> None:
-        """Install a genotype file's contents (checked against the ini's network)."""
+        """Install a genotype file's contents (checked against the ini's network).
+
+        evorobotpy2 files may hold the normalisation vector twice (genotype, vector, vector);
+        identical extra copies are accepted.
+        """
         vector = np.asarray(vector, dtype=np.float64).ravel()
-        expected = self.nparams + (2 * self.ninputs if self.normalize else 0)
-        if vector.size != expected:
+        nnorm = 2 * self.ninputs if self.normalize else 0
+        expected = self.nparams + nnorm
+        extra = vector.size - expected
+        duplicated = (
+            nnorm > 0
+            and extra > 0
+            and extra % nnorm == 0
+            and all(
+                np.array_equal(vector[expected - nnorm : expected], vector[k : k + nnorm])
+                for k in range(expected, vector.size, nnorm)
+            )
+        )
+        if vector.size != expected and not duplicated:
             what = (
-                f"{self.nparams} parameters + {2 * self.ninputs} normalisation values"
+                f"{self.nparams} parameters + {nnorm} normalisation values"
                 if self.normalize
                 else f"{self.nparams} parameters"
             )
@@ -119,8 +134,10 @@ class Policy:
                 f"{source}: holds {vector.size} values, but the network of {self.config.path} "
                 f"needs {expected} ({what}; environment {self.config.exp.environment}, "
                 f"nhiddens {self.config.policy.nhiddens}, nlayers {self.config.policy.nlayers}, "
-                f"bias {self.config.policy.bias})"
+                f"bias {self.config.policy.bias}, action_noise "
+                f"{self.config.policy.action_noise})"
             )
+        vector = vector[:expected]
         if not np.all(np.isfinite(vector)):
             raise GenotypeError(f"{source}: holds non-finite values")
         self.net.set_genotype(vector[: self.nparams])
