@@ -15,8 +15,6 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from .walker_base import JOINTS_AT_LIMIT_COST, RobotSpec, StepTerms, WalkerBulletEnv
 
 
@@ -34,6 +32,6 @@ class AntBulletEnv(WalkerBulletEnv):
         return (
             t.progress
             + 0.01
-            - 0.01 * float(np.square(t.action).mean())
+            - 0.01 * sum(x * x for x in t.action) / len(t.action)
             + JOINTS_AT_LIMIT_COST * t.joints_at_limit
         )

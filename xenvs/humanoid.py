@@ -21,8 +21,6 @@ from __future__ import annotations
 
 import dataclasses
 
-import numpy as np
-
 from .walker_base import JOINTS_AT_LIMIT_COST, RobotSpec, StepTerms, WalkerBulletEnv
 
 MOTORS = (
@@ -40,6 +38,7 @@ ROBOT_V0 = RobotSpec(
     motors=tuple((name, float(power)) for name, power in MOTORS),
     fixed_initial_z=0.8,
     electricity_scale=4.25,
+    float32_torques=True,
 )
 
 
@@ -55,7 +54,7 @@ class HumanoidBulletEnv(WalkerBulletEnv):
         return 2.0 if z > 0.78 else -1.0
 
     def reward_v5(self, t: StepTerms) -> float:
-        beyond = float(np.maximum(np.abs(t.joint_positions) - 1.0, 0.0).sum())
+        beyond = sum(max(abs(x) - 1.0, 0.0) for x in t.joint_positions)
         return (
             t.progress
             + 1.0

@@ -29,7 +29,10 @@ from __future__ import annotations
 
 import math
 import os
+from array import array
+from collections.abc import Sequence
 from dataclasses import dataclass
+from operator import mul
 from typing import Any
 
 import gymnasium as gym
@@ -70,9 +73,12 @@ class RobotSpec:
     init_range: float = 0.1
     fixed_initial_z: float | None = None  # the Humanoid's 0.8; others take z at reset
     electricity_scale: float = 1.0
+    # The reference's Humanoid multiplies a Python float by the float32 action (numpy 2 keeps
+    # float32), so its torques are rounded to single precision; the others use float64.
+    float32_torques: bool = False
 
 
-@dataclass
+@dataclass(slots=True)
 class StepTerms:
     """What a step measured, from which each version builds its reward."""
 
@@ -80,9 +86,9 @@ class StepTerms:
     progress: float
     electricity: float  # electricity and stall-torque costs, already negative
     joints_at_limit: int
-    joint_positions: np.ndarray  # scaled to [-1, 1] between the limits
+    joint_positions: Sequence[float]  # scaled to [-1, 1] between the limits (float32 values)
     angle_to_target: float
-    action: np.ndarray
+    action: Sequence[float]  # as given (float32 values, not clipped)
 
 
 def quaternion_to_euler(x: float, y: float, z: float, w: float) -> tuple[float, float, float]:
@@ -180,6 +186,9 @@ class WalkerBulletEnv(gym.Env):
         self._part_links = [link for link in part_links.values() if link >= 0]
         self._nparts = len(part_links)  # base included when it is a part
         self._base_is_part = -1 in part_links.values()
+        self._torso_in_links = int(self._torso_link >= 0)  # its velocity comes with the links
+        if self._torso_link >= 0:
+            self._torso_position = self._part_links.index(self._torso_link)
 
         joints = [
             (j, info) for j, info in enumerate(infos)
@@ -189,8 +198,8 @@ class WalkerBulletEnv(gym.Env):
         self._joints = [j for j, _ in joints]
         lower = np.array([info[8] for _, info in joints])
         upper = np.array([info[9] for _, info in joints])
-        self._joint_mid = 0.5 * (lower + upper)
-        self._joint_halfrange = 0.5 * (upper - lower)
+        self._mid = (0.5 * (lower + upper)).tolist()
+        self._half = (0.5 * (upper - lower)).tolist()
         index = dict(zip(self._joint_names, self._joints, strict=True))
         coefs = dict(self.robot.power_coefs)
         if self.robot.motors:
@@ -202,35 +211,39 @@ class WalkerBulletEnv(gym.Env):
                 self.robot.power * coefs.get(name, DEFAULT_POWER_COEF)
                 for name in self._joint_names
             ]
-        self._gains = np.array(gains)
+        self._gain_list = [float(g) for g in gains]
+        self._nact = len(gains)
         self._feet = [part_links[name] for name in self.robot.feet]
         self._foot_index = {link: i for i, link in enumerate(self._feet)}
-        self._feet_contact = np.zeros(len(self._feet), dtype=np.float32)
-        self._more = np.zeros(8, dtype=np.float32)
+        self._feet_contact = [0.0] * len(self._feet)
 
     # ------------------------------------------------------------------ state
+    # Plain Python floats below: for vectors this short, list arithmetic costs a fraction of
+    # numpy's per-call overhead, and a step is dominated by these few dozen operations.
     def _read_state(self) -> np.ndarray:
         """The observation; also sets the body position, orientation and joint data."""
         c, body = self._client, self._body
         states = pb.getJointStates(body, self._joints, physicsClientId=c)
-        pos = np.array([s[0] for s in states])
-        vel = np.array([s[1] for s in states])
-        jpos = ((pos - self._joint_mid) / self._joint_halfrange).astype(np.float32)
-        jspeed = (0.1 * vel).astype(np.float32)
+        # The reference rounds joint values to float32 before using them.
+        jpos = array("f", [(st[0] - m) / h for st, m, h in zip(states, self._mid, self._half)])
+        jspeed = array("f", [0.1 * st[1] for st in states])
         self._joint_positions = jpos
         self._joint_speeds = jspeed
-        self._joints_at_limit = int(np.count_nonzero(np.abs(jpos) > 0.99))
+        self._joints_at_limit = sum(1 for x in jpos if x > 0.99 or x < -0.99)
 
-        links = pb.getLinkStates(body, self._part_links, physicsClientId=c)
+        links = pb.getLinkStates(
+            body, self._part_links, computeLinkVelocity=self._torso_in_links, physicsClientId=c
+        )
         sx = sy = 0.0
         for link in links:
             p = link[0]
             sx += p[0]
             sy += p[1]
-        base_pos, base_orn = pb.getBasePositionAndOrientation(body, physicsClientId=c)
-        if self._base_is_part:
-            sx += base_pos[0]
-            sy += base_pos[1]
+        if self._base_is_part or self._torso_link == -1:
+            base_pos, base_orn = pb.getBasePositionAndOrientation(body, physicsClientId=c)
+            if self._base_is_part:
+                sx += base_pos[0]
+                sy += base_pos[1]
         nparts = self._nparts
         if self._include_floor:
             nparts += 1  # the floor sits at the origin: it adds to the count only
@@ -238,8 +251,7 @@ class WalkerBulletEnv(gym.Env):
             torso_pos, torso_orn = base_pos, base_orn
             speed = pb.getBaseVelocity(body, physicsClientId=c)[0]
         else:
-            state = pb.getLinkState(body, self._torso_link, computeLinkVelocity=1,
-                                    physicsClientId=c)
+            state = links[self._torso_position]
             torso_pos, torso_orn, speed = state[0], state[1], state[6]
         self._body_x = sx / nparts
         self._body_y = sy / nparts
@@ -255,32 +267,33 @@ class WalkerBulletEnv(gym.Env):
         angle = math.atan2(dy, dx) - yaw
         self._angle_to_target = angle
         cy, sy_ = math.cos(-yaw), math.sin(-yaw)
-        vx = cy * speed[0] - sy_ * speed[1]
-        vy = sy_ * speed[0] + cy * speed[1]
-        more = self._more
-        more[0] = z - self._initial_z
-        more[1] = math.sin(angle)
-        more[2] = math.cos(angle)
-        more[3] = 0.3 * vx
-        more[4] = 0.3 * vy
-        more[5] = 0.3 * speed[2]
-        more[6] = roll
-        more[7] = pitch
-        obs = np.empty(self.observation_space.shape[0], dtype=np.float32)
-        n = jpos.size
-        obs[:8] = more
-        obs[8 : 8 + 2 * n : 2] = jpos
-        obs[9 : 9 + 2 * n : 2] = jspeed
-        obs[8 + 2 * n :] = self._feet_contact
-        np.clip(obs, -OBS_CLIP, OBS_CLIP, out=obs)
-        return obs
+        values = [
+            z - self._initial_z,
+            math.sin(angle),
+            math.cos(angle),
+            0.3 * (cy * speed[0] - sy_ * speed[1]),
+            0.3 * (sy_ * speed[0] + cy * speed[1]),
+            0.3 * speed[2],
+            roll,
+            pitch,
+        ]
+        for x, v in zip(jpos, jspeed):
+            values.append(x)
+            values.append(v)
+        values.extend(self._feet_contact)
+        # Like the reference, only NaN ends an episode: infinities are clipped to ±5.
+        self._finite_state = not any(v != v for v in values)
+        hi, lo = OBS_CLIP, -OBS_CLIP
+        # NaN fails both comparisons and stays NaN, as with np.clip.
+        return np.array(
+            [hi if v > hi else lo if v < lo else v for v in values], dtype=np.float32
+        )
 
     def _potential(self) -> float:
         return -self._target_dist / DT
 
     def _update_feet_contact(self) -> None:
-        contact = self._feet_contact
-        contact[:] = 0.0
+        contact = [0.0] * len(self._feet)
         points = pb.getContactPoints(self._body, self._floor, physicsClientId=self._client)
         index = self._foot_index
         for point in points:
@@ -288,6 +301,7 @@ class WalkerBulletEnv(gym.Env):
                 i = index.get(point[3])
                 if i is not None:
                     contact[i] = 1.0
+        self._feet_contact = contact
 
     # ------------------------------------------------------------------ gymnasium API
     def reset(
@@ -311,7 +325,7 @@ class WalkerBulletEnv(gym.Env):
             targetVelocities=[0.0] * n, positionGains=[0.1] * n, velocityGains=[0.1] * n,
             forces=[0.0] * n, physicsClientId=c,
         )
-        self._feet_contact[:] = 0.0
+        self._feet_contact = [0.0] * len(self._feet)
         self._initial_z = self.robot.fixed_initial_z
         obs = self._read_state()
         self._potential_value = self._potential()
@@ -327,16 +341,21 @@ class WalkerBulletEnv(gym.Env):
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if not self._reset_done:
             raise RuntimeError("step() before reset()")
-        a = np.asarray(action, dtype=np.float32)
-        if a.shape != self.action_space.shape:
-            raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
-        if not np.all(np.isfinite(a)):
+        # The reference computes its costs from the float32 action, unclipped.
+        arr = np.asarray(action, dtype=np.float32)
+        if arr.shape != self.action_space.shape:
+            raise ValueError(f"action must have shape {self.action_space.shape}, got {arr.shape}")
+        a = arr.tolist()
+        if not math.isfinite(sum(a)) and not all(map(math.isfinite, a)):
             raise ValueError(f"action holds non-finite values: {a}")
         c = self._client
-        torques = self._gains * np.clip(a, -1.0, 1.0)
+        torques = [
+            g * (1.0 if x > 1.0 else -1.0 if x < -1.0 else x) for g, x in zip(self._gain_list, a)
+        ]
+        if self.robot.float32_torques:
+            torques = array("f", torques).tolist()
         pb.setJointMotorControlArray(
-            self._body, self._action_joints, pb.TORQUE_CONTROL, forces=torques.tolist(),
-            physicsClientId=c,
+            self._body, self._action_joints, pb.TORQUE_CONTROL, forces=torques, physicsClientId=c
         )
         pb.stepSimulation(physicsClientId=c)
         obs = self._read_state()
@@ -345,10 +364,10 @@ class WalkerBulletEnv(gym.Env):
         self._potential_value = self._potential()
         progress = float(self._potential_value - old)
         self._update_feet_contact()
-        speeds = self._joint_speeds
+        n = len(a)
         electricity = self.robot.electricity_scale * (
-            ELECTRICITY_COST * float(np.abs(a * speeds).mean())
-            + STALL_TORQUE_COST * float(np.square(a).mean())
+            ELECTRICITY_COST * sum(map(abs, map(mul, a, self._joint_speeds))) / n
+            + STALL_TORQUE_COST * sum(map(mul, a, a)) / n
         )
         terms = StepTerms(
             alive=alive,
@@ -360,7 +379,7 @@ class WalkerBulletEnv(gym.Env):
             action=a,
         )
         reward = self.reward_v5(terms) if self.version == "v5" else self.reward_v0(terms)
-        terminated = self.is_terminated(terms) or not bool(np.all(np.isfinite(obs)))
+        terminated = self.is_terminated(terms) or not self._finite_state
         info = {
             "distance": float(self._torso_xyz[0] - self._start_x),
             "progress": progress,
