@@ -30,9 +30,9 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 import gymnasium as gym  # noqa: E402
 import pybullet as pb  # noqa: E402
+from bench_core import machine_line  # noqa: E402
 
 import xenvs  # noqa: E402, F401
-from bench_core import machine_line  # noqa: E402
 
 
 def actions(n: int, dim: int) -> np.ndarray:
@@ -63,7 +63,9 @@ def drive_physics(env, acts, reset_after: list[int]) -> float:
     resets = set(reset_after)
     t_phys = 0.0
     for i, a in enumerate(acts):
-        torques = [g * min(max(float(x), -1.0), 1.0) for g, x in zip(env._gain_list, a)]
+        torques = [
+            g * min(max(float(x), -1.0), 1.0) for g, x in zip(env._gain_list, a, strict=True)
+        ]
         pb.setJointMotorControlArray(
             body, env._action_joints, pb.TORQUE_CONTROL, forces=torques, physicsClientId=client
         )
@@ -114,6 +116,13 @@ def drive_reference(env, acts) -> tuple[float, float]:
     return t_step / len(acts), t_reset / max(resets, 1)
 
 
+def best_keeper(best: dict[str, float]):
+    def keep(key: str, value: float) -> None:
+        best[key] = min(best.get(key, float("inf")), value)
+
+    return keep
+
+
 def main() -> None:
     nsteps = int(sys.argv[1]) if len(sys.argv) > 1 else 4000
     names = sys.argv[2:] or ["HopperBulletEnv"]
@@ -126,10 +135,7 @@ def main() -> None:
         acts = actions(nsteps, made.action_space.shape[0])
         drive_gymnasium(bare, acts[:200])  # warm-up
         best: dict[str, float] = {}
-
-        def keep(key: str, value: float) -> None:
-            best[key] = min(best.get(key, float("inf")), value)
-
+        keep = best_keeper(best)
         for _ in range(rounds):
             step, reset, reset_after = drive_gymnasium(bare, acts)
             keep("step", step)

@@ -1,9 +1,11 @@
 """OpenAI-ES runs end to end: learning, symseed, determinism, files, replay."""
 
+import re
+
 import numpy as np
 import pytest
 
-from conftest import CARTPOLE_INI, run_es
+from conftest import CARTPOLE_INI, ROOT, run_es
 from evorobotpy2.config import load_config
 from evorobotpy2.envs import make_env
 from evorobotpy2.results import STAT_COLUMNS, read_stat
@@ -119,3 +121,20 @@ def test_render_without_display_exits_1(write_ini, tmp_path, monkeypatch):
     proc = run_es("-f", ini, "-t", tmp_path / "g.npy", "--render")
     assert proc.returncode == 1
     assert "display" in proc.stderr and "Traceback" not in proc.stderr
+
+
+SHIPPED = sorted(p for p in (ROOT / "ini").glob("*.ini"))
+
+
+@pytest.mark.parametrize("ini", SHIPPED, ids=lambda p: p.stem)
+def test_shipped_ini_files_train(ini, tmp_path):
+    """Every ini in ini/ loads and trains (on a budget of a few thousand steps)."""
+    text = re.sub(r"(?im)^maxmsteps\s*=.*$", "maxmsteps = 0.003", ini.read_text())
+    short = tmp_path / ini.name
+    short.write_text(text)
+    proc = run_es("-f", short, "-s", 1, "-o", tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "bestgS1.npy").exists() and (tmp_path / "statS1.npy").exists()
+    replay = run_es("-f", short, "-s", 1, "-t", tmp_path / "bestgS1.npy")
+    assert replay.returncode == 0, replay.stderr
+    assert "Average Fitness" in replay.stdout

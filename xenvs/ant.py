@@ -2,7 +2,7 @@
 
 - Action space: ``Box(-1, 1, (8,))``, torques of hip and ankle of each leg
   (``2.5 * 100 * clip(a, -1, 1)``).
-- Observation space: ``Box(-inf, inf, (28,))`` float32, clipped to ±5: height change, sin
+- Observation space: ``Box(-5, 5, (28,))`` float32, clipped to ±5: height change, sin
   and cos of the angle to the target, 3 scaled torso velocities, roll, pitch, position and
   speed of the 8 joints, ground contacts of the 4 feet.
 - Alive bonus: +1 while the torso is above 0.26 m, else -1.

@@ -2,7 +2,7 @@
 
 - Action space: ``Box(-1, 1, (6,))``, torques of back thigh, shin, foot and front thigh,
   shin, foot (``0.90 * coef * clip(a, -1, 1)``, coefs 120, 90, 60, 140, 60, 30).
-- Observation space: ``Box(-inf, inf, (26,))`` float32, clipped to ±5: height change, sin
+- Observation space: ``Box(-5, 5, (26,))`` float32, clipped to ±5: height change, sin
   and cos of the angle to the target, 3 scaled torso velocities, roll, pitch, position and
   speed of the 6 joints, ground contacts of ffoot, fshin, fthigh, bfoot, bshin, bthigh.
 - Alive bonus: +1 while the pitch is within ±1 rad and neither shin nor thigh (front or
@@ -26,8 +26,12 @@ class HalfCheetahBulletEnv(WalkerBulletEnv):
         power=0.90,
         feet=("ffoot", "fshin", "fthigh", "bfoot", "bshin", "bthigh"),
         power_coefs=(
-            ("bthigh", 120.0), ("bshin", 90.0), ("bfoot", 60.0),
-            ("fthigh", 140.0), ("fshin", 60.0), ("ffoot", 30.0),
+            ("bthigh", 120.0),
+            ("bshin", 90.0),
+            ("bfoot", 60.0),
+            ("fthigh", 140.0),
+            ("fshin", 60.0),
+            ("ffoot", 30.0),
         ),
     )
 

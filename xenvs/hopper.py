@@ -2,7 +2,7 @@
 
 - Action space: ``Box(-1, 1, (3,))``, torques of the thigh, leg and foot joints
   (``0.75 * 100 * clip(a, -1, 1)``).
-- Observation space: ``Box(-inf, inf, (15,))`` float32, clipped to ±5: height change, sin
+- Observation space: ``Box(-5, 5, (15,))`` float32, clipped to ±5: height change, sin
   and cos of the angle to the target, 3 scaled torso velocities, roll, pitch, then position
   and speed of the 3 joints, then the foot's ground contact (see ``walker_base``).
 - Alive bonus: +1 while the torso is above 0.8 m and its pitch within ±1 rad, else -1.

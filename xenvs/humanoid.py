@@ -4,7 +4,7 @@
   right knee, left hip (x, z, y), left knee, right shoulder (1, 2), right elbow, left
   shoulder (1, 2), left elbow (``0.41 * power * clip(a, -1, 1)``, powers 100, 100, 100,
   100, 100, 300, 200, 100, 100, 300, 200, 75 × 6).
-- Observation space: ``Box(-inf, inf, (44,))`` float32, clipped to ±5: height change from
+- Observation space: ``Box(-5, 5, (44,))`` float32, clipped to ±5: height change from
   0.8 m, sin and cos of the angle to the target, 3 scaled torso velocities, roll, pitch,
   position and speed of the 17 joints, ground contacts of the two feet.
 - Alive bonus: +2 while the torso is above 0.78 m, else -1.
@@ -24,11 +24,23 @@ import dataclasses
 from .walker_base import JOINTS_AT_LIMIT_COST, RobotSpec, StepTerms, WalkerBulletEnv
 
 MOTORS = (
-    ("abdomen_z", 100), ("abdomen_y", 100), ("abdomen_x", 100),
-    ("right_hip_x", 100), ("right_hip_z", 100), ("right_hip_y", 300), ("right_knee", 200),
-    ("left_hip_x", 100), ("left_hip_z", 100), ("left_hip_y", 300), ("left_knee", 200),
-    ("right_shoulder1", 75), ("right_shoulder2", 75), ("right_elbow", 75),
-    ("left_shoulder1", 75), ("left_shoulder2", 75), ("left_elbow", 75),
+    ("abdomen_z", 100),
+    ("abdomen_y", 100),
+    ("abdomen_x", 100),
+    ("right_hip_x", 100),
+    ("right_hip_z", 100),
+    ("right_hip_y", 300),
+    ("right_knee", 200),
+    ("left_hip_x", 100),
+    ("left_hip_z", 100),
+    ("left_hip_y", 300),
+    ("left_knee", 200),
+    ("right_shoulder1", 75),
+    ("right_shoulder2", 75),
+    ("right_elbow", 75),
+    ("left_shoulder1", 75),
+    ("left_shoulder2", 75),
+    ("left_elbow", 75),
 )
 
 ROBOT_V0 = RobotSpec(

@@ -2,7 +2,7 @@
 
 - Action space: ``Box(-1, 1, (6,))``, torques of thigh, leg, foot (right, then left)
   (``0.40 * coef * clip(a, -1, 1)``, coef 100, 30 for the feet).
-- Observation space: ``Box(-inf, inf, (22,))`` float32, clipped to ±5: height change, sin
+- Observation space: ``Box(-5, 5, (22,))`` float32, clipped to ±5: height change, sin
   and cos of the angle to the target, 3 scaled torso velocities, roll, pitch, position and
   speed of the 6 joints, the two feet's ground contacts.
 - Alive bonus: +1 while the torso is above 0.8 m and its pitch within ±1 rad, else -1.

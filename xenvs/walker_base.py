@@ -115,7 +115,9 @@ class WalkerBulletEnv(gym.Env):
 
     def __init__(self, render_mode: str | None = None, version: str = "v0") -> None:
         if render_mode not in (None, "human", "rgb_array"):
-            raise ValueError(f"render_mode must be None, 'human' or 'rgb_array', got {render_mode!r}")
+            raise ValueError(
+                f"render_mode must be None, 'human' or 'rgb_array', got {render_mode!r}"
+            )
         if version not in self.versions:
             raise ValueError(f"version must be one of {self.versions}, got {version!r}")
         self.render_mode = render_mode
@@ -127,8 +129,9 @@ class WalkerBulletEnv(gym.Env):
         nobs = 8 + 2 * len(self._joints) + len(self._feet)
         high = np.ones(nact, dtype=np.float32)
         self.action_space = gym.spaces.Box(-high, high, dtype=np.float32)
-        inf = np.full(nobs, np.inf, dtype=np.float32)
-        self.observation_space = gym.spaces.Box(-inf, inf, dtype=np.float32)
+        # pybullet_envs declares (-inf, inf); the values are clipped to ±5, so say so.
+        bound = np.full(nobs, OBS_CLIP, dtype=np.float32)
+        self.observation_space = gym.spaces.Box(-bound, bound, dtype=np.float32)
         self._saved_state = -1
         self._include_floor = False  # see the module docstring: false until the first reset
         self._reset_done = False
@@ -162,16 +165,21 @@ class WalkerBulletEnv(gym.Env):
         (self._floor,) = pb.loadSDF(os.path.join(data, "plane_stadium.sdf"), physicsClientId=c)
         pb.changeDynamics(self._floor, -1, lateralFriction=0.8, restitution=0.5, physicsClientId=c)
         pb.changeVisualShape(self._floor, -1, rgbaColor=[1, 1, 1, 0.8], physicsClientId=c)
-        bodies = pb.loadMJCF(os.path.join(data, "mjcf", self.robot.xml), flags=MJCF_FLAGS,
-                             physicsClientId=c)
+        bodies = pb.loadMJCF(
+            os.path.join(data, "mjcf", self.robot.xml), flags=MJCF_FLAGS, physicsClientId=c
+        )
         if len(bodies) != 1:
             raise RuntimeError(f"{self.robot.xml}: expected one multibody, got {len(bodies)}")
         self._body = body = bodies[0]
         njoints = pb.getNumJoints(body, physicsClientId=c)
         infos = [pb.getJointInfo(body, j, physicsClientId=c) for j in range(njoints)]
         pb.setJointMotorControlArray(
-            body, list(range(njoints)), pb.POSITION_CONTROL,
-            positionGains=[0.1] * njoints, velocityGains=[0.1] * njoints, forces=[0.0] * njoints,
+            body,
+            list(range(njoints)),
+            pb.POSITION_CONTROL,
+            positionGains=[0.1] * njoints,
+            velocityGains=[0.1] * njoints,
+            forces=[0.0] * njoints,
             physicsClientId=c,
         )
         # Parts in the reference's order: the base (named after the torso) is inserted
@@ -191,7 +199,8 @@ class WalkerBulletEnv(gym.Env):
             self._torso_position = self._part_links.index(self._torso_link)
 
         joints = [
-            (j, info) for j, info in enumerate(infos)
+            (j, info)
+            for j, info in enumerate(infos)
             if not info[1].decode("utf8").startswith(("ignore", "jointfix"))
         ]
         self._joint_names = [info[1].decode("utf8") for _, info in joints]
@@ -208,8 +217,7 @@ class WalkerBulletEnv(gym.Env):
         else:
             self._action_joints = list(self._joints)
             gains = [
-                self.robot.power * coefs.get(name, DEFAULT_POWER_COEF)
-                for name in self._joint_names
+                self.robot.power * coefs.get(name, DEFAULT_POWER_COEF) for name in self._joint_names
             ]
         self._gain_list = [float(g) for g in gains]
         self._nact = len(gains)
@@ -225,7 +233,8 @@ class WalkerBulletEnv(gym.Env):
         c, body = self._client, self._body
         states = pb.getJointStates(body, self._joints, physicsClientId=c)
         # The reference rounds joint values to float32 before using them.
-        jpos = array("f", [(st[0] - m) / h for st, m, h in zip(states, self._mid, self._half)])
+        mid, half = self._mid, self._half
+        jpos = array("f", [(st[0] - m) / h for st, m, h in zip(states, mid, half, strict=True)])
         jspeed = array("f", [0.1 * st[1] for st in states])
         self._joint_positions = jpos
         self._joint_speeds = jspeed
@@ -277,7 +286,7 @@ class WalkerBulletEnv(gym.Env):
             roll,
             pitch,
         ]
-        for x, v in zip(jpos, jspeed):
+        for x, v in zip(jpos, jspeed, strict=True):
             values.append(x)
             values.append(v)
         values.extend(self._feet_contact)
@@ -285,9 +294,7 @@ class WalkerBulletEnv(gym.Env):
         self._finite_state = not any(v != v for v in values)
         hi, lo = OBS_CLIP, -OBS_CLIP
         # NaN fails both comparisons and stays NaN, as with np.clip.
-        return np.array(
-            [hi if v > hi else lo if v < lo else v for v in values], dtype=np.float32
-        )
+        return np.array([hi if v > hi else lo if v < lo else v for v in values], dtype=np.float32)
 
     def _potential(self) -> float:
         return -self._target_dist / DT
@@ -316,14 +323,23 @@ class WalkerBulletEnv(gym.Env):
         rng = self.np_random
         positions = [[float(rng.uniform(low=-r, high=r))] for _ in self._joints]
         pb.resetJointStatesMultiDof(
-            body, self._joints, targetValues=positions,
-            targetVelocities=[[0.0]] * len(self._joints), physicsClientId=c,
+            body,
+            self._joints,
+            targetValues=positions,
+            targetVelocities=[[0.0]] * len(self._joints),
+            physicsClientId=c,
         )
         n = len(self._joints)
         pb.setJointMotorControlArray(
-            body, self._joints, pb.POSITION_CONTROL, targetPositions=[0.0] * n,
-            targetVelocities=[0.0] * n, positionGains=[0.1] * n, velocityGains=[0.1] * n,
-            forces=[0.0] * n, physicsClientId=c,
+            body,
+            self._joints,
+            pb.POSITION_CONTROL,
+            targetPositions=[0.0] * n,
+            targetVelocities=[0.0] * n,
+            positionGains=[0.1] * n,
+            velocityGains=[0.1] * n,
+            forces=[0.0] * n,
+            physicsClientId=c,
         )
         self._feet_contact = [0.0] * len(self._feet)
         self._initial_z = self.robot.fixed_initial_z
@@ -350,7 +366,8 @@ class WalkerBulletEnv(gym.Env):
             raise ValueError(f"action holds non-finite values: {a}")
         c = self._client
         torques = [
-            g * (1.0 if x > 1.0 else -1.0 if x < -1.0 else x) for g, x in zip(self._gain_list, a)
+            g * (1.0 if x > 1.0 else -1.0 if x < -1.0 else x)
+            for g, x in zip(self._gain_list, a, strict=True)
         ]
         if self.robot.float32_torques:
             torques = array("f", torques).tolist()
@@ -407,8 +424,9 @@ class WalkerBulletEnv(gym.Env):
     def _follow_camera(self) -> None:
         x, y, _ = self._torso_xyz
         cam = pb.getDebugVisualizerCamera(physicsClientId=self._client)
-        pb.resetDebugVisualizerCamera(cam[10], cam[8], cam[9], [x, y, 1.0],
-                                      physicsClientId=self._client)
+        pb.resetDebugVisualizerCamera(
+            cam[10], cam[8], cam[9], [x, y, 1.0], physicsClientId=self._client
+        )
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":
@@ -416,13 +434,25 @@ class WalkerBulletEnv(gym.Env):
         target = list(self._torso_xyz) if self._reset_done else [0.0, 0.0, 0.0]
         c = self._client
         view = pb.computeViewMatrixFromYawPitchRoll(
-            cameraTargetPosition=target, distance=3, yaw=0, pitch=-30, roll=0, upAxisIndex=2,
+            cameraTargetPosition=target,
+            distance=3,
+            yaw=0,
+            pitch=-30,
+            roll=0,
+            upAxisIndex=2,
             physicsClientId=c,
         )
-        proj = pb.computeProjectionMatrixFOV(fov=60, aspect=320 / 240, nearVal=0.1, farVal=100.0,
-                                             physicsClientId=c)
-        _, _, px, _, _ = pb.getCameraImage(320, 240, viewMatrix=view, projectionMatrix=proj,
-                                           renderer=pb.ER_TINY_RENDERER, physicsClientId=c)
+        proj = pb.computeProjectionMatrixFOV(
+            fov=60, aspect=320 / 240, nearVal=0.1, farVal=100.0, physicsClientId=c
+        )
+        _, _, px, _, _ = pb.getCameraImage(
+            320,
+            240,
+            viewMatrix=view,
+            projectionMatrix=proj,
+            renderer=pb.ER_TINY_RENDERER,
+            physicsClientId=c,
+        )
         return np.reshape(np.asarray(px, dtype=np.uint8), (240, 320, 4))[:, :, :3].copy()
 
     def close(self) -> None:
