@@ -14,12 +14,21 @@ from .errors import EvorobotError, InputError
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
 
 
+def _speaks() -> bool:
+    """Only the first MPI rank prints errors (every rank would print the same one)."""
+    for name in ("PMI_RANK", "OMPI_COMM_WORLD_RANK", "PMIX_RANK"):
+        if os.environ.get(name, "0") != "0":
+            return False
+    return True
+
+
 def guarded(prog: str, main: Callable[[], int]) -> int:
     """Run ``main`` and map exceptions to exit statuses with a one-line message."""
     try:
         return main()
     except InputError as exc:
-        print(f"{prog}: error: {exc}", file=sys.stderr)
+        if _speaks():
+            print(f"{prog}: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)
@@ -28,7 +37,8 @@ def guarded(prog: str, main: Callable[[], int]) -> int:
         if os.environ.get("EVOROBOTPY2_TRACEBACK") == "1":
             raise
         kind = "" if isinstance(exc, EvorobotError) else f"{type(exc).__name__}: "
-        print(f"{prog}: failed: {kind}{exc}", file=sys.stderr)
+        if _speaks():
+            print(f"{prog}: failed: {kind}{exc}", file=sys.stderr)
         return EXIT_FAILURE
 
 
@@ -65,15 +75,21 @@ def es_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("-g", "--genotype", metavar="FILE", help="genotype file for -p")
     p.add_argument("--render", action="store_true", help="show the replay in a window")
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue each replication from its checkpoint in -o DIR",
+    )
     return p
 
 
 def es_main(argv: Sequence[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
     args = es_parser().parse_args(argv)
-    return guarded("es.py", lambda: _es(args))
+    return guarded("es.py", lambda: _es(args, argv))
 
 
-def _es(args: argparse.Namespace) -> int:
+def _es(args: argparse.Namespace, argv: list[str]) -> int:
     from .config import load_config
 
     if args.seed < 0:
@@ -88,22 +104,57 @@ def _es(args: argparse.Namespace) -> int:
         args.postevaluate = True
     config = load_config(args.fileini)
     testfile = args.testfile or (args.genotype if args.postevaluate else None)
+    from . import mpi
+
     if testfile:
+        if not _speaks():
+            return EXIT_OK  # a replay runs on one process
         from .replay import replay
 
         replay(config, args.seed, testfile, render=args.render)
         return EXIT_OK
     if args.render:
         raise InputError("--render applies to a replay (-t FILE)")
-    if args.workers > 1:
-        raise InputError("-w N > 1 needs the MPI evaluator, which is not available yet")
+    if args.workers > 1 and not mpi.launched_by_mpi():
+        status = mpi.relaunch(args.workers, [sys.argv[0], *argv])
+        if status != 0:
+            raise EvorobotError(
+                f"the MPI run stopped (mpiexec exit status {status}: a process died or "
+                f"failed); its files and checkpoints are in {args.outdir}: continue with "
+                f"es.py {' '.join(a for a in argv if a != '--resume')} --resume"
+            )
+        return EXIT_OK
     from .algorithms import find_algorithm
+    from .policy import Policy
 
     trainer = find_algorithm(config.exp.algo).load_trainer()
     os.makedirs(args.outdir, exist_ok=True)
-    for seed in range(args.seed, args.seed + args.nreplications):
-        print(header(config, seed), flush=True)
-        trainer(config, seed, args.outdir, progress=lambda r: print(r.line(), flush=True))
+    comm = mpi.world() if mpi.launched_by_mpi() else None
+    policy = Policy(config)
+    evaluator = None
+    try:
+        if comm is not None and comm.Get_size() > 1:
+            if comm.Get_rank() != 0:
+                mpi.worker_loop(policy, comm)
+                return EXIT_OK
+            evaluator = mpi.MPIEvaluator(policy, comm)
+        for seed in range(args.seed, args.seed + args.nreplications):
+            workers = evaluator.nworkers if evaluator is not None else 1
+            print(header(config, seed) + f" workers {workers}", flush=True)
+            run = trainer(
+                config,
+                seed,
+                args.outdir,
+                evaluator=evaluator,
+                policy=policy,
+                progress=lambda r: print(r.line(), flush=True),
+                resume=args.resume,
+            )
+            print(run.summary.line(), flush=True)
+    finally:
+        if evaluator is not None:
+            evaluator.close()
+        policy.close()
     return EXIT_OK
 
 

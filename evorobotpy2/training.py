@@ -3,9 +3,9 @@
 The optimiser (:mod:`evorobotpy2.algorithms.openaies`) only asks and tells; the episodes run
 in an evaluator (serial or MPI) that this module is given. Environment seeds:
 
-- training: episode ``k`` of evaluation unit ``u`` in generation ``g`` is seeded from
-  ``SeedSequence([seed, g, u, k])``; the unit is the mirrored pair with ``symseed = 1`` (both
-  members meet the same conditions) and the individual with ``symseed = 0``;
+- training: the seeds of generation ``g`` are ``SeedSequence([seed, g]).generate_state(n)``,
+  one per (unit, episode); the unit is the mirrored pair with ``symseed = 1`` (both members
+  meet the same conditions) and the individual with ``symseed = 0``;
 - post-evaluation of each generation's best sample: episode ``t`` on seed
   ``seed + 100000 + t``, as evorobotpy2 does.
 """
@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .algorithms.openaies import OpenAIES
+from .checkpoint import checkpoint_path, load_checkpoint, save_checkpoint
 from .config import Config
 from .evaluation import Evaluator, FixedGenotypes, Result, SerialEvaluator, Task
 from .policy import Policy
@@ -29,22 +30,19 @@ from .results import fit_line, run_paths, save_npy, save_text
 POSTEVAL_SEED_OFFSET = 100000
 
 
-def episode_seed(run_seed: int, generation: int, unit: int, episode: int) -> int:
-    """The environment seed of one training episode (see the module docstring)."""
-    state = np.random.SeedSequence([run_seed, generation, unit, episode]).generate_state(1)
-    return int(state[0])
+def episode_seeds(run_seed: int, generation: int, units: int, episodes: int) -> np.ndarray:
+    """The environment seeds of one generation's training episodes, (units, episodes)."""
+    state = np.random.SeedSequence([run_seed, generation]).generate_state(units * episodes)
+    return state.reshape(units, episodes)
 
 
 def training_tasks(
     run_seed: int, generation: int, popsize: int, episodes: int, symseed: int
 ) -> list[Task]:
     """One task per individual; with ``symseed = 1`` mirrored pairs share their seeds."""
-    tasks = []
-    for individual in range(popsize):
-        unit = individual // 2 if symseed == 1 else individual
-        seeds = tuple(episode_seed(run_seed, generation, unit, k) for k in range(episodes))
-        tasks.append(Task(individual, seeds))
-    return tasks
+    units = popsize // 2 if symseed == 1 else popsize
+    seeds = episode_seeds(run_seed, generation, units, episodes).tolist()
+    return [Task(i, tuple(seeds[i // 2 if symseed == 1 else i])) for i in range(popsize)]
 
 
 @dataclass
@@ -65,9 +63,11 @@ class GenerationReport:
     total_seconds: float
     elapsed: float
 
+    steps_done_here: int = 0  # steps of this process's run (a resumed run counts anew)
+
     def line(self) -> str:
         pct = self.steps / float(self.maxsteps) * 100
-        rate = self.steps / self.elapsed if self.elapsed > 0 else 0.0
+        rate = self.steps_done_here / self.elapsed if self.elapsed > 0 else 0.0
         left = (self.maxsteps - self.steps) / rate if rate > 0 else math.inf
         text = (
             f"Seed {self.seed} ({pct:.1f}%) gen {self.generation} msteps {self.steps // 1000000} "
@@ -87,6 +87,23 @@ def format_duration(seconds: float) -> str:
     hours, rest = divmod(seconds, 3600)
     minutes, secs = divmod(rest, 60)
     return f"{hours}h{minutes:02d}m" if hours else f"{minutes}m{secs:02d}s"
+
+
+@dataclass
+class RunSummary:
+    """How a run went, for the closing line."""
+
+    seconds: float
+    steps: int
+    outside_share: float  # share of generation time spent outside evaluation
+
+    def line(self) -> str:
+        minutes, seconds = divmod(int(self.seconds), 60)
+        rate = self.steps / self.seconds if self.seconds > 0 else 0.0
+        return (
+            f"Simulation time: {minutes}m{seconds}s, {rate:.0f} steps/s, "
+            f"{self.outside_share * 100:.2f}% of generation time outside evaluation"
+        )
 
 
 @dataclass
@@ -120,8 +137,11 @@ class EvolutionRun:
         self.seed = seed
         self.outdir = outdir
         self.paths = run_paths(outdir, seed)
-        self.policy = policy if policy is not None else Policy(config)
+        if policy is None:
+            policy = getattr(evaluator, "policy", None) or Policy(config)
+        self.policy = policy
         self.evaluator = evaluator if evaluator is not None else SerialEvaluator(self.policy)
+        self.summary: RunSummary | None = None
         algo = config.algo
         self.maxsteps = int(round(algo.maxmsteps * 1_000_000))
         center = self.policy.net.init_weights(seed)
@@ -258,19 +278,90 @@ class EvolutionRun:
             ),
         )
 
+    # ------------------------------------------------------------------ checkpoints
+    def state_arrays(self) -> dict[str, object]:
+        st = self.state
+        es = self.es.state_dict()
+        return {
+            "center": es["center"],
+            "m": es["m"],
+            "v": es["v"],
+            "generation": es["generation"],
+            "steps": st.steps,
+            "bestfit": st.bestfit,
+            "bestgfit": st.bestgfit,
+            "best_vector": st.best_vector,
+            "bestg_vector": st.bestg_vector,
+            "stat": np.array(st.stat, dtype=np.float64),
+            "norm_data": st.norm_data,
+            "norm_due": st.norm_due,
+            "norm_done": st.norm_done,
+            "nonfinite": st.nonfinite,
+            "normalization": self.normalization,
+            "last": np.array([self.bestsam, self.avgfit, self.weightsize]),
+        }
+
+    def load_arrays(self, a: dict[str, np.ndarray]) -> None:
+        self.es.load_state_dict(
+            {"center": a["center"], "m": a["m"], "v": a["v"], "generation": a["generation"]}
+        )
+        self.state = RunState(
+            steps=int(a["steps"]),
+            bestfit=float(a["bestfit"]),
+            bestgfit=float(a["bestgfit"]),
+            best_vector=a.get("best_vector"),
+            bestg_vector=a.get("bestg_vector"),
+            stat=a["stat"].tolist(),
+            norm_data=np.array(a["norm_data"], dtype=np.float64),
+            norm_due=float(a["norm_due"]),
+            norm_done=int(a["norm_done"]),
+            nonfinite=int(a["nonfinite"]),
+        )
+        self.normalization = np.array(a["normalization"], dtype=np.float64)
+        self.policy.net.set_normalization(self.normalization)
+        self.bestsam, self.avgfit, self.weightsize = (float(x) for x in a["last"])
+
+    @property
+    def checkpoint_file(self) -> str:
+        return checkpoint_path(self.outdir, self.seed)
+
+    def save_checkpoint(self) -> None:
+        os.makedirs(self.outdir, exist_ok=True)
+        save_checkpoint(self.checkpoint_file, self.config, self.seed, self.state_arrays())
+
+    def resume(self) -> None:
+        """Continue from this run's checkpoint (refused if the ini changed the run)."""
+        self.load_arrays(load_checkpoint(self.checkpoint_file, self.config, self.seed))
+
+    # ------------------------------------------------------------------ the loop
     def run(self, progress: Callable[[GenerationReport], None] | None = None) -> RunState:
-        """Train until the step budget is spent; save every ``saveeach`` minutes and at the end."""
+        """Train until the step budget is spent; save the files and a checkpoint every
+        ``saveeach`` minutes and at the end (and a checkpoint before the first generation,
+        so that a run is always resumable)."""
         start = last_save = time.monotonic()
         save_every = self.config.algo.saveeach * 60.0
+        self.save_checkpoint()
+        outside = total = 0.0
+        steps_before = self.state.steps
         while not self.finished:
             report = self.generation()
             report.elapsed = time.monotonic() - start
+            report.steps_done_here = self.state.steps - steps_before
+            total += report.total_seconds
+            outside += report.total_seconds - report.eval_seconds
             if time.monotonic() - last_save > save_every:
                 self.save()
+                self.save_checkpoint()
                 last_save = time.monotonic()
             if progress is not None:
                 progress(report)
         self.save()
+        self.save_checkpoint()
+        self.summary = RunSummary(
+            seconds=time.monotonic() - start,
+            steps=self.state.steps - steps_before,
+            outside_share=outside / total if total > 0 else 0.0,
+        )
         return self.state
 
 
@@ -279,12 +370,17 @@ def train_es(
     seed: int,
     outdir: str = ".",
     evaluator: Evaluator | None = None,
+    policy: Policy | None = None,
     progress: Callable[[GenerationReport], None] | None = None,
-) -> RunState:
+    resume: bool = False,
+) -> EvolutionRun:
     """Train one replication; the registry's entry point for ``algo = OpenAI-ES``."""
-    run = EvolutionRun(config, seed, outdir, evaluator=evaluator)
+    run = EvolutionRun(config, seed, outdir, evaluator=evaluator, policy=policy)
     try:
-        return run.run(progress)
+        if resume:
+            run.resume()
+        run.run(progress)
+        return run
     finally:
-        if evaluator is None:
+        if policy is None:
             run.policy.close()

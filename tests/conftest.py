@@ -45,7 +45,7 @@ environment = CartPole-v1
 maxmsteps = {budget}
 sampleSize = 10
 stepsize = 0.05
-noiseStdDev = 0.05
+noiseStdDev = 0.1
 symseed = {symseed}
 
 [POLICY]

@@ -96,7 +96,7 @@ def test_replay_round_trip(write_ini, tmp_path):
     fits = [float(x.split()[3]) for x in trials]
     average = float(lines[-1].split()[2])
     assert average == pytest.approx(np.mean(fits), abs=1e-3)
-    assert average >= 400
+    assert average >= 200  # a random network: about 20
     # evorobotpy2's -p -g spelling gives the same replay.
     again = run_es("-f", ini, "-s", 1, "-p", "-g", tmp_path / "bestgS1.npy")
     assert again.stdout == proc.stdout

@@ -11,7 +11,7 @@ Fitnesses are turned into centered ranks in [-0.5, 0.5]; the gradient is
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -40,12 +40,26 @@ class MirroredSamples:
     run_seed: int
     generation: int
     npairs: int
+    # Vectors already regenerated in this process (never sent to other processes).
+    _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __len__(self) -> int:
         return 2 * self.npairs
 
     def noise(self, pair: int) -> np.ndarray:
-        return noise_vector(self.run_seed, self.generation, pair, self.center.size)
+        eps = self._cache.get(pair)
+        if eps is None:
+            eps = noise_vector(self.run_seed, self.generation, pair, self.center.size)
+            self._cache[pair] = eps
+        return eps
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state["_cache"] = {}
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
 
     def genotype(self, index: int) -> np.ndarray:
         if not 0 <= index < len(self):

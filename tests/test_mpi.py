@@ -1,0 +1,186 @@
+"""Real MPI processes: the same files at any worker count, checkpoints that survive SIGKILL,
+a dead worker that stops the run cleanly, non-finite environments."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from conftest import CARTPOLE_INI, ES, run_es
+from evorobotpy2.checkpoint import checkpoint_path
+from evorobotpy2.config import load_config
+from evorobotpy2.policy import Policy
+from evorobotpy2.training import EvolutionRun
+
+FILES = ("bestS{s}.npy", "bestgS{s}.npy", "statS{s}.npy", "S{s}.fit")
+
+
+def same_files(a, b, seed):
+    for name in FILES:
+        name = name.format(s=seed)
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+
+
+def test_one_two_and_three_workers_write_identical_files(write_ini, tmp_path):
+    ini = write_ini(CARTPOLE_INI.format(budget=0.02, symseed=1))
+    for w in (1, 2, 3):
+        proc = run_es("-f", ini, "-s", 2, "-w", w, "-o", tmp_path / f"w{w}")
+        assert proc.returncode == 0, proc.stderr
+        assert f"workers {w}" in proc.stdout
+    same_files(tmp_path / "w1", tmp_path / "w2", 2)
+    same_files(tmp_path / "w1", tmp_path / "w3", 2)
+
+
+def test_mpiexec_started_by_hand_uses_all_ranks(write_ini, tmp_path):
+    ini = write_ini(CARTPOLE_INI.format(budget=0.005, symseed=0))
+    proc = subprocess.run(
+        ["mpiexec", "-n", "2", sys.executable, ES, "-f", str(ini), "-s", "1", "-o", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "workers 2" in proc.stdout
+    assert proc.stdout.count("OpenAI-ES: seed 1") == 1  # one root prints
+
+
+def wait_for_checkpoint(path, proc, generation, timeout=120):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if os.path.exists(path):
+            try:
+                with np.load(path) as data:
+                    if int(data["generation"]) >= generation:
+                        return
+            except (OSError, ValueError, KeyError):
+                pass  # being replaced right now
+        assert proc.poll() is None, "the run ended before it could be killed"
+        time.sleep(0.05)
+    raise AssertionError("no checkpoint appeared")
+
+
+def test_sigkill_then_resume_gives_the_uninterrupted_files(write_ini, tmp_path):
+    ini = write_ini(
+        CARTPOLE_INI.format(budget=0.25, symseed=1).replace("[ALGO]", "[ALGO]\nsaveeach = 0.002")
+    )
+    assert run_es("-f", ini, "-s", 4, "-o", tmp_path / "whole").returncode == 0
+    out = tmp_path / "killed"
+    proc = subprocess.Popen(
+        [sys.executable, ES, "-f", str(ini), "-s", "4", "-o", str(out)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        wait_for_checkpoint(checkpoint_path(str(out), 4), proc, generation=5)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    with np.load(checkpoint_path(str(out), 4)) as data:
+        killed_at = int(data["generation"])
+    final = np.load(tmp_path / "whole" / "statS4.npy").size // 6
+    assert 5 <= killed_at < final
+    resumed = run_es("-f", ini, "-s", 4, "-o", out, "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    first_gen = int(resumed.stdout.split(" gen ")[1].split()[0])
+    assert first_gen == killed_at + 1
+    same_files(tmp_path / "whole", out, 4)
+
+
+def test_a_dead_worker_stops_the_run_with_a_resumable_checkpoint(write_ini, tmp_path):
+    ini = write_ini(
+        CARTPOLE_INI.format(budget=2.0, symseed=1).replace("[ALGO]", "[ALGO]\nsaveeach = 0.002")
+    )
+    proc = subprocess.Popen(
+        [sys.executable, ES, "-f", str(ini), "-s", "1", "-w", "2", "-o", str(tmp_path)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        wait_for_checkpoint(checkpoint_path(str(tmp_path), 1), proc, generation=3)
+        worker = find_rank(1)
+        os.kill(worker, signal.SIGKILL)
+        _, stderr = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 1
+    assert "--resume" in stderr and "Traceback" not in stderr.split("es.py: failed")[-1]
+    with np.load(checkpoint_path(str(tmp_path), 1)) as data:
+        assert int(data["generation"]) >= 3
+
+
+def find_rank(rank):
+    """The pid of this test's MPI process of the given rank."""
+    for _ in range(100):
+        for pid in os.listdir("/proc"):
+            if not pid.isdigit():
+                continue
+            try:
+                with open(f"/proc/{pid}/environ", "rb") as fh:
+                    env = fh.read().split(b"\0")
+            except OSError:
+                continue
+            if b"EVOROBOTPY2_MPI_RELAUNCHED=1" in env and f"PMI_RANK={rank}".encode() in env:
+                return int(pid)
+        time.sleep(0.05)
+    raise AssertionError(f"no MPI rank {rank} found")
+
+
+def test_resume_refuses_a_changed_ini(write_ini, tmp_path):
+    ini = write_ini(CARTPOLE_INI.format(budget=0.005, symseed=1))
+    assert run_es("-f", ini, "-s", 1, "-o", tmp_path).returncode == 0
+    changed = write_ini(
+        CARTPOLE_INI.format(budget=0.01, symseed=1).replace("nhiddens = 10", "nhiddens = 12"),
+        name="changed.ini",
+    )
+    proc = run_es("-f", changed, "-s", 1, "-o", tmp_path, "--resume")
+    assert proc.returncode == 2
+    assert "[POLICY] nhiddens: 10 in the checkpoint, 12 in" in proc.stderr
+    # A longer budget alone is allowed: the run continues.
+    longer = write_ini(CARTPOLE_INI.format(budget=0.01, symseed=1), name="longer.ini")
+    proc = run_es("-f", longer, "-s", 1, "-o", tmp_path, "--resume")
+    assert proc.returncode == 0, proc.stderr
+    missing = run_es("-f", longer, "-s", 9, "-o", tmp_path, "--resume")
+    assert missing.returncode == 2 and "no checkpoint" in missing.stderr
+
+
+class SometimesNaN(gym.Env):
+    """CartPole-like toy whose observations turn NaN after a few steps for odd seeds."""
+
+    observation_space = gym.spaces.Box(-1, 1, (2,), np.float32)
+    action_space = gym.spaces.Box(-1, 1, (1,), np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.bad = seed is not None and seed % 2 == 1
+        self.t = 0
+        return np.zeros(2, np.float32), {}
+
+    def step(self, action):
+        self.t += 1
+        obs = np.full(2, np.nan if (self.bad and self.t > 3) else 0.1, np.float32)
+        return obs, 1.0 + float(action[0]), self.t >= 20, False, {}
+
+
+def test_non_finite_observations_get_the_lowest_fitness(write_ini):
+    ini = write_ini(
+        "[EXP]\nenvironment = CartPole-v1\n[ALGO]\nmaxmsteps = 0.002\nsampleSize = 4\n"
+        "[POLICY]\nnhiddens = 3\npepisodes = 1\n"
+    )
+    config = load_config(ini)
+    run = EvolutionRun(
+        config, seed=1, outdir=str(ini.parent), policy=Policy(config, env=SometimesNaN())
+    )
+    report = run.generation()
+    assert report.nonfinite > 0
+    assert f"nonfinite {report.nonfinite}" in report.line()
+    assert np.isfinite(run.es.center).all()
+    assert np.isfinite(run.avgfit)
