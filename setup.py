@@ -38,6 +38,8 @@ setup(
         "gymnasium>=1.0",
         "pybullet>=3.2.5",
         "matplotlib>=3.5",
+        "mpi4py>=4.0",
+        "mpich",
     ],
     extras_require={"test": ["pytest>=7", "ruff"]},
     zip_safe=False,

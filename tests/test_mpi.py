@@ -9,7 +9,6 @@ import time
 
 import gymnasium as gym
 import numpy as np
-import pytest
 
 from conftest import CARTPOLE_INI, ES, run_es
 from evorobotpy2.checkpoint import checkpoint_path
