@@ -34,10 +34,13 @@ class FixedGenotypes:
 
 @dataclass(frozen=True)
 class Task:
-    """Evaluate candidate ``individual`` for one episode per seed."""
+    """Evaluate candidate ``individual`` for ``episodes`` episodes: the first reset seeded
+    with ``seed``, the following ones continuing the environment's generator (so that
+    environments whose episodes come in pairs, like SlimeVolleySymmetric, see them)."""
 
     individual: int
-    seeds: tuple[int, ...]
+    seed: int
+    episodes: int = 1
     collect_normalization: bool = False
 
 
@@ -58,7 +61,7 @@ def run_task(policy: Policy, candidates: Candidates, task: Task) -> Result:
         net.clear_normalization_data()
         net.collect_normalization(True)
     try:
-        episodes = [policy.episode(seed) for seed in task.seeds]
+        episodes = [policy.episode(task.seed if k == 0 else None) for k in range(task.episodes)]
     finally:
         net.collect_normalization(False)
     rewards = [ep.reward for ep in episodes]

@@ -4,8 +4,9 @@ The optimiser (:mod:`evorobotpy2.algorithms.openaies`) only asks and tells; the 
 in an evaluator (serial or MPI) that this module is given. Environment seeds:
 
 - training: the seeds of generation ``g`` are ``SeedSequence([seed, g]).generate_state(n)``,
-  one per (unit, episode); the unit is the mirrored pair with ``symseed = 1`` (both members
-  meet the same conditions) and the individual with ``symseed = 0``;
+  one per evaluation unit: the mirrored pair with ``symseed = 1`` (both members meet the
+  same conditions) and the individual with ``symseed = 0``. An evaluation's first episode
+  resets with that seed, the following ones continue the environment's generator;
 - post-evaluation of each generation's best sample: episode ``t`` on seed
   ``seed + 100000 + t``, as evorobotpy2 does.
 """
@@ -30,19 +31,18 @@ from .results import fit_line, run_paths, save_npy, save_text
 POSTEVAL_SEED_OFFSET = 100000
 
 
-def episode_seeds(run_seed: int, generation: int, units: int, episodes: int) -> np.ndarray:
-    """The environment seeds of one generation's training episodes, (units, episodes)."""
-    state = np.random.SeedSequence([run_seed, generation]).generate_state(units * episodes)
-    return state.reshape(units, episodes)
+def evaluation_seeds(run_seed: int, generation: int, units: int) -> list[int]:
+    """The environment seeds of one generation's evaluation units."""
+    return np.random.SeedSequence([run_seed, generation]).generate_state(units).tolist()
 
 
 def training_tasks(
     run_seed: int, generation: int, popsize: int, episodes: int, symseed: int
 ) -> list[Task]:
-    """One task per individual; with ``symseed = 1`` mirrored pairs share their seeds."""
+    """One task per individual; with ``symseed = 1`` mirrored pairs share their seed."""
     units = popsize // 2 if symseed == 1 else popsize
-    seeds = episode_seeds(run_seed, generation, units, episodes).tolist()
-    return [Task(i, tuple(seeds[i // 2 if symseed == 1 else i])) for i in range(popsize)]
+    seeds = evaluation_seeds(run_seed, generation, units)
+    return [Task(i, seeds[i // 2 if symseed == 1 else i], episodes) for i in range(popsize)]
 
 
 @dataclass
@@ -243,7 +243,7 @@ class EvolutionRun:
             collect = self.policy.normalize and st.norm_done < st.norm_due
             if collect:
                 st.norm_done += 1
-            tasks.append(Task(0, (self.seed + POSTEVAL_SEED_OFFSET + t,), collect))
+            tasks.append(Task(0, self.seed + POSTEVAL_SEED_OFFSET + t, 1, collect))
         results = self.evaluator.evaluate(FixedGenotypes((bestsol,)), tasks, norm)
         st.steps += sum(r.steps for r in results)
         collected = False

@@ -12,10 +12,11 @@ from evorobotpy2.results import STAT_COLUMNS, read_stat
 from evorobotpy2.training import EvolutionRun, training_tasks
 
 
-def initial_observations(seeds):
+def initial_observations(task):
+    """The initial observation of each episode of a task, as run_task resets them."""
     env = make_env("Pendulum-v1")
     try:
-        return [env.reset(seed=s)[0] for s in seeds]
+        return [env.reset(seed=task.seed if k == 0 else None)[0] for k in range(task.episodes)]
     finally:
         env.close()
 
@@ -24,7 +25,7 @@ def initial_observations(seeds):
 def test_symseed_decides_who_shares_environment_conditions(symseed):
     tasks = training_tasks(run_seed=1, generation=3, popsize=8, episodes=2, symseed=symseed)
     assert [t.individual for t in tasks] == list(range(8))
-    obs = [initial_observations(t.seeds) for t in tasks]
+    obs = [initial_observations(t) for t in tasks]
     for pair in range(4):
         plus, minus = obs[2 * pair], obs[2 * pair + 1]
         same = all(np.array_equal(a, b) for a, b in zip(plus, minus, strict=True))
@@ -34,7 +35,7 @@ def test_symseed_decides_who_shares_environment_conditions(symseed):
     assert len(set(firsts)) == len(firsts)
     # Another generation meets other conditions.
     later = training_tasks(run_seed=1, generation=4, popsize=8, episodes=2, symseed=symseed)
-    assert later[0].seeds != tasks[0].seeds
+    assert later[0].seed != tasks[0].seed
 
 
 def test_openai_es_learns_cartpole(write_ini, tmp_path):
