@@ -35,11 +35,15 @@ setup(
     scripts=["bin/es.py"],
     install_requires=[
         "numpy>=1.23",
-        "gymnasium>=1.0",
+        "gymnasium[box2d]>=1.0",
         "pybullet>=3.2.5",
         "matplotlib>=3.5",
         "mpi4py>=4.0",
         "mpich",
+        # Slime Volley: the package, and what it imports at load time
+        "slimevolleygym",
+        "gym",
+        "opencv-python-headless",
     ],
     extras_require={"test": ["pytest>=7", "ruff"]},
     zip_safe=False,

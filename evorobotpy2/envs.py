@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import difflib
 import importlib
+import warnings
 from typing import Any
 
 import gymnasium as gym
@@ -33,7 +34,11 @@ def make_env(env_id: str, *, render_mode: str | None = None, ini: str | None = N
     load_project_envs()
     where = {"file": ini, "section": "EXP", "key": "environment", "value": env_id}
     try:
-        env = gym.make(env_id, render_mode=render_mode, disable_env_checker=True)
+        with warnings.catch_warnings():
+            # gymnasium calls a -v0/-v3 id "out of date" when a -v5 exists; here the versions
+            # are reward variants of one problem, not replacements.
+            warnings.filterwarnings("ignore", message=".*is out of date")
+            env = gym.make(env_id, render_mode=render_mode, disable_env_checker=True)
     except gym.error.Error as exc:
         ids = list(gym.registry)
         close = difflib.get_close_matches(env_id, ids, n=3)

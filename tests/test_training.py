@@ -129,8 +129,16 @@ SHIPPED = sorted(p for p in (ROOT / "ini").glob("*.ini"))
 
 @pytest.mark.parametrize("ini", SHIPPED, ids=lambda p: p.stem)
 def test_shipped_ini_files_train(ini, tmp_path):
-    """Every ini in ini/ loads and trains (on a budget of a few thousand steps)."""
-    text = re.sub(r"(?im)^maxmsteps\s*=.*$", "maxmsteps = 0.003", ini.read_text())
+    """Every ini in ini/ loads and trains (one or two small generations) and replays."""
+    text = ini.read_text()
+    for key, value in (
+        ("maxmsteps", "0.001"),
+        ("sampleSize", "2"),
+        ("maxsteps", "300"),
+        ("pepisodes", "2"),
+    ):
+        text = re.sub(rf"(?im)^{key}\s*=.*$", f"{key} = {value}", text)
+    text = re.sub(r"(?im)^episodes\s*=\s*(\d+)", lambda m: f"episodes = {min(int(m[1]), 2)}", text)
     short = tmp_path / ini.name
     short.write_text(text)
     proc = run_es("-f", short, "-s", 1, "-o", tmp_path)

@@ -36,12 +36,12 @@ def test_reproduces_the_recordings(path):
 
 
 def test_every_id_is_registered_with_1000_steps():
-    assert len(xenvs.ENV_IDS) == 10
-    for env_id in xenvs.ENV_IDS:
+    assert len(xenvs.LOCOMOTOR_IDS) == 10
+    for env_id in xenvs.LOCOMOTOR_IDS:
         assert gym.spec(env_id).max_episode_steps == 1000
 
 
-@pytest.mark.parametrize("env_id", xenvs.ENV_IDS)
+@pytest.mark.parametrize("env_id", xenvs.LOCOMOTOR_IDS)
 def test_gymnasium_check_env(env_id):
     env = gym.make(env_id)
     try:

@@ -1,13 +1,20 @@
 """xenvs: the project's gymnasium environments. ``import xenvs`` registers them.
 
-PyBullet locomotors, each in two versions, episodes truncated after 1000 steps:
-``HopperBulletEnv``, ``Walker2DBulletEnv``, ``HalfCheetahBulletEnv``, ``AntBulletEnv``,
-``HumanoidBulletEnv``; ``-v0`` with pybullet_envs' standard rewards (an alive bonus for
-staying upright), ``-v5`` with evorobotpy2's rewards for evolutionary strategies (no
-upright incentive).
+- PyBullet locomotors, each in two versions, episodes truncated after 1000 steps:
+  ``HopperBulletEnv``, ``Walker2DBulletEnv``, ``HalfCheetahBulletEnv``, ``AntBulletEnv``,
+  ``HumanoidBulletEnv``; ``-v0`` with pybullet_envs' standard rewards (an alive bonus for
+  staying upright), ``-v5`` with evorobotpy2's rewards for evolutionary strategies (no
+  upright incentive).
+- ``BipedalWalker-v5``, ``BipedalWalkerHardcore-v5``: gymnasium's walkers without the
+  hull-angle incentive; gymnasium's ``-v3`` ids are re-registered with the same class so
+  that they report ``info["distance"]`` too (their MDP unchanged).
+- ``SlimeVolley-v0`` and ``SlimeVolleySymmetric-v0`` (mirrored ball launches in odd
+  episodes), from the ``slimevolleygym`` package, imported when first made.
 """
 
 from __future__ import annotations
+
+import warnings
 
 from gymnasium.envs.registration import register, registry
 
@@ -37,4 +44,40 @@ def register_all() -> list[str]:
     return ids
 
 
-ENV_IDS = register_all()
+BIPEDAL = {
+    "BipedalWalker": (1600, False),
+    "BipedalWalkerHardcore": (2000, True),
+}
+
+
+def register_others() -> list[str]:
+    ids = []
+    for name, (steps, hardcore) in BIPEDAL.items():
+        for version, incentive in (("v3", True), ("v5", False)):
+            env_id = f"{name}-{version}"
+            ids.append(env_id)
+            if version == "v3" and registry[env_id].entry_point.startswith("xenvs"):
+                continue
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # re-registering gymnasium's v3 on purpose
+                register(
+                    id=env_id,
+                    entry_point="xenvs.bipedal_walker:XBipedalWalker",
+                    max_episode_steps=steps,
+                    reward_threshold=300,
+                    kwargs={"hardcore": hardcore, "upright_incentive": incentive},
+                )
+    for env_id, symmetric in (("SlimeVolley-v0", False), ("SlimeVolleySymmetric-v0", True)):
+        ids.append(env_id)
+        if env_id not in registry:
+            register(
+                id=env_id,
+                entry_point="xenvs.slimevolley:SlimeVolleyEnv",
+                max_episode_steps=3000,
+                kwargs={"symmetric": symmetric},
+            )
+    return ids
+
+
+LOCOMOTOR_IDS = register_all()
+ENV_IDS = LOCOMOTOR_IDS + register_others()
