@@ -29,8 +29,7 @@ def test_v5_reward_is_v3_without_the_hull_angle_term(hardcore):
         o3, _ = v3.reset(seed=7)
         o5, _ = v5.reset(seed=7)
         previous = abs(float(v3.unwrapped.hull.angle))
-        fell = False
-        for t in range(400):
+        for _ in range(400):
             a = rng.uniform(-1, 1, 4).astype(np.float32)
             o3, r3, t3, _, i3 = v3.step(a)
             o5, r5, t5, _, i5 = v5.step(a)
@@ -39,11 +38,9 @@ def test_v5_reward_is_v3_without_the_hull_angle_term(hardcore):
             angle = abs(float(v3.unwrapped.hull.angle))
             if r3 == -100:
                 assert r5 == -100  # the fall penalty stays
-                fell = True
                 break
             assert r5 - r3 == pytest.approx(5.0 * (angle - previous), abs=1e-9)
             previous = angle
-        assert fell or t == 399
     finally:
         v3.close()
         v5.close()
