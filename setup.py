@@ -32,12 +32,20 @@ setup(
         compiler_directives={"boundscheck": False, "wraparound": False, "cdivision": True},
     ),
     package_data={"evorobotpy2": ["*.pyx"]},
-    scripts=["bin/es.py"],
+    scripts=[
+        "bin/es.py",
+        "bin/plotstat.py",
+        "bin/plotave.py",
+        "bin/postevaluate.py",
+        "bin/compare.py",
+        "bin/reproduce.py",
+    ],
     install_requires=[
         "numpy>=1.23",
         "gymnasium[box2d]>=1.0",
         "pybullet>=3.2.5",
         "matplotlib>=3.5",
+        "scipy>=1.9",
         "mpi4py>=4.0",
         "mpich",
         # Slime Volley: the package, and what it imports at load time

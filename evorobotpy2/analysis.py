@@ -1,0 +1,282 @@
+"""From runs to figures and p-values: post-evaluation, training curves with bootstrap
+confidence intervals, boxplots and rank-sum tests (as in Milano & Nolfi's figures)."""
+
+from __future__ import annotations
+
+import csv
+import glob
+import itertools
+import os
+import re
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import load_config
+from .errors import InputError
+from .policy import Policy
+from .replay import load_genotype_file
+from .results import STAT_COLUMNS, read_stat, write_atomic
+
+POSTEVAL_SEED_BASE = 200000  # distinct from training (SeedSequence) and post-evaluation (+100000)
+CSV_FIELDS = ("condition", "seed", "episode", "fitness", "steps", "distance")
+
+
+# ---------------------------------------------------------------------- statistics
+def bootstrap_mean_ci(
+    samples: np.ndarray, confidence: float = 0.9, resamples: int = 5000, seed: int = 0
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mean over replications (axis 0) and its percentile bootstrap interval.
+
+    ``samples`` is (replications, points); replications are resampled with replacement.
+    Returns (mean, low, high), each of shape (points,).
+    """
+    x = np.asarray(samples, dtype=np.float64)
+    if x.ndim == 1:
+        x = x[:, None]
+    if x.shape[0] < 1:
+        raise ValueError("bootstrap needs at least one replication")
+    rng = np.random.default_rng(seed)
+    picks = rng.integers(0, x.shape[0], size=(resamples, x.shape[0]))
+    means = x[picks].mean(axis=1)  # (resamples, points)
+    tail = (1.0 - confidence) / 2.0 * 100.0
+    low, high = np.percentile(means, [tail, 100.0 - tail], axis=0)
+    return x.mean(axis=0), low, high
+
+
+def align(
+    curves: Sequence[tuple[np.ndarray, np.ndarray]], points: int = 200
+) -> tuple[np.ndarray, np.ndarray]:
+    """Put runs of different lengths on one step grid.
+
+    Each curve is (steps, values). The grid runs from the latest first point to the earliest
+    last point (no extrapolation); each run contributes its last value at or before each
+    grid step. Returns (grid, values of shape (runs, points)).
+    """
+    if not curves:
+        raise ValueError("no curves to align")
+    start = max(float(s[0]) for s, _ in curves)
+    end = min(float(s[-1]) for s, _ in curves)
+    grid = np.linspace(start, end, points) if end > start else np.array([end])
+    rows = []
+    for steps, values in curves:
+        idx = np.searchsorted(steps, grid, side="right") - 1
+        rows.append(np.asarray(values)[np.clip(idx, 0, len(values) - 1)])
+    return grid, np.array(rows)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    a: str
+    b: str
+    statistic: float
+    pvalue: float
+
+
+def rank_sum_tests(groups: dict[str, Sequence[float]]) -> list[Comparison]:
+    """Pairwise two-sided Mann-Whitney U (Wilcoxon rank-sum) tests between conditions."""
+    from scipy.stats import mannwhitneyu
+
+    out = []
+    for a, b in itertools.combinations(groups, 2):
+        res = mannwhitneyu(groups[a], groups[b], alternative="two-sided")
+        out.append(Comparison(a, b, float(res.statistic), float(res.pvalue)))
+    return out
+
+
+def describe(values: Sequence[float]) -> dict[str, float]:
+    v = np.asarray(values, dtype=np.float64)
+    q1, median, q3 = np.percentile(v, [25, 50, 75])
+    return {
+        "n": int(v.size),
+        "median": float(median),
+        "q1": float(q1),
+        "q3": float(q3),
+        "iqr": float(q3 - q1),
+        "mean": float(v.mean()),
+    }
+
+
+# ---------------------------------------------------------------------- runs on disk
+def stat_files(folder: str) -> list[str]:
+    return sorted(glob.glob(os.path.join(folder, "statS*.npy")), key=_seed_of)
+
+
+def _seed_of(path: str) -> int:
+    m = re.search(r"S(\d+)\.(npy|fit)$", os.path.basename(path))
+    return int(m.group(1)) if m else -1
+
+
+def column_index(column: str) -> int:
+    if column not in STAT_COLUMNS:
+        raise InputError(f"unknown statS column {column!r}; valid: {', '.join(STAT_COLUMNS)}")
+    return STAT_COLUMNS.index(column)
+
+
+def load_curves(folder: str, column: str = "bestgfit") -> list[tuple[np.ndarray, np.ndarray]]:
+    col = column_index(column)
+    curves = []
+    for path in stat_files(folder):
+        stat = read_stat(path)
+        if len(stat):
+            curves.append((stat[:, 0], stat[:, col]))
+    if not curves:
+        raise InputError(f"{folder}: no statS*.npy files")
+    return curves
+
+
+def find_ini(folder: str) -> str:
+    inis = sorted(glob.glob(os.path.join(folder, "*.ini")))
+    if len(inis) != 1:
+        raise InputError(
+            f"{folder}: expected exactly one .ini file beside the runs, found {len(inis)} "
+            "(copy the ini the runs were trained with into the folder)"
+        )
+    return inis[0]
+
+
+def read_csv(path: str) -> list[dict[str, str]]:
+    if not os.path.isfile(path):
+        return []
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def write_csv(path: str, rows: Sequence[dict], fields: Sequence[str]) -> None:
+    def write(fh):
+        import io
+
+        text = io.StringIO()
+        w = csv.DictWriter(text, fieldnames=list(fields), lineterminator="\n")
+        w.writeheader()
+        for row in rows:
+            w.writerow(row)
+        fh.write(text.getvalue().encode())
+
+    write_atomic(path, write)
+
+
+def postevaluate(
+    folders: Sequence[str],
+    out_csv: str,
+    episodes: int = 5,
+    labels: Sequence[str] | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> list[dict[str, str]]:
+    """Evaluate each replication's ``bestgS*.npy`` for ``episodes`` episodes.
+
+    Episode k of seed s resets with ``200000 + 1000·s + k`` (seeds no training or
+    post-evaluation used). Rows already in ``out_csv`` are kept and not redone, so an
+    interrupted command finishes where it stopped; the file is rewritten after each
+    replication.
+    """
+    labels = list(labels) if labels else [os.path.basename(os.path.normpath(f)) for f in folders]
+    if len(labels) != len(folders):
+        raise InputError("give one label per run folder")
+    rows = read_csv(out_csv)
+    done = {(r["condition"], int(r["seed"])) for r in rows}
+    jobs = []
+    for folder, label in zip(folders, labels, strict=True):
+        files = sorted(glob.glob(os.path.join(folder, "bestgS*.npy")), key=_seed_of)
+        if not files:
+            raise InputError(f"{folder}: no bestgS*.npy files")
+        ini = find_ini(folder)
+        jobs.extend((label, ini, path) for path in files if (label, _seed_of(path)) not in done)
+    total = len(jobs) + len(done)
+    for n, (label, ini, path) in enumerate(jobs, start=len(done) + 1):
+        config = load_config(ini)
+        seed = _seed_of(path)
+        policy = Policy(config)
+        try:
+            policy.load_vector(load_genotype_file(path), source=path)
+            for k in range(episodes):
+                ep = policy.episode(POSTEVAL_SEED_BASE + 1000 * seed + k)
+                rows.append(
+                    {
+                        "condition": label,
+                        "seed": seed,
+                        "episode": k,
+                        "fitness": ep.reward,
+                        "steps": ep.steps,
+                        "distance": ep.distance,
+                    }
+                )
+        finally:
+            policy.close()
+        write_csv(out_csv, rows, CSV_FIELDS)
+        if progress is not None:
+            progress(f"post-evaluated {n}/{total}: {label} seed {seed}")
+    return rows
+
+
+def per_replication(rows: Sequence[dict], column: str) -> dict[str, list[float]]:
+    """Mean of ``column`` over each replication's episodes, grouped by condition."""
+    if rows and column not in rows[0]:
+        raise InputError(f"unknown CSV column {column!r}; valid: {', '.join(rows[0])}")
+    groups: dict[str, dict[int, list[float]]] = {}
+    for r in rows:
+        groups.setdefault(r["condition"], {}).setdefault(int(r["seed"]), []).append(
+            float(r[column])
+        )
+    return {c: [float(np.mean(v)) for _, v in sorted(seeds.items())] for c, seeds in groups.items()}
+
+
+# ---------------------------------------------------------------------- figures
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_curves(
+    conditions: dict[str, list[tuple[np.ndarray, np.ndarray]]],
+    out: str,
+    ylabel: str,
+    confidence: float = 0.9,
+) -> None:
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for label, curves in conditions.items():
+        grid, values = align(curves)
+        mean, low, high = bootstrap_mean_ci(values, confidence)
+        line = ax.plot(grid, mean, label=f"{label} (n={len(curves)})")[0]
+        ax.fill_between(grid, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel(ylabel)
+    ax.set_title(
+        f"mean over replications, shaded: {confidence:.0%} bootstrap CI of the mean",
+        fontsize="small",
+    )
+    ax.legend()
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
+def plot_boxes(groups: dict[str, list[float]], out: str, ylabel: str) -> None:
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(1.8 + 1.6 * len(groups), 4.5))
+    ax.boxplot(list(groups.values()), whis=1.5)
+    ax.set_xticks(range(1, len(groups) + 1), [f"{k}\n(n={len(v)})" for k, v in groups.items()])
+    ax.set_ylabel(ylabel)
+    ax.set_title(
+        "one value per replication\nbox: IQR, line: median, whiskers: 1.5 IQR", fontsize="small"
+    )
+    ax.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
+def comparison_table(groups: dict[str, list[float]]) -> tuple[list[dict], list[dict]]:
+    """(per-condition summary rows, pairwise test rows)."""
+    summary = [{"condition": c, **describe(v)} for c, v in groups.items()]
+    tests = [
+        {"a": t.a, "b": t.b, "U": t.statistic, "p_value": t.pvalue} for t in rank_sum_tests(groups)
+    ]
+    return summary, tests

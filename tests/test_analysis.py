@@ -1,0 +1,182 @@
+"""Analysis: bootstrap intervals, rank-sum tables, curves alignment, post-evaluation, the
+plotting commands, and the study's pipeline end to end at a tiny budget."""
+
+import csv
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy.stats import mannwhitneyu
+
+from conftest import CARTPOLE_INI, ROOT, run_es
+from evorobotpy2 import analysis
+
+BIN = ROOT / "bin"
+
+
+def run_bin(name, *args, cwd=None, env_extra=None):
+    env = dict(os.environ)
+    env.pop("DISPLAY", None)
+    env.pop("WAYLAND_DISPLAY", None)
+    env.update(env_extra or {})
+    return subprocess.run(
+        [sys.executable, str(BIN / name), *map(str, args)],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env=env,
+    )
+
+
+def test_bootstrap_of_a_constant_is_the_constant():
+    mean, low, high = analysis.bootstrap_mean_ci(np.full((10, 3), 2.5))
+    np.testing.assert_array_equal(mean, 2.5)
+    np.testing.assert_array_equal(low, 2.5)
+    np.testing.assert_array_equal(high, 2.5)
+
+
+def test_bootstrap_interval_matches_the_normal_theory():
+    # 400 replications of N(0, 1): the 90% interval of the mean is about ±1.645/sqrt(400).
+    x = np.random.default_rng(1).normal(size=(400, 1))
+    mean, low, high = analysis.bootstrap_mean_ci(x, confidence=0.9, resamples=20000)
+    half = 1.645 * x.std(ddof=1) / np.sqrt(400)
+    assert low[0] == pytest.approx(mean[0] - half, abs=0.15 * half)
+    assert high[0] == pytest.approx(mean[0] + half, abs=0.15 * half)
+    # Determinism: a seeded bootstrap.
+    again = analysis.bootstrap_mean_ci(x, confidence=0.9, resamples=20000)
+    np.testing.assert_array_equal(again[1], low)
+
+
+def test_rank_sum_table_agrees_with_scipy():
+    groups = {"a": [1.0, 2.0, 3.5, 4.0, 9.0], "b": [5.0, 6.0, 7.0, 8.5, 10.0], "c": [0.5, 1.5]}
+    tests = analysis.rank_sum_tests(groups)
+    assert [(t.a, t.b) for t in tests] == [("a", "b"), ("a", "c"), ("b", "c")]
+    for t in tests:
+        ref = mannwhitneyu(groups[t.a], groups[t.b], alternative="two-sided")
+        assert t.statistic == ref.statistic and t.pvalue == ref.pvalue
+    d = analysis.describe(groups["a"])
+    assert (d["n"], d["median"], d["q1"], d["q3"]) == (5, 3.5, 2.0, 4.0)
+
+
+def test_align_uses_the_last_value_on_a_common_grid():
+    curves = [
+        (np.array([10.0, 20.0, 30.0]), np.array([1.0, 2.0, 3.0])),
+        (np.array([15.0, 25.0]), np.array([5.0, 6.0])),
+    ]
+    grid, values = analysis.align(curves, points=3)
+    np.testing.assert_array_equal(grid, [15.0, 20.0, 25.0])
+    np.testing.assert_array_equal(values, [[1.0, 2.0, 2.0], [5.0, 5.0, 6.0]])
+
+
+@pytest.fixture(scope="module")
+def two_conditions(tmp_path_factory):
+    root = tmp_path_factory.mktemp("runs")
+    for name, symseed in (("sym", 1), ("std", 0)):
+        folder = root / name
+        folder.mkdir()
+        ini = folder / "cartpole.ini"
+        ini.write_text(CARTPOLE_INI.format(budget=0.004, symseed=symseed))
+        proc = run_es("-f", ini, "-s", 1, "-n", 3, "-o", folder)
+        assert proc.returncode == 0, proc.stderr
+    return root
+
+
+def test_postevaluate_writes_rows_and_skips_work_done(two_conditions, tmp_path):
+    out = tmp_path / "post.csv"
+    folders = [two_conditions / "sym", two_conditions / "std"]
+    proc = run_bin("postevaluate.py", *folders, "-e", 2, "-o", out)
+    assert proc.returncode == 0, proc.stderr
+    assert "post-evaluated 6/6" in proc.stdout
+    rows = list(csv.DictReader(out.open()))
+    assert len(rows) == 2 * 3 * 2
+    assert set(rows[0]) == set(analysis.CSV_FIELDS)
+    again = run_bin("postevaluate.py", *folders, "-e", 2, "-o", out)
+    assert again.returncode == 0 and "post-evaluated" not in again.stdout
+    assert list(csv.DictReader(out.open())) == rows
+
+
+def test_compare_draws_and_tests(two_conditions, tmp_path):
+    folders = [two_conditions / "sym", two_conditions / "std"]
+    post = tmp_path / "post.csv"
+    assert run_bin("postevaluate.py", *folders, "-e", 2, "-o", post).returncode == 0
+    prefix = tmp_path / "cmp"
+    proc = run_bin(
+        "compare.py", *folders, "--csv", post, "--column", "fitness", "-o", prefix, "--svg"
+    )
+    assert proc.returncode == 0, proc.stderr
+    for suffix in ("_curves.png", "_curves.svg", "_box_fitness.png", "_box_fitness.svg"):
+        assert (tmp_path / f"cmp{suffix}").stat().st_size > 1000
+    assert (tmp_path / "cmp_curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    tests = list(csv.DictReader((tmp_path / "cmp_tests_fitness.csv").open()))
+    groups = analysis.per_replication(analysis.read_csv(str(post)), "fitness")
+    ref = mannwhitneyu(groups["sym"], groups["std"], alternative="two-sided")
+    assert float(tests[0]["p_value"]) == pytest.approx(ref.pvalue)
+    bad = run_bin("compare.py", *folders, "--curve", "nope", "-o", prefix)
+    assert bad.returncode == 2 and "unknown statS column" in bad.stderr
+
+
+def test_plotstat_and_plotave_without_display(two_conditions):
+    folder = two_conditions / "sym"
+    proc = run_bin("plotstat.py", cwd=folder)
+    assert proc.returncode == 0, proc.stderr
+    assert "no display: writing" in proc.stdout and (folder / "plotstat.png").exists()
+    one = run_bin("plotstat.py", "statS2.npy", "-o", "one.png", cwd=folder)
+    assert one.returncode == 0 and (folder / "one.png").exists()
+    ave = run_bin("plotave.py", "--folder", folder, "-o", folder / "ave.png")
+    assert ave.returncode == 0 and "3 runs" in ave.stdout and (folder / "ave.png").exists()
+    fits = run_bin("plotstat.py", "S1.fit", cwd=folder)
+    assert fits.returncode == 0 and "bestgfit" in fits.stdout
+    missing = run_bin("plotstat.py", "--folder", folder / "nothing")
+    assert missing.returncode == 2
+
+
+def test_smoke_pipeline_of_figure6(tmp_path):
+    out = tmp_path / "fig6"
+    proc = run_bin(
+        "reproduce.py",
+        "figure6",
+        "--smoke",
+        "-n",
+        "3",
+        "-e",
+        "2",
+        "-o",
+        out,
+        "--set",
+        "maxmsteps=0.002",
+    )
+    assert proc.returncode == 0, proc.stderr
+    rows = list(csv.DictReader((out / "posteval.csv").open()))
+    assert len(rows) == 2 * 3 * 2
+    assert {r["condition"] for r in rows} == {"standard", "super-symmetric"}
+    for name in ("figure6_curves.png", "figure6_box_fitness.png"):
+        assert (out / name).stat().st_size > 1000
+    tests = list(csv.DictReader((out / "figure6_tests_fitness.csv").open()))
+    groups = analysis.per_replication(rows, "fitness")
+    ref = mannwhitneyu(groups["standard"], groups["super-symmetric"], alternative="two-sided")
+    assert float(tests[0]["p_value"]) == pytest.approx(ref.pvalue)
+    summary = list(csv.DictReader((out / "figure6_summary_fitness.csv").open()))
+    assert [int(r["n"]) for r in summary] == [3, 3]
+    # Each condition trained 3 replications with its own symseed.
+    for cond, symseed in (("standard", "0"), ("super-symmetric", "1")):
+        ini = next((out / cond).glob("*.ini")).read_text()
+        assert f"symseed = {symseed}" in ini
+        assert len(list((out / cond).glob("bestgS*.npy"))) == 3
+    # Re-running skips the work done.
+    again = run_bin(
+        "reproduce.py",
+        "figure6",
+        "--smoke",
+        "-n",
+        "3",
+        "-e",
+        "2",
+        "-o",
+        out,
+        "--set",
+        "maxmsteps=0.002",
+    )
+    assert again.returncode == 0 and again.stdout.count("already trained") == 6
