@@ -129,6 +129,7 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
 
     trainer = find_algorithm(config.exp.algo).load_trainer()
     os.makedirs(args.outdir, exist_ok=True)
+    keep_ini_copy(config.path, args.outdir)
     comm = mpi.world() if mpi.launched_by_mpi() else None
     policy = Policy(config)
     evaluator = None
@@ -156,6 +157,15 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
             evaluator.close()
         policy.close()
     return EXIT_OK
+
+
+def keep_ini_copy(ini: str, outdir: str) -> None:
+    """Leave a copy of the ini beside the runs (the analysis commands read it there)."""
+    import shutil
+
+    target = os.path.join(outdir, os.path.basename(ini))
+    if not os.path.exists(target):
+        shutil.copyfile(ini, target)
 
 
 def header(config, seed: int) -> str:

@@ -76,10 +76,9 @@ def two_conditions(tmp_path_factory):
     root = tmp_path_factory.mktemp("runs")
     for name, symseed in (("sym", 1), ("std", 0)):
         folder = root / name
-        folder.mkdir()
-        ini = folder / "cartpole.ini"
+        ini = root / f"{name}.ini"
         ini.write_text(CARTPOLE_INI.format(budget=0.004, symseed=symseed))
-        proc = run_es("-f", ini, "-s", 1, "-n", 3, "-o", folder)
+        proc = run_es("-f", ini, "-s", 1, "-n", 3, "-o", folder)  # leaves a copy of the ini
         assert proc.returncode == 0, proc.stderr
     return root
 
