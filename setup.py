@@ -53,6 +53,10 @@ setup(
         "gym",
         "opencv-python-headless",
     ],
-    extras_require={"test": ["pytest>=7", "ruff"]},
+    extras_require={
+        "test": ["pytest>=7", "ruff"],
+        # Install the CPU build of torch first (pip install torch==2.13.0 on these machines).
+        "rl": ["stable-baselines3>=2.0", "torch"],
+    },
     zip_safe=False,
 )

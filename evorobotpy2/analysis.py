@@ -15,8 +15,7 @@ import numpy as np
 
 from .config import load_config
 from .errors import InputError
-from .policy import Policy
-from .replay import load_genotype_file
+from .replay import load_agent
 from .results import STAT_COLUMNS, read_stat, write_atomic
 
 POSTEVAL_SEED_BASE = 200000  # distinct from training (SeedSequence) and post-evaluation (+100000)
@@ -104,7 +103,7 @@ def stat_files(folder: str) -> list[str]:
 
 
 def _seed_of(path: str) -> int:
-    m = re.search(r"S(\d+)\.(npy|fit)$", os.path.basename(path))
+    m = re.search(r"S(\d+)\.(npy|fit|zip)$", os.path.basename(path))
     return int(m.group(1)) if m else -1
 
 
@@ -178,20 +177,23 @@ def postevaluate(
     done = {(r["condition"], int(r["seed"])) for r in rows}
     jobs = []
     for folder, label in zip(folders, labels, strict=True):
-        files = sorted(glob.glob(os.path.join(folder, "bestgS*.npy")), key=_seed_of)
+        files = sorted(
+            glob.glob(os.path.join(folder, "bestgS*.npy"))
+            + glob.glob(os.path.join(folder, "bestgS*.zip")),
+            key=_seed_of,
+        )
         if not files:
-            raise InputError(f"{folder}: no bestgS*.npy files")
+            raise InputError(f"{folder}: no bestgS*.npy (or .zip) files")
         ini = find_ini(folder)
         jobs.extend((label, ini, path) for path in files if (label, _seed_of(path)) not in done)
     total = len(jobs) + len(done)
     for n, (label, ini, path) in enumerate(jobs, start=len(done) + 1):
         config = load_config(ini)
         seed = _seed_of(path)
-        policy = Policy(config)
+        agent = load_agent(config, path)
         try:
-            policy.load_vector(load_genotype_file(path), source=path)
             for k in range(episodes):
-                ep = policy.episode(POSTEVAL_SEED_BASE + 1000 * seed + k)
+                ep = agent.episode(POSTEVAL_SEED_BASE + 1000 * seed + k)
                 rows.append(
                     {
                         "condition": label,
@@ -203,7 +205,7 @@ def postevaluate(
                     }
                 )
         finally:
-            policy.close()
+            agent.close()
         write_csv(out_csv, rows, CSV_FIELDS)
         if progress is not None:
             progress(f"post-evaluated {n}/{total}: {label} seed {seed}")

@@ -115,6 +115,11 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
         return EXIT_OK
     if args.render:
         raise InputError("--render applies to a replay (-t FILE)")
+    from .algorithms import find_algorithm
+
+    spec = find_algorithm(config.exp.algo)
+    if spec.family == "rl":
+        return _train_rl(spec, config, args)
     if args.workers > 1 and not mpi.launched_by_mpi():
         status = mpi.relaunch(args.workers, [sys.argv[0], *argv])
         if status != 0:
@@ -124,10 +129,9 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
                 f"es.py {' '.join(a for a in argv if a != '--resume')} --resume"
             )
         return EXIT_OK
-    from .algorithms import find_algorithm
     from .policy import Policy
 
-    trainer = find_algorithm(config.exp.algo).load_trainer()
+    trainer = spec.load_trainer()
     os.makedirs(args.outdir, exist_ok=True)
     keep_ini_copy(config.path, args.outdir)
     comm = mpi.world() if mpi.launched_by_mpi() else None
@@ -159,6 +163,25 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
     return EXIT_OK
 
 
+def _train_rl(spec, config, args) -> int:
+    """PPO/TD3/SAC: stable-baselines3, with -w N environments in subprocesses."""
+    trainer = spec.load_trainer()
+    os.makedirs(args.outdir, exist_ok=True)
+    keep_ini_copy(config.path, args.outdir)
+    for seed in range(args.seed, args.seed + args.nreplications):
+        print(header(config, seed) + f" environments {args.workers}", flush=True)
+        run = trainer(
+            config,
+            seed,
+            args.outdir,
+            workers=args.workers,
+            resume=args.resume,
+            progress=lambda line: print(line, flush=True),
+        )
+        print(run.summary.line(), flush=True)
+    return EXIT_OK
+
+
 def keep_ini_copy(ini: str, outdir: str) -> None:
     """Leave a copy of the ini beside the runs (the analysis commands read it there)."""
     import shutil
@@ -169,6 +192,8 @@ def keep_ini_copy(ini: str, outdir: str) -> None:
 
 
 def header(config, seed: int) -> str:
+    import dataclasses
+
     a = config.algo
-    fields = " ".join(f"{name} {getattr(a, name)}" for name in a.__dataclass_fields__)
+    fields = " ".join(f"{f.name} {getattr(a, f.name)}" for f in dataclasses.fields(a))
     return f"{config.exp.algo}: seed {seed} environment {config.exp.environment} {fields}"

@@ -15,7 +15,7 @@ import dataclasses
 import difflib
 import os
 import typing
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -32,6 +32,7 @@ def key(
     high: float | None = None,
     low_open: bool = False,
     unsupported: str | None = None,
+    check: Callable[[Any], str | None] | None = None,
 ) -> Any:
     """Declare one ini key: its default, help text, ini spelling and valid values.
 
@@ -47,6 +48,7 @@ def key(
         "high": high,
         "low_open": low_open,
         "unsupported": unsupported,
+        "check": check,
     }
     return field(default=default, metadata=meta)
 
@@ -232,6 +234,10 @@ def _convert(raw: str, f: dataclasses.Field, typ: type, where: dict[str, str]) -
         raise ConfigError(f"out of range; {_describe_valid(f, typ)}", **where)
     if high is not None and value > high:
         raise ConfigError(f"out of range; {_describe_valid(f, typ)}", **where)
+    if meta.get("check") is not None:
+        problem = meta["check"](value)
+        if problem:
+            raise ConfigError(problem, **where)
     return value
 
 

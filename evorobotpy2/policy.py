@@ -4,6 +4,7 @@ post-evaluation, replay and analysis all use."""
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import gymnasium as gym
@@ -23,6 +24,39 @@ class Episode:
     steps: int
     distance: float  # info["distance"] at the end (NaN where the environment has none)
     finite: bool  # False when a reward or an observation was NaN or infinite
+
+
+class NonFiniteObservation(Exception):
+    """Raised by an ``act`` function that met a NaN or infinite observation."""
+
+
+def run_episode(
+    env: gym.Env, act: Callable[[np.ndarray], object], maxsteps: int, seed: int | None
+) -> Episode:
+    """The rollout loop of every agent (evolved networks and RL models alike).
+
+    Resets ``env`` with ``seed`` (None: continue its generator), steps ``act(obs)`` until the
+    episode ends or ``maxsteps``; a NaN or infinite reward, or an ``act`` that raises
+    :class:`NonFiniteObservation`, ends the episode and marks it not finite.
+    """
+    obs, info = env.reset(seed=seed)
+    step = env.step
+    total = 0.0
+    steps = 0
+    finite = True
+    try:
+        for _ in range(maxsteps):
+            obs, reward, terminated, truncated, info = step(act(obs))
+            steps += 1
+            if not math.isfinite(reward):
+                finite = False
+                break
+            total += reward
+            if terminated or truncated:
+                break
+    except NonFiniteObservation:
+        finite = False
+    return Episode(float(total), steps, float(info.get("distance", math.nan)), finite)
 
 
 def build_net(config: Config, ninputs: int, noutputs: int) -> Evonet:
@@ -74,29 +108,19 @@ class Policy:
         ``env_seed`` seeds the environment's reset and the network's action noise; None
         continues both generators (evorobotpy2's replay after its first episode).
         """
-        env, net = self.env, self.net
+        net = self.net
         if env_seed is not None:
             net.seed(env_seed)
-        obs, info = env.reset(seed=env_seed)
-        activate, step, discrete = net.activate, env.step, self.discrete
+        activate, discrete = net.activate, self.discrete
         bad_before = net.nonfinite_inputs
-        total = 0.0
-        steps = 0
-        finite = True
-        for _ in range(self.maxsteps):
+
+        def act(obs):
             out = activate(obs)
             if net.nonfinite_inputs != bad_before:
-                finite = False
-                break
-            obs, reward, terminated, truncated, info = step(int(out.argmax()) if discrete else out)
-            steps += 1
-            if not math.isfinite(reward):
-                finite = False
-                break
-            total += reward
-            if terminated or truncated:
-                break
-        return Episode(float(total), steps, float(info.get("distance", math.nan)), finite)
+                raise NonFiniteObservation
+            return int(out.argmax()) if discrete else out
+
+        return run_episode(self.env, act, self.maxsteps, env_seed)
 
     # Genotype files: the genotype, then the normalisation vector when normalize = 1.
     def file_vector(self, genotype: np.ndarray) -> np.ndarray:

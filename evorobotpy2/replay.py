@@ -44,6 +44,38 @@ def load_genotype_file(path: str) -> np.ndarray:
         raise GenotypeError(f"{path}: not a .npy genotype file ({exc})") from None
 
 
+class EvolvedAgent:
+    """An evonet genotype file on its ini's policy."""
+
+    def __init__(self, config: Config, path: str, render: bool = False) -> None:
+        vector = load_genotype_file(path)
+        self.policy = Policy(config, render_mode="human" if render else None)
+        try:
+            self.policy.load_vector(vector, source=path)
+        except Exception:
+            self.policy.close()
+            raise
+
+    def episode(self, env_seed: int | None) -> Episode:
+        return self.policy.episode(env_seed)
+
+    def close(self) -> None:
+        self.policy.close()
+
+
+def load_agent(config: Config, path: str, render: bool = False):
+    """The saved agent at ``path``: an evolved genotype (.npy) or an RL model (.zip)."""
+    from .algorithms import find_algorithm
+
+    if find_algorithm(config.exp.algo).family == "rl":
+        if render:
+            raise InputError("--render is not available for RL replays yet")
+        from .rl import load_agent as load_rl_agent
+
+        return load_rl_agent(config, path)
+    return EvolvedAgent(config, path, render)
+
+
 def replay(
     config: Config,
     seed: int,
@@ -56,14 +88,12 @@ def replay(
     """Run ``episodes`` (default: pepisodes, or episodes when pepisodes = 0) episodes."""
     if render and not has_display():
         raise DisplayError("--render needs a display (DISPLAY is not set); replay without it")
-    vector = load_genotype_file(path)
-    policy = Policy(config, render_mode="human" if render else None)
+    agent = load_agent(config, path, render)
     try:
-        policy.load_vector(vector, source=path)
         n = episodes if episodes is not None else config.post_episodes
         done = []
         for k in range(n):
-            ep = policy.episode(seed + POSTEVAL_SEED_OFFSET if k == 0 else None)
+            ep = agent.episode(seed + POSTEVAL_SEED_OFFSET if k == 0 else None)
             done.append(ep)
             if echo is not None:
                 echo(f"Trial {k} Fit {ep.reward:.4f} Steps {ep.steps}")
@@ -72,4 +102,4 @@ def replay(
             echo(f"Average Fitness {result.average:.4f} Total Steps {result.total_steps}")
         return result
     finally:
-        policy.close()
+        agent.close()

@@ -129,3 +129,10 @@ def test_every_key_is_documented_in_the_readme():
     for cls in (PolicyConfig, OpenAIESConfig):
         for f in dataclasses.fields(cls):
             assert f.metadata["doc"]
+
+
+def test_every_study_ini_loads():
+    inis = sorted((ROOT / "ini" / "study").glob("*.ini"))
+    assert len(inis) >= 40
+    algos = {load_config(p).exp.algo for p in inis}
+    assert algos == {"OpenAI-ES", "PPO", "TD3", "SAC"}

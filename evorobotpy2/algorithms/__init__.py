@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..config import OpenAIESConfig
+from .rl_config import PPOConfig, SACConfig, TD3Config
 
 
 @dataclass(frozen=True)
@@ -21,6 +22,7 @@ class AlgorithmSpec:
     config_class: type
     trainer: str  # "module:function", imported when a run starts
     aliases: tuple[str, ...] = ()
+    family: str = "es"  # "es": evolved evonet genotypes; "rl": stable-baselines3 models
 
     def load_trainer(self) -> Callable[..., Any]:
         module, func = self.trainer.split(":")
@@ -34,6 +36,12 @@ ALGORITHMS: dict[str, AlgorithmSpec] = {
         trainer="evorobotpy2.training:train_es",
         aliases=("openaies", "openai_es", "es"),
     ),
+    **{
+        name: AlgorithmSpec(
+            name=name, config_class=cls, trainer="evorobotpy2.rl:train_rl", family="rl"
+        )
+        for name, cls in (("PPO", PPOConfig), ("TD3", TD3Config), ("SAC", SACConfig))
+    },
 }
 
 
