@@ -8,6 +8,7 @@ import glob
 import itertools
 import os
 import re
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -17,6 +18,7 @@ from .config import load_config
 from .errors import InputError
 from .replay import load_agent
 from .results import STAT_COLUMNS, read_stat, write_atomic
+from .training import format_duration
 
 POSTEVAL_SEED_BASE = 200000  # distinct from training (SeedSequence) and post-evaluation (+100000)
 CSV_FIELDS = ("condition", "seed", "episode", "fitness", "steps", "distance")
@@ -187,6 +189,7 @@ def postevaluate(
         ini = find_ini(folder)
         jobs.extend((label, ini, path) for path in files if (label, _seed_of(path)) not in done)
     total = len(jobs) + len(done)
+    start = time.monotonic()
     for n, (label, ini, path) in enumerate(jobs, start=len(done) + 1):
         config = load_config(ini)
         seed = _seed_of(path)
@@ -208,7 +211,11 @@ def postevaluate(
             agent.close()
         write_csv(out_csv, rows, CSV_FIELDS)
         if progress is not None:
-            progress(f"post-evaluated {n}/{total}: {label} seed {seed}")
+            left = (time.monotonic() - start) / (n - len(done)) * (total - n)
+            progress(
+                f"post-evaluated {n}/{total}: {label} seed {seed}, "
+                f"time left {format_duration(left)}"
+            )
     return rows
 
 

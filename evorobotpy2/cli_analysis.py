@@ -7,6 +7,7 @@ import argparse
 import glob
 import os
 import re
+import time
 from collections.abc import Sequence
 
 from . import analysis
@@ -14,6 +15,7 @@ from .cli import guarded
 from .errors import InputError
 from .replay import has_display
 from .results import STAT_COLUMNS, read_stat
+from .training import format_duration
 
 
 def _output(out: str | None, default: str) -> str | None:
@@ -313,7 +315,8 @@ def _reproduce(args) -> int:
     conditions = EXPERIMENTS[args.experiment]
     folders = []
     total = len(conditions) * args.nreplications
-    done = 0
+    done = trained = 0
+    start = time.monotonic()
     for label, rel in conditions.items():
         folder = os.path.join(args.outdir, label)
         os.makedirs(folder, exist_ok=True)
@@ -330,7 +333,13 @@ def _reproduce(args) -> int:
                 continue
             resume = os.path.exists(os.path.join(folder, f"checkpointS{seed}.npz"))
             run = train_es(config, seed, folder, resume=resume)
-            print(f"[{done}/{total}] {label} seed {seed}: {run.summary.line()}", flush=True)
+            trained += 1
+            left = (time.monotonic() - start) / trained * (total - done)
+            print(
+                f"[{done}/{total}] {label} seed {seed}: {run.summary.line()}; "
+                f"time left {format_duration(left)}",
+                flush=True,
+            )
         folders.append(folder)
     csv_path = os.path.join(args.outdir, "posteval.csv")
     analysis.postevaluate(
