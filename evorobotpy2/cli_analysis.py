@@ -28,15 +28,25 @@ def _output(out: str | None, default: str) -> str | None:
     return default
 
 
-def _finish(fig_path: str | None, draw) -> None:
-    if fig_path is None:
+def _plot(out: str | None, draw, ylabel: str) -> None:
+    """Draw on one axes with ``draw(ax)``; write ``out``, or show a window when it is None."""
+    if out is not None:
+        plt = analysis._pyplot()  # the Agg backend: no display needed
+    else:
         import matplotlib.pyplot as plt
-
-        draw(None)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    draw(ax)
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize="small")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    if out is None:
         plt.show()
     else:
-        draw(fig_path)
-        print(f"wrote {fig_path}")
+        fig.savefig(out, dpi=120)
+        plt.close(fig)
+        print(f"wrote {out}")
 
 
 # ---------------------------------------------------------------------- plotstat.py
@@ -73,9 +83,7 @@ def _plotstat(args) -> int:
     folder = os.path.dirname(files[0]) or "."
     out = _output(args.output, os.path.join(folder, "plotstat.png"))
 
-    def draw(path):
-        plt = analysis._pyplot() if path else __import__("matplotlib.pyplot").pyplot
-        fig, ax = plt.subplots(figsize=(7, 4.5))
+    def draw(ax):
         if len(files) == 1:
             stat = read_stat(files[0])
             for col in ("bestfit", "bestgfit", "avgfit"):
@@ -86,16 +94,8 @@ def _plotstat(args) -> int:
                 stat = read_stat(f)
                 ax.plot(stat[:, 0], stat[:, 2], label=os.path.basename(f))
             ax.set_title("best post-evaluated fitness so far (bestgfit)")
-        ax.set_xlabel("environment steps")
-        ax.set_ylabel("fitness")
-        ax.legend(fontsize="small")
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        if path:
-            fig.savefig(path, dpi=120)
-            plt.close(fig)
 
-    _finish(out, draw)
+    _plot(out, draw, "fitness")
     return 0
 
 
@@ -123,21 +123,11 @@ def _plotave(args) -> int:
     folder = os.path.dirname(files[0]) or "."
     out = _output(args.output, os.path.join(folder, "plotave.png"))
 
-    def draw(path):
-        plt = analysis._pyplot() if path else __import__("matplotlib.pyplot").pyplot
-        fig, ax = plt.subplots(figsize=(7, 4.5))
+    def draw(ax):
         ax.plot(grid, mean, label=f"mean of {len(files)} runs")
         ax.fill_between(grid, mean - sd, mean + sd, alpha=0.25, label="± 1 sd")
-        ax.set_xlabel("environment steps")
-        ax.set_ylabel("best post-evaluated fitness (bestgfit)")
-        ax.legend()
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        if path:
-            fig.savefig(path, dpi=120)
-            plt.close(fig)
 
-    _finish(out, draw)
+    _plot(out, draw, "best post-evaluated fitness (bestgfit)")
     return 0
 
 
