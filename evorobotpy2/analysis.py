@@ -164,13 +164,14 @@ def postevaluate(
     episodes: int = 5,
     labels: Sequence[str] | None = None,
     progress: Callable[[str], None] | None = None,
+    workers: int = 1,
 ) -> list[dict[str, str]]:
     """Evaluate each replication's ``bestgS*.npy`` for ``episodes`` episodes.
 
     Episode k of seed s resets with ``200000 + 1000·s + k`` (seeds no training or
     post-evaluation used). Rows already in ``out_csv`` are kept and not redone, so an
     interrupted command finishes where it stopped; the file is rewritten after each
-    replication.
+    replication. ``workers > 1`` evaluates agents in that many processes.
     """
     labels = list(labels) if labels else [os.path.basename(os.path.normpath(f)) for f in folders]
     if len(labels) != len(folders):
@@ -190,33 +191,56 @@ def postevaluate(
         jobs.extend((label, ini, path) for path in files if (label, _seed_of(path)) not in done)
     total = len(jobs) + len(done)
     start = time.monotonic()
-    for n, (label, ini, path) in enumerate(jobs, start=len(done) + 1):
-        config = load_config(ini)
-        seed = _seed_of(path)
-        agent = load_agent(config, path)
-        try:
-            for k in range(episodes):
-                ep = agent.episode(POSTEVAL_SEED_BASE + 1000 * seed + k)
-                rows.append(
-                    {
-                        "condition": label,
-                        "seed": seed,
-                        "episode": k,
-                        "fitness": ep.reward,
-                        "steps": ep.steps,
-                        "distance": ep.distance,
-                    }
+    pool = None
+    if workers > 1 and len(jobs) > 1:
+        import multiprocessing
+
+        pool = multiprocessing.get_context("spawn").Pool(min(workers, len(jobs)))
+        results = pool.imap(_evaluate_agent, [(j, episodes) for j in jobs])
+    else:
+        results = (_evaluate_agent((j, episodes)) for j in jobs)
+    try:
+        # Results come back in job order whatever the number of workers, and every episode
+        # is seeded: the CSV does not depend on -w.
+        for n, ((label, _, path), new_rows) in enumerate(
+            zip(jobs, results, strict=True), start=len(done) + 1
+        ):
+            rows.extend(new_rows)
+            write_csv(out_csv, rows, CSV_FIELDS)
+            if progress is not None:
+                left = (time.monotonic() - start) / (n - len(done)) * (total - n)
+                progress(
+                    f"post-evaluated {n}/{total}: {label} seed {_seed_of(path)}, "
+                    f"time left {format_duration(left)}"
                 )
-        finally:
-            agent.close()
-        write_csv(out_csv, rows, CSV_FIELDS)
-        if progress is not None:
-            left = (time.monotonic() - start) / (n - len(done)) * (total - n)
-            progress(
-                f"post-evaluated {n}/{total}: {label} seed {seed}, "
-                f"time left {format_duration(left)}"
-            )
+    finally:
+        if pool is not None:
+            pool.terminate()
     return rows
+
+
+def _evaluate_agent(job) -> list[dict]:
+    (label, ini, path), episodes = job
+    config = load_config(ini)
+    seed = _seed_of(path)
+    agent = load_agent(config, path)
+    try:
+        out = []
+        for k in range(episodes):
+            ep = agent.episode(POSTEVAL_SEED_BASE + 1000 * seed + k)
+            out.append(
+                {
+                    "condition": label,
+                    "seed": seed,
+                    "episode": k,
+                    "fitness": ep.reward,
+                    "steps": ep.steps,
+                    "distance": ep.distance,
+                }
+            )
+        return out
+    finally:
+        agent.close()
 
 
 def per_replication(rows: Sequence[dict], column: str) -> dict[str, list[float]]:

@@ -142,6 +142,7 @@ def postevaluate_main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("-e", "--episodes", type=int, default=5, help="episodes per agent (5)")
     p.add_argument("-o", "--output", default="posteval.csv", help="CSV (posteval.csv)")
     p.add_argument("--labels", nargs="+", help="condition names (default: folder names)")
+    p.add_argument("-w", "--workers", type=int, default=1, help="processes (default 1)")
     args = p.parse_args(argv)
     return guarded("postevaluate.py", lambda: _postevaluate(args))
 

@@ -95,6 +95,10 @@ def test_postevaluate_writes_rows_and_skips_work_done(two_conditions, tmp_path):
     again = run_bin("postevaluate.py", *folders, "-e", 2, "-o", out)
     assert again.returncode == 0 and "post-evaluated" not in again.stdout
     assert list(csv.DictReader(out.open())) == rows
+    parallel = tmp_path / "parallel.csv"
+    proc = run_bin("postevaluate.py", *folders, "-e", 2, "-o", parallel, "-w", 2)
+    assert proc.returncode == 0, proc.stderr
+    assert parallel.read_bytes() == out.read_bytes()  # the same rows with 2 processes
 
 
 def test_compare_draws_and_tests(two_conditions, tmp_path):
