@@ -223,6 +223,7 @@ class WalkerBulletEnv(gym.Env):
         self._nact = len(gains)
         self._feet = [part_links[name] for name in self.robot.feet]
         self._foot_index = {link: i for i, link in enumerate(self._feet)}
+        self._values = [0.0] * (8 + 2 * len(self._joints) + len(self._feet))
         self._feet_contact = [0.0] * len(self._feet)
 
     # ------------------------------------------------------------------ state
@@ -238,7 +239,7 @@ class WalkerBulletEnv(gym.Env):
         jspeed = array("f", [0.1 * st[1] for st in states])
         self._joint_positions = jpos
         self._joint_speeds = jspeed
-        self._joints_at_limit = sum(1 for x in jpos if x > 0.99 or x < -0.99)
+        self._joints_at_limit = sum(abs(x) > 0.99 for x in jpos)
 
         links = pb.getLinkStates(
             body, self._part_links, computeLinkVelocity=self._torso_in_links, physicsClientId=c
@@ -276,22 +277,23 @@ class WalkerBulletEnv(gym.Env):
         angle = math.atan2(dy, dx) - yaw
         self._angle_to_target = angle
         cy, sy_ = math.cos(-yaw), math.sin(-yaw)
-        values = [
-            z - self._initial_z,
-            math.sin(angle),
-            math.cos(angle),
-            0.3 * (cy * speed[0] - sy_ * speed[1]),
-            0.3 * (sy_ * speed[0] + cy * speed[1]),
-            0.3 * speed[2],
-            roll,
-            pitch,
-        ]
-        for x, v in zip(jpos, jspeed, strict=True):
-            values.append(x)
-            values.append(v)
-        values.extend(self._feet_contact)
-        # Like the reference, only NaN ends an episode: infinities are clipped to ±5.
-        self._finite_state = not any(v != v for v in values)
+        values = self._values
+        values[0] = z - self._initial_z
+        values[1] = math.sin(angle)
+        values[2] = math.cos(angle)
+        values[3] = 0.3 * (cy * speed[0] - sy_ * speed[1])
+        values[4] = 0.3 * (sy_ * speed[0] + cy * speed[1])
+        values[5] = 0.3 * speed[2]
+        values[6] = roll
+        values[7] = pitch
+        n = len(jpos)
+        values[8 : 8 + 2 * n : 2] = jpos
+        values[9 : 9 + 2 * n : 2] = jspeed
+        values[8 + 2 * n :] = self._feet_contact
+        # Like the reference, only NaN ends an episode: infinities are clipped to ±5. (The
+        # sum is NaN when a value is; only then are the values looked at one by one.)
+        total = sum(values)
+        self._finite_state = total == total or not any(v != v for v in values)
         hi, lo = OBS_CLIP, -OBS_CLIP
         # NaN fails both comparisons and stays NaN, as with np.clip.
         return np.array([hi if v > hi else lo if v < lo else v for v in values], dtype=np.float32)
@@ -362,7 +364,7 @@ class WalkerBulletEnv(gym.Env):
         if arr.shape != self.action_space.shape:
             raise ValueError(f"action must have shape {self.action_space.shape}, got {arr.shape}")
         a = arr.tolist()
-        if not math.isfinite(sum(a)) and not all(map(math.isfinite, a)):
+        if not math.isfinite(sum(a)) and not all(map(math.isfinite, a)):  # one C loop first
             raise ValueError(f"action holds non-finite values: {a}")
         c = self._client
         torques = [
