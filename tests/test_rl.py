@@ -148,3 +148,12 @@ def test_analysis_handles_es_and_ppo_folders_side_by_side(write_ini, tmp_path):
 def test_without_the_rl_extra_the_error_says_what_to_install(write_ini):
     proc = run_es("-f", write_ini(PPO_INI.format(budget=0.01)))
     assert proc.returncode == 2 and "pip install" in proc.stderr
+
+
+@needs_sb3
+def test_ppo_with_parallel_environments(write_ini, tmp_path):
+    ini = write_ini(PPO_INI.format(budget=0.003).replace("evaleach = 5000", "evaleach = 1000"))
+    proc = run_es("-f", ini, "-s", 1, "-w", 2, "-o", tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "environments 2" in proc.stdout
+    assert read_stat(str(tmp_path / "statS1.npy"))[-1, 0] >= 3000
