@@ -43,10 +43,6 @@ class GenotypeError(InputError):
     """A genotype or normalisation file does not fit the network the ini describes."""
 
 
-class UnknownEnvironmentError(InputError):
-    """The ini names an environment id that gymnasium cannot make."""
-
-
 class DisplayError(EvorobotError):
     """Rendering on screen was asked for where no display exists."""
 
