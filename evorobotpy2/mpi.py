@@ -46,7 +46,11 @@ def world():
 
 def relaunch(nprocs: int, argv: Sequence[str]) -> int:
     """Run this command again under ``mpiexec -n nprocs`` and return its exit status."""
-    mpiexec = shutil.which("mpiexec") or shutil.which("mpirun")
+    # The mpich wheel puts mpiexec beside the interpreter: found there even when the
+    # environment's bin folder is not on PATH.
+    beside = os.path.join(os.path.dirname(sys.executable), "mpiexec")
+    mpiexec = shutil.which("mpiexec") or (beside if os.access(beside, os.X_OK) else None)
+    mpiexec = mpiexec or shutil.which("mpirun")
     if mpiexec is None:
         raise EvorobotError("-w needs an MPI launcher (mpiexec) on PATH: pip install mpi4py mpich")
     env = dict(os.environ, **{RELAUNCHED: "1"})
