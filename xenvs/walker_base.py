@@ -239,7 +239,7 @@ class WalkerBulletEnv(gym.Env):
         jspeed = array("f", [0.1 * st[1] for st in states])
         self._joint_positions = jpos
         self._joint_speeds = jspeed
-        self._joints_at_limit = sum(abs(x) > 0.99 for x in jpos)
+        self._joints_at_limit = len([x for x in jpos if x > 0.99 or x < -0.99])
 
         links = pb.getLinkStates(
             body, self._part_links, computeLinkVelocity=self._torso_in_links, physicsClientId=c
@@ -293,8 +293,11 @@ class WalkerBulletEnv(gym.Env):
         # Like the reference, only NaN ends an episode: infinities are clipped to ±5. (The
         # sum is NaN when a value is; only then are the values looked at one by one.)
         total = sum(values)
-        self._finite_state = total == total or not any(v != v for v in values)
         hi, lo = OBS_CLIP, -OBS_CLIP
+        if total == total and max(values) <= hi and min(values) >= lo:  # the usual case
+            self._finite_state = True
+            return np.array(values, dtype=np.float32)
+        self._finite_state = not any(v != v for v in values)
         # NaN fails both comparisons and stays NaN, as with np.clip.
         return np.array([hi if v > hi else lo if v < lo else v for v in values], dtype=np.float32)
 
