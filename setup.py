@@ -12,7 +12,14 @@ extensions = [
         include_dirs=[np.get_include()],
         extra_compile_args=["-O3"],
         define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")],
-    )
+    ),
+    Extension(
+        "xenvs._walker_math",
+        ["xenvs/_walker_math.pyx"],
+        include_dirs=[np.get_include()],
+        extra_compile_args=["-O3"],
+        define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")],
+    ),
 ]
 
 setup(
@@ -31,7 +38,7 @@ setup(
         language_level=3,
         compiler_directives={"boundscheck": False, "wraparound": False, "cdivision": True},
     ),
-    package_data={"evorobotpy2": ["*.pyx"]},
+    package_data={"evorobotpy2": ["*.pyx"], "xenvs": ["*.pyx"]},
     scripts=[
         "bin/es.py",
         "bin/plotstat.py",

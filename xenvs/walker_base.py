@@ -32,13 +32,14 @@ import os
 from array import array
 from collections.abc import Sequence
 from dataclasses import dataclass
-from operator import mul
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 import pybullet as pb
 import pybullet_data
+
+from ._walker_math import WalkerMath
 
 TIMESTEP = 0.0165 / 4
 FRAME_SKIP = 4
@@ -89,20 +90,6 @@ class StepTerms:
     joint_positions: Sequence[float]  # scaled to [-1, 1] between the limits (float32 values)
     angle_to_target: float
     action: Sequence[float]  # as given (float32 values, not clipped)
-
-
-def quaternion_to_euler(x: float, y: float, z: float, w: float) -> tuple[float, float, float]:
-    """Roll, pitch, yaw as pybullet's getEulerFromQuaternion gives them."""
-    sinp = -2.0 * (x * z - w * y)
-    if sinp >= 1.0:
-        pitch = math.pi / 2
-    elif sinp <= -1.0:
-        pitch = -math.pi / 2
-    else:
-        pitch = math.asin(sinp)
-    roll = math.atan2(2.0 * (y * z + w * x), w * w - x * x - y * y + z * z)
-    yaw = math.atan2(2.0 * (x * y + w * z), w * w + x * x - y * y - z * z)
-    return roll, pitch, yaw
 
 
 class WalkerBulletEnv(gym.Env):
@@ -223,7 +210,15 @@ class WalkerBulletEnv(gym.Env):
         self._nact = len(gains)
         self._feet = [part_links[name] for name in self.robot.feet]
         self._foot_index = {link: i for i, link in enumerate(self._feet)}
-        self._values = [0.0] * (8 + 2 * len(self._joints) + len(self._feet))
+        self._math = WalkerMath(
+            self._mid,
+            self._half,
+            len(self._feet),
+            self._nparts,
+            WALK_TARGET_X,
+            WALK_TARGET_Y,
+            OBS_CLIP,
+        )
         self._feet_contact = [0.0] * len(self._feet)
 
     # ------------------------------------------------------------------ state
@@ -233,76 +228,35 @@ class WalkerBulletEnv(gym.Env):
         """The observation; also sets the body position, orientation and joint data."""
         c, body = self._client, self._body
         states = pb.getJointStates(body, self._joints, physicsClientId=c)
-        # The reference rounds joint values to float32 before using them.
-        mid, half = self._mid, self._half
-        jpos = array("f", [(st[0] - m) / h for st, m, h in zip(states, mid, half, strict=True)])
-        jspeed = array("f", [0.1 * st[1] for st in states])
-        self._joint_positions = jpos
-        self._joint_speeds = jspeed
-        self._joints_at_limit = len([x for x in jpos if x > 0.99 or x < -0.99])
-
         links = pb.getLinkStates(
             body, self._part_links, computeLinkVelocity=self._torso_in_links, physicsClientId=c
         )
-        sx = sy = 0.0
-        for link in links:
-            p = link[0]
-            sx += p[0]
-            sy += p[1]
+        base_pos = None
         if self._base_is_part or self._torso_link == -1:
             base_pos, base_orn = pb.getBasePositionAndOrientation(body, physicsClientId=c)
-            if self._base_is_part:
-                sx += base_pos[0]
-                sy += base_pos[1]
-        nparts = self._nparts
-        if self._include_floor:
-            nparts += 1  # the floor sits at the origin: it adds to the count only
         if self._torso_link == -1:
             torso_pos, torso_orn = base_pos, base_orn
             speed = pb.getBaseVelocity(body, physicsClientId=c)[0]
         else:
             state = links[self._torso_position]
             torso_pos, torso_orn, speed = state[0], state[1], state[6]
-        self._body_x = sx / nparts
-        self._body_y = sy / nparts
-        self._torso_xyz = torso_pos
-        z = torso_pos[2]
         if self._initial_z is None:
-            self._initial_z = z
-        roll, pitch, yaw = quaternion_to_euler(*torso_orn)
-        self._pitch = pitch
-        dy = WALK_TARGET_Y - self._body_y
-        dx = WALK_TARGET_X - self._body_x
-        self._target_dist = math.hypot(dy, dx)
-        angle = math.atan2(dy, dx) - yaw
-        self._angle_to_target = angle
-        cy, sy_ = math.cos(-yaw), math.sin(-yaw)
-        values = self._values
-        values[0] = z - self._initial_z
-        values[1] = math.sin(angle)
-        values[2] = math.cos(angle)
-        values[3] = 0.3 * (cy * speed[0] - sy_ * speed[1])
-        values[4] = 0.3 * (sy_ * speed[0] + cy * speed[1])
-        values[5] = 0.3 * speed[2]
-        values[6] = roll
-        values[7] = pitch
-        n = len(jpos)
-        values[8 : 8 + 2 * n : 2] = jpos
-        values[9 : 9 + 2 * n : 2] = jspeed
-        values[8 + 2 * n :] = self._feet_contact
-        # Like the reference, only NaN ends an episode: infinities are clipped to ±5. (The
-        # sum is NaN when a value is; only then are the values looked at one by one.)
-        total = sum(values)
-        hi, lo = OBS_CLIP, -OBS_CLIP
-        if total == total and max(values) <= hi and min(values) >= lo:  # the usual case
-            self._finite_state = True
-            return np.array(values, dtype=np.float32)
-        self._finite_state = not any(v != v for v in values)
-        # NaN fails both comparisons and stays NaN, as with np.clip.
-        return np.array([hi if v > hi else lo if v < lo else v for v in values], dtype=np.float32)
+            self._initial_z = torso_pos[2]
+        self._torso_xyz = torso_pos
+        return self._math.observe(
+            states,
+            links,
+            base_pos if self._base_is_part else None,
+            torso_pos,
+            torso_orn,
+            speed,
+            self._feet_contact,
+            self._include_floor,
+            self._initial_z,
+        )
 
     def _potential(self) -> float:
-        return -self._target_dist / DT
+        return -self._math.target_dist / DT
 
     def _update_feet_contact(self) -> None:
         contact = [0.0] * len(self._feet)
@@ -381,27 +335,26 @@ class WalkerBulletEnv(gym.Env):
         )
         pb.stepSimulation(physicsClientId=c)
         obs = self._read_state()
-        alive = float(self.alive_bonus(float(obs[0]) + self._initial_z, self._pitch))
+        m = self._math
+        alive = float(self.alive_bonus(float(obs[0]) + self._initial_z, m.pitch))
         old = self._potential_value
         self._potential_value = self._potential()
         progress = float(self._potential_value - old)
         self._update_feet_contact()
-        n = len(a)
-        electricity = self.robot.electricity_scale * (
-            ELECTRICITY_COST * sum(map(abs, map(mul, a, self._joint_speeds))) / n
-            + STALL_TORQUE_COST * sum(map(mul, a, a)) / n
+        electricity = self.robot.electricity_scale * m.electricity(
+            a, ELECTRICITY_COST, STALL_TORQUE_COST
         )
         terms = StepTerms(
             alive=alive,
             progress=progress,
             electricity=electricity,
-            joints_at_limit=self._joints_at_limit,
-            joint_positions=self._joint_positions,
-            angle_to_target=self._angle_to_target,
+            joints_at_limit=m.joints_at_limit,
+            joint_positions=m.joint_positions,
+            angle_to_target=m.angle_to_target,
             action=a,
         )
         reward = self.reward_v5(terms) if self.version == "v5" else self.reward_v0(terms)
-        terminated = self.is_terminated(terms) or not self._finite_state
+        terminated = self.is_terminated(terms) or not m.finite
         info = {
             "distance": float(self._torso_xyz[0] - self._start_x),
             "progress": progress,
