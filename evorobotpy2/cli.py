@@ -194,6 +194,8 @@ def keep_ini_copy(ini: str, outdir: str) -> None:
 def header(config, seed: int) -> str:
     import dataclasses
 
+    from .config import ini_name
+
     a = config.algo
-    fields = " ".join(f"{f.name} {getattr(a, f.name)}" for f in dataclasses.fields(a))
+    fields = " ".join(f"{ini_name(f)} {getattr(a, f.name)}" for f in dataclasses.fields(a))
     return f"{config.exp.algo}: seed {seed} environment {config.exp.environment} {fields}"
