@@ -5,22 +5,19 @@ import numpy as np
 from Cython.Build import cythonize
 from setuptools import Extension, find_packages, setup
 
-extensions = [
-    Extension(
-        "evorobotpy2.net",
-        ["evorobotpy2/net.pyx"],
+
+def numpy_extension(name: str) -> Extension:
+    """A Cython module using numpy's C API, built from the .pyx beside its package."""
+    return Extension(
+        name,
+        [name.replace(".", "/") + ".pyx"],
         include_dirs=[np.get_include()],
         extra_compile_args=["-O3"],
         define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")],
-    ),
-    Extension(
-        "xenvs._walker_math",
-        ["xenvs/_walker_math.pyx"],
-        include_dirs=[np.get_include()],
-        extra_compile_args=["-O3"],
-        define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")],
-    ),
-]
+    )
+
+
+extensions = [numpy_extension("evorobotpy2.net"), numpy_extension("xenvs._walker_math")]
 
 setup(
     name="evorobotpy2",

@@ -207,7 +207,7 @@ def train_rl(
     make_env(env_id, ini=ini).close()  # a bad id is an ini error, before any process starts
     set_random_seed(seed)
 
-    def factory(rank: int):
+    def factory():
         def make():
             from gymnasium.wrappers import TimeLimit
 
@@ -216,7 +216,7 @@ def train_rl(
 
         return make
 
-    fns = [factory(i) for i in range(workers)]
+    fns = [factory() for _ in range(workers)]
     venv = vec_env.SubprocVecEnv(fns) if workers > 1 else vec_env.DummyVecEnv(fns)
     venv = vec_env.VecMonitor(venv)
     venv.seed(seed)
