@@ -1,5 +1,10 @@
 """From runs to figures and p-values: post-evaluation, training curves with bootstrap
-confidence intervals, boxplots and rank-sum tests (as in Milano & Nolfi's figures)."""
+confidence intervals, boxplots and rank-sum tests (as in Milano & Nolfi's figures).
+
+A library: the command lines (:mod:`evorobotpy2.cli_analysis`) and the reproduction
+pipeline (:mod:`evorobotpy2.experiments`) call these functions. Importing it loads no
+training code and no network: agents are loaded when a post-evaluation needs them.
+"""
 
 from __future__ import annotations
 
@@ -14,13 +19,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .agents import ini_in_folder
 from .config import load_config
 from .errors import InputError
-from .replay import load_agent
+from .formatting import format_duration
 from .results import STAT_COLUMNS, read_stat, write_atomic
-from .training import format_duration
+from .rollout import analysis_seed
 
-POSTEVAL_SEED_BASE = 200000  # distinct from training (SeedSequence) and post-evaluation (+100000)
 CSV_FIELDS = ("condition", "seed", "episode", "fitness", "steps", "distance")
 
 
@@ -127,16 +132,6 @@ def load_curves(folder: str, column: str = "bestgfit") -> list[tuple[np.ndarray,
     return curves
 
 
-def find_ini(folder: str) -> str:
-    inis = sorted(glob.glob(os.path.join(folder, "*.ini")))
-    if len(inis) != 1:
-        raise InputError(
-            f"{folder}: expected exactly one .ini file beside the runs, found {len(inis)} "
-            "(copy the ini the runs were trained with into the folder)"
-        )
-    return inis[0]
-
-
 def read_csv(path: str) -> list[dict[str, str]]:
     if not os.path.isfile(path):
         return []
@@ -158,6 +153,22 @@ def write_csv(path: str, rows: Sequence[dict], fields: Sequence[str]) -> None:
     write_atomic(path, write)
 
 
+@dataclass(frozen=True)
+class PostEvaluation:
+    rows: list[dict]  # every row of the CSV, in order
+    evaluated: int  # agents evaluated by this call (the others were in the CSV already)
+    processes: frozenset[int]  # ids of the processes that evaluated them
+
+
+def agent_files(folder: str) -> list[str]:
+    """The best post-evaluated agent of each replication in ``folder``, by seed."""
+    return sorted(
+        glob.glob(os.path.join(folder, "bestgS*.npy"))
+        + glob.glob(os.path.join(folder, "bestgS*.zip")),
+        key=_seed_of,
+    )
+
+
 def postevaluate(
     folders: Sequence[str],
     out_csv: str,
@@ -165,32 +176,32 @@ def postevaluate(
     labels: Sequence[str] | None = None,
     progress: Callable[[str], None] | None = None,
     workers: int = 1,
-) -> list[dict[str, str]]:
-    """Evaluate each replication's ``bestgS*.npy`` for ``episodes`` episodes.
+) -> PostEvaluation:
+    """Evaluate each replication's ``bestgS*.npy`` (or ``.zip``) for ``episodes`` episodes.
 
     Episode k of seed s resets with ``200000 + 1000·s + k`` (seeds no training or
     post-evaluation used). Rows already in ``out_csv`` are kept and not redone, so an
     interrupted command finishes where it stopped; the file is rewritten after each
-    replication. ``workers > 1`` evaluates agents in that many processes.
+    replication. ``workers > 1`` evaluates agents in that many processes; the rows come
+    back in the same order, so the CSV does not depend on it.
     """
     labels = list(labels) if labels else [os.path.basename(os.path.normpath(f)) for f in folders]
     if len(labels) != len(folders):
         raise InputError("give one label per run folder")
+    if workers < 1:
+        raise InputError(f"-w {workers}: at least one process")
     rows = read_csv(out_csv)
     done = {(r["condition"], int(r["seed"])) for r in rows}
     jobs = []
     for folder, label in zip(folders, labels, strict=True):
-        files = sorted(
-            glob.glob(os.path.join(folder, "bestgS*.npy"))
-            + glob.glob(os.path.join(folder, "bestgS*.zip")),
-            key=_seed_of,
-        )
+        files = agent_files(folder)
         if not files:
             raise InputError(f"{folder}: no bestgS*.npy (or .zip) files")
-        ini = find_ini(folder)
+        ini = ini_in_folder(folder)
         jobs.extend((label, ini, path) for path in files if (label, _seed_of(path)) not in done)
     total = len(jobs) + len(done)
     start = time.monotonic()
+    processes: set[int] = set()
     pool = None
     if workers > 1 and len(jobs) > 1:
         import multiprocessing
@@ -200,11 +211,10 @@ def postevaluate(
     else:
         results = (_evaluate_agent((j, episodes)) for j in jobs)
     try:
-        # Results come back in job order whatever the number of workers, and every episode
-        # is seeded: the CSV does not depend on -w.
-        for n, ((label, _, path), new_rows) in enumerate(
+        for n, ((label, _, path), (pid, new_rows)) in enumerate(
             zip(jobs, results, strict=True), start=len(done) + 1
         ):
+            processes.add(pid)
             rows.extend(new_rows)
             write_csv(out_csv, rows, CSV_FIELDS)
             if progress is not None:
@@ -216,10 +226,12 @@ def postevaluate(
     finally:
         if pool is not None:
             pool.terminate()
-    return rows
+    return PostEvaluation(rows, len(jobs), frozenset(processes))
 
 
-def _evaluate_agent(job) -> list[dict]:
+def _evaluate_agent(job) -> tuple[int, list[dict]]:
+    from .agents import load_agent
+
     (label, ini, path), episodes = job
     config = load_config(ini)
     seed = _seed_of(path)
@@ -227,7 +239,7 @@ def _evaluate_agent(job) -> list[dict]:
     try:
         out = []
         for k in range(episodes):
-            ep = agent.episode(POSTEVAL_SEED_BASE + 1000 * seed + k)
+            ep = agent.episode(analysis_seed(seed, k))
             out.append(
                 {
                     "condition": label,
@@ -238,7 +250,7 @@ def _evaluate_agent(job) -> list[dict]:
                     "distance": ep.distance,
                 }
             )
-        return out
+        return os.getpid(), out
     finally:
         agent.close()
 
@@ -256,7 +268,8 @@ def per_replication(rows: Sequence[dict], column: str) -> dict[str, list[float]]
 
 
 # ---------------------------------------------------------------------- figures
-def _pyplot():
+def pyplot():
+    """matplotlib's pyplot on the Agg backend (files only, no display needed)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -265,13 +278,19 @@ def _pyplot():
     return plt
 
 
+def save_figure(fig, out: str, dpi: int = 120) -> None:
+    """Write a figure atomically, in the format its name says (png, svg, pdf)."""
+    fmt = os.path.splitext(out)[1].lstrip(".").lower() or "png"
+    write_atomic(out, lambda fh: fig.savefig(fh, format=fmt, dpi=dpi))
+
+
 def plot_curves(
     conditions: dict[str, list[tuple[np.ndarray, np.ndarray]]],
     out: str,
     ylabel: str,
     confidence: float = 0.9,
 ) -> None:
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for label, curves in conditions.items():
         grid, values = align(curves)
@@ -287,12 +306,12 @@ def plot_curves(
     ax.legend()
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out, dpi=120)
+    save_figure(fig, out)
     plt.close(fig)
 
 
 def plot_boxes(groups: dict[str, list[float]], out: str, ylabel: str) -> None:
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(1.8 + 1.6 * len(groups), 4.5))
     ax.boxplot(list(groups.values()), whis=1.5)
     ax.set_xticks(range(1, len(groups) + 1), [f"{k}\n(n={len(v)})" for k, v in groups.items()])
@@ -302,7 +321,7 @@ def plot_boxes(groups: dict[str, list[float]], out: str, ylabel: str) -> None:
     )
     ax.grid(alpha=0.3, axis="y")
     fig.tight_layout()
-    fig.savefig(out, dpi=120)
+    save_figure(fig, out)
     plt.close(fig)
 
 
@@ -313,3 +332,62 @@ def comparison_table(groups: dict[str, list[float]]) -> tuple[list[dict], list[d
         {"a": t.a, "b": t.b, "U": t.statistic, "p_value": t.pvalue} for t in rank_sum_tests(groups)
     ]
     return summary, tests
+
+
+@dataclass(frozen=True)
+class ComparisonReport:
+    figures: list[str]  # the files written
+    summary: list[dict]  # per condition: n, median, quartiles, IQR, mean of ``column``
+    tests: list[dict]  # pairwise two-sided Mann-Whitney U: a, b, U, p_value
+    column: str | None
+
+
+def compare(
+    folders: Sequence[str],
+    prefix: str,
+    labels: Sequence[str] | None = None,
+    csv_path: str | None = None,
+    column: str = "distance",
+    curve: str = "bestgfit",
+    svg: bool = False,
+) -> ComparisonReport:
+    """Training curves of ``curve`` for each folder (one condition each); with a
+    post-evaluation CSV, boxplots of ``column`` (one value per replication) and the
+    pairwise rank-sum tests, saved as ``{prefix}_summary_{column}.csv`` and
+    ``{prefix}_tests_{column}.csv``."""
+    labels = list(labels) if labels else [os.path.basename(os.path.normpath(f)) for f in folders]
+    if len(labels) != len(folders):
+        raise InputError("give one label per run folder")
+    column_index(curve)
+    curves = {lab: load_curves(f, curve) for lab, f in zip(labels, folders, strict=True)}
+    groups = None
+    if csv_path:
+        rows = read_csv(csv_path)
+        if not rows:
+            raise InputError(f"{csv_path}: no post-evaluation rows")
+        groups = per_replication(rows, column)
+        missing = [lab for lab in labels if lab not in groups]
+        if missing:
+            raise InputError(f"{csv_path}: no rows for condition(s) {', '.join(missing)}")
+        groups = {lab: groups[lab] for lab in labels}
+    written = []
+    for ext in ["png", "svg"] if svg else ["png"]:
+        out = f"{prefix}_curves.{ext}"
+        plot_curves(curves, out, ylabel=curve)
+        written.append(out)
+        if groups is not None:
+            out = f"{prefix}_box_{column}.{ext}"
+            plot_boxes(groups, out, ylabel=f"post-evaluated {column} (mean over episodes)")
+            written.append(out)
+    if groups is None:
+        return ComparisonReport(written, [], [], None)
+    summary, tests = comparison_table(groups)
+    fields = ["condition", "n", "median", "q1", "q3", "iqr", "mean"]
+    for name, table, cols in (
+        ("summary", summary, fields),
+        ("tests", tests, ["a", "b", "U", "p_value"]),
+    ):
+        out = f"{prefix}_{name}_{column}.csv"
+        write_csv(out, table, cols)
+        written.append(out)
+    return ComparisonReport(written, summary, tests, column)

@@ -1,11 +1,14 @@
-"""The command line of es.py. Only this module (through bin/) turns errors into exit
-statuses: 2 for bad input, 1 for failures, 0 for success; no tracebacks unless
-EVOROBOTPY2_TRACEBACK=1 is set."""
+"""The command line of es.py. Only this module and :mod:`evorobotpy2.cli_analysis` (through
+bin/) turn errors into exit statuses: 2 for bad input, 1 for failures, 0 for success; no
+tracebacks unless EVOROBOTPY2_TRACEBACK=1 is set."""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import glob
 import os
+import shutil
 import sys
 from collections.abc import Callable, Sequence
 
@@ -42,13 +45,26 @@ def guarded(prog: str, main: Callable[[], int]) -> int:
         return EXIT_FAILURE
 
 
+def output_folder(path: str, flag: str = "-o") -> str:
+    """Create ``path`` (and its parents) now, or say why it cannot be: bad input, before
+    any work starts."""
+    try:
+        os.makedirs(path, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"{flag} {path}: cannot create this folder ({exc.strerror})") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise InputError(f"{flag} {path}: this folder is not writable")
+    return path
+
+
 def es_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="es.py",
         description="Train an agent from an evorobotpy2 ini file, or replay a saved one.",
-        epilog="Train: es.py -f hopper.ini -s 1   Replay: es.py -f hopper.ini -t bestgS1.npy",
+        epilog="Train: es.py -f hopper.ini -s 1   Replay: es.py -t bestgS1.npy (the ini "
+        "beside the file is used when -f is not given)",
     )
-    p.add_argument("-f", "--fileini", required=True, metavar="INI", help="the ini file")
+    p.add_argument("-f", "--fileini", metavar="INI", help="the ini file")
     p.add_argument("-s", "--seed", type=int, default=1, help="random seed (default 1)")
     p.add_argument(
         "-n",
@@ -69,11 +85,11 @@ def es_parser() -> argparse.ArgumentParser:
         metavar="N",
         help="evaluate on N processes (default 1)",
     )
-    p.add_argument("-t", "--testfile", metavar="FILE", help="replay the genotype in FILE")
+    p.add_argument("-t", "--testfile", metavar="FILE", help="replay the agent in FILE")
     p.add_argument(
-        "-p", "--postevaluate", action="store_true", help="replay the genotype given with -g"
+        "-p", "--postevaluate", action="store_true", help="replay the agent given with -g"
     )
-    p.add_argument("-g", "--genotype", metavar="FILE", help="genotype file for -p")
+    p.add_argument("-g", "--genotype", metavar="FILE", help="agent file for -p")
     p.add_argument("--render", action="store_true", help="show the replay in a window")
     p.add_argument(
         "--resume",
@@ -99,102 +115,76 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
     if args.workers < 1:
         raise InputError(f"-w {args.workers}: the number of workers must be >= 1")
     if args.postevaluate and not args.genotype:
-        raise InputError("-p needs the genotype file: es.py -f INI -p -g FILE")
-    if args.genotype and not args.postevaluate and not args.testfile:
-        args.postevaluate = True
-    config = load_config(args.fileini)
-    testfile = args.testfile or (args.genotype if args.postevaluate else None)
-    from . import mpi
-
+        raise InputError("-p needs the agent file: es.py -f INI -p -g FILE")
+    testfile = args.testfile or args.genotype
     if testfile:
-        if not _speaks():
-            return EXIT_OK  # a replay runs on one process
-        from .replay import replay
-
-        replay(config, args.seed, testfile, render=args.render)
-        return EXIT_OK
+        return _replay(args, testfile)
+    if not args.fileini:
+        raise InputError("-f INI is required to train (es.py -f hopper.ini -s 1)")
     if args.render:
         raise InputError("--render applies to a replay (-t FILE)")
-    from .algorithms import find_algorithm
-
-    spec = find_algorithm(config.exp.algo)
-    if spec.family == "rl":
-        return _train_rl(spec, config, args)
-    if args.workers > 1 and not mpi.launched_by_mpi():
-        status = mpi.relaunch(args.workers, [sys.argv[0], *argv])
-        if status != 0:
-            raise EvorobotError(
-                f"the MPI run stopped (mpiexec exit status {status}: a process died or "
-                f"failed); its files and checkpoints are in {args.outdir}: continue with "
-                f"es.py {' '.join(a for a in argv if a != '--resume')} --resume"
-            )
-        return EXIT_OK
-    from .policy import Policy
-
-    trainer = spec.load_trainer()
-    os.makedirs(args.outdir, exist_ok=True)
-    keep_ini_copy(config.path, args.outdir)
-    comm = mpi.world() if mpi.launched_by_mpi() else None
-    policy = Policy(config)
-    evaluator = None
-    try:
-        if comm is not None and comm.Get_size() > 1:
-            if comm.Get_rank() != 0:
-                mpi.worker_loop(policy, comm)
-                return EXIT_OK
-            evaluator = mpi.MPIEvaluator(policy, comm)
+    config = load_config(args.fileini)
+    output_folder(args.outdir)
+    implementation = config.algorithm.implementation()
+    with implementation.workers(config, args.workers, argv) as pool:
+        if pool is None:  # the work was done by other processes
+            return EXIT_OK
+        keep_ini_copy(config, args.outdir)
         for seed in range(args.seed, args.seed + args.nreplications):
-            workers = evaluator.nworkers if evaluator is not None else 1
-            print(header(config, seed) + f" workers {workers}", flush=True)
-            run = trainer(
+            print(f"{header(config, seed)} {pool.describe()}", flush=True)
+            result = implementation.train(
                 config,
                 seed,
                 args.outdir,
-                evaluator=evaluator,
-                policy=policy,
-                progress=lambda r: print(r.line(), flush=True),
+                workers=pool,
+                progress=lambda line: print(line, flush=True),
                 resume=args.resume,
             )
-            print(run.summary.line(), flush=True)
-    finally:
-        if evaluator is not None:
-            evaluator.close()
-        policy.close()
+            print(result.line(), flush=True)
     return EXIT_OK
 
 
-def _train_rl(spec, config, args) -> int:
-    """PPO/TD3/SAC: stable-baselines3, with -w N environments in subprocesses."""
-    trainer = spec.load_trainer()
-    os.makedirs(args.outdir, exist_ok=True)
-    keep_ini_copy(config.path, args.outdir)
-    for seed in range(args.seed, args.seed + args.nreplications):
-        print(header(config, seed) + f" environments {args.workers}", flush=True)
-        run = trainer(
-            config,
-            seed,
-            args.outdir,
-            workers=args.workers,
-            resume=args.resume,
-            progress=lambda line: print(line, flush=True),
+def _replay(args: argparse.Namespace, path: str) -> int:
+    from .agents import ini_beside
+    from .config import load_config
+    from .replay import replay
+
+    if not _speaks():
+        return EXIT_OK  # a replay runs on one process
+    ini = args.fileini
+    if ini is None:
+        ini = ini_beside(path)
+        print(f"using {ini}", flush=True)
+    replay(load_config(ini), args.seed, path, render=args.render)
+    return EXIT_OK
+
+
+def keep_ini_copy(config, outdir: str) -> None:
+    """Leave a copy of the ini beside the runs (replays and the analysis read it there).
+
+    A folder holds the runs of one configuration: an ini already there with other settings
+    (anything but the budget and the saving interval) is refused, and one with the same
+    settings is updated (so that a longer budget shows), not joined by a second copy.
+    """
+    from .checkpoint import settings
+    from .config import load_config
+
+    mine = settings(config)
+    present = sorted(glob.glob(os.path.join(outdir, "*.ini")))
+    same = [p for p in present if settings(load_config(p)) == mine]
+    if present and not same:
+        names = ", ".join(os.path.basename(p) for p in present)
+        raise InputError(
+            f"{outdir} holds the runs of another configuration ({names} describes other "
+            f"settings than {config.path}): use another -o DIR"
         )
-        print(run.summary.line(), flush=True)
-    return EXIT_OK
-
-
-def keep_ini_copy(ini: str, outdir: str) -> None:
-    """Leave a copy of the ini beside the runs (the analysis commands read it there)."""
-    import shutil
-
-    target = os.path.join(outdir, os.path.basename(ini))
-    if not os.path.exists(target):
-        shutil.copyfile(ini, target)
+    target = same[0] if same else os.path.join(outdir, os.path.basename(config.path))
+    if not (os.path.exists(target) and os.path.samefile(target, config.path)):
+        shutil.copyfile(config.path, target)
 
 
 def header(config, seed: int) -> str:
-    import dataclasses
-
-    from .config import ini_name
+    from .schema import ini_name
 
     a = config.algo
     fields = " ".join(f"{ini_name(f)} {getattr(a, f.name)}" for f in dataclasses.fields(a))

@@ -1,10 +1,11 @@
-"""Making environments from ``[EXP] environment``: a gymnasium id, the project's ``xenvs``
-ids included (imported here so that they resolve)."""
+"""Making environments from ``[EXP] environment`` (a gymnasium id, the project's ``xenvs``
+ids included: imported here so that they resolve) and ``[EXP] env_kwargs``."""
 
 from __future__ import annotations
 
 import difflib
 import importlib
+import os
 import warnings
 from typing import Any
 
@@ -29,16 +30,40 @@ def load_project_envs() -> None:
     _xenvs_loaded = True
 
 
-def make_env(env_id: str, *, render_mode: str | None = None, ini: str | None = None) -> gym.Env:
-    """``gymnasium.make(env_id)``, with errors that name the ini key that asked for it."""
+def has_display() -> bool:
+    """Whether a window can be opened (X11 or Wayland)."""
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def make_env(
+    env_id: str,
+    *,
+    render_mode: str | None = None,
+    ini: str | None = None,
+    kwargs: dict[str, Any] | None = None,
+) -> gym.Env:
+    """``gymnasium.make(env_id, **kwargs)``, with errors that name the ini key that asked
+    for it (``environment``, or ``env_kwargs`` for the keyword arguments)."""
     load_project_envs()
     where = {"file": ini, "section": "EXP", "key": "environment", "value": env_id}
+    kwargs = dict(kwargs or {})
     try:
         with warnings.catch_warnings():
             # gymnasium calls a -v0/-v3 id "out of date" when a -v5 exists; here the versions
             # are reward variants of one problem, not replacements.
             warnings.filterwarnings("ignore", message=".*is out of date")
-            env = gym.make(env_id, render_mode=render_mode, disable_env_checker=True)
+            return gym.make(env_id, render_mode=render_mode, disable_env_checker=True, **kwargs)
+    except (TypeError, ValueError) as exc:
+        if not kwargs:
+            raise
+        given = ", ".join(f"{k}={v}" for k, v in kwargs.items())
+        raise ConfigError(
+            f"{env_id} refused these arguments ({exc})",
+            file=ini,
+            section="EXP",
+            key="env_kwargs",
+            value=given,
+        ) from None
     except gym.error.Error as exc:
         ids = list(gym.registry)
         close = difflib.get_close_matches(env_id, ids, n=3)
@@ -48,33 +73,39 @@ def make_env(env_id: str, *, render_mode: str | None = None, ini: str | None = N
         raise ConfigError(
             f"this environment needs a package that is not installed: {exc}", **where
         ) from None
-    check_spaces(env, where)
-    return env
 
 
-def check_spaces(env: gym.Env, where: dict[str, Any]) -> None:
+def make_config_env(config: Any, render_mode: str | None = None) -> gym.Env:
+    """The environment of a loaded ini."""
+    return make_env(
+        config.exp.environment,
+        render_mode=render_mode,
+        ini=config.path,
+        kwargs=config.env_kwargs,
+    )
+
+
+def space_sizes(env: gym.Env, ini: str | None = None) -> tuple[int, int, bool]:
+    """(number of inputs, number of outputs, whether actions are discrete) of a vector
+    policy; an environment it cannot drive is an error on ``[EXP] environment``."""
     obs, act = env.observation_space, env.action_space
+    where = {
+        "file": ini,
+        "section": "EXP",
+        "key": "environment",
+        "value": getattr(env.spec, "id", None),
+    }
     if not (isinstance(obs, gym.spaces.Box) and len(obs.shape) == 1):
-        env.close()
         raise ConfigError(
             f"observations must be a 1-D Box for an evonet policy, this environment has {obs}",
             **where,
         )
-    if not (
-        (isinstance(act, gym.spaces.Box) and len(act.shape) == 1)
-        or isinstance(act, gym.spaces.Discrete)
-    ):
-        env.close()
-        raise ConfigError(
-            "actions must be a 1-D Box or Discrete for an evonet policy, "
-            f"this environment has {act}",
-            **where,
-        )
-
-
-def space_sizes(env: gym.Env) -> tuple[int, int, bool]:
-    """(number of inputs, number of outputs, whether actions are discrete)."""
-    ninputs = int(np.prod(env.observation_space.shape))
-    if isinstance(env.action_space, gym.spaces.Discrete):
-        return ninputs, int(env.action_space.n), True
-    return ninputs, int(env.action_space.shape[0]), False
+    ninputs = int(np.prod(obs.shape))
+    if isinstance(act, gym.spaces.Discrete):
+        return ninputs, int(act.n), True
+    if isinstance(act, gym.spaces.Box) and len(act.shape) == 1:
+        return ninputs, int(act.shape[0]), False
+    raise ConfigError(
+        f"actions must be a 1-D Box or Discrete for an evonet policy, this environment has {act}",
+        **where,
+    )

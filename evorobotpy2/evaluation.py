@@ -2,9 +2,9 @@
 
 The algorithm never runs episodes itself: it builds :class:`Task` lists and hands them, with
 a compact description of the candidates (anything with ``genotype(i)``), to an evaluator.
-:class:`SerialEvaluator` runs them here; the MPI evaluator spreads them over processes. Every
-random number a task needs comes from its seeds, never from where it runs, so both give the
-same results.
+:class:`SerialEvaluator` runs them here; :class:`~evorobotpy2.mpi.MPIEvaluator` spreads them
+over processes. Every random number a task needs comes from its seeds, never from where it
+runs, so both give the same results.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from typing import Protocol
 
 import numpy as np
 
-from .policy import Policy
+from .policies import Policy
 
 
 class Candidates(Protocol):
@@ -36,7 +36,8 @@ class FixedGenotypes:
 class Task:
     """Evaluate candidate ``individual`` for ``episodes`` episodes: the first reset seeded
     with ``seed``, the following ones continuing the environment's generator (so that
-    environments whose episodes come in pairs, like SlimeVolleySymmetric, see them)."""
+    environments whose episodes come in pairs, like SlimeVolleySymmetric's game pairing,
+    see them)."""
 
     individual: int
     seed: int
@@ -50,31 +51,32 @@ class Result:
     steps: int
     distance: float  # mean info["distance"] over the episodes (NaN when not reported)
     finite: bool  # False when an episode met a NaN or infinite observation or reward
-    normalization_data: np.ndarray | None  # collected sums, when the task collected them
+    normalization_sums: np.ndarray | None  # collected sums, when the task collected them
 
 
 def run_task(policy: Policy, candidates: Candidates, task: Task) -> Result:
     """One task on one policy: the body that every evaluator shares."""
-    net = policy.net
-    net.set_genotype(candidates.genotype(task.individual))
+    policy.set_genotype(candidates.genotype(task.individual))
+    sums = None
     if task.collect_normalization:
-        net.clear_normalization_data()
-        net.collect_normalization(True)
+        policy.start_collecting()
     try:
         episodes = [policy.episode(task.seed if k == 0 else None) for k in range(task.episodes)]
     finally:
-        net.collect_normalization(False)
-    rewards = [ep.reward for ep in episodes]
+        if task.collect_normalization:
+            sums = policy.stop_collecting()
     return Result(
-        fitness=float(np.mean(rewards)),
+        fitness=float(np.mean([ep.reward for ep in episodes])),
         steps=sum(ep.steps for ep in episodes),
         distance=float(np.mean([ep.distance for ep in episodes])),
         finite=all(ep.finite for ep in episodes),
-        normalization_data=net.normalization_data if task.collect_normalization else None,
+        normalization_sums=sums,
     )
 
 
 class Evaluator(Protocol):
+    nworkers: int
+
     def evaluate(
         self, candidates: Candidates, tasks: Sequence[Task], normalization: np.ndarray | None
     ) -> list[Result]: ...
@@ -93,7 +95,7 @@ class SerialEvaluator:
         self, candidates: Candidates, tasks: Sequence[Task], normalization: np.ndarray | None
     ) -> list[Result]:
         if normalization is not None:
-            self.policy.net.set_normalization(normalization)
+            self.policy.set_normalization(normalization)
         return [run_task(self.policy, candidates, task) for task in tasks]
 
     def close(self) -> None:

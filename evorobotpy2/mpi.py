@@ -22,7 +22,7 @@ import numpy as np
 
 from .errors import EvorobotError
 from .evaluation import Candidates, Result, Task, run_task
-from .policy import Policy
+from .policies import Policy
 
 # Variables that MPI launchers (MPICH/Hydra, Open MPI, Intel MPI, PMIx, SLURM) set.
 LAUNCH_VARIABLES = ("PMI_SIZE", "PMI_RANK", "OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS")
@@ -44,17 +44,23 @@ def world():
     return MPI.COMM_WORLD
 
 
+def find_mpiexec() -> str:
+    """The MPI launcher: the one beside the interpreter first (the mpich wheel puts it
+    there, matching the MPI library mpi4py uses, whether or not the environment is on
+    PATH), else ``mpiexec`` or ``mpirun`` on PATH."""
+    beside = os.path.join(os.path.dirname(sys.executable), "mpiexec")
+    if os.access(beside, os.X_OK):
+        return beside
+    found = shutil.which("mpiexec") or shutil.which("mpirun")
+    if found is None:
+        raise EvorobotError("-w needs an MPI launcher (mpiexec): pip install mpi4py mpich")
+    return found
+
+
 def relaunch(nprocs: int, argv: Sequence[str]) -> int:
     """Run this command again under ``mpiexec -n nprocs`` and return its exit status."""
-    # The mpich wheel puts mpiexec beside the interpreter: found there even when the
-    # environment's bin folder is not on PATH.
-    beside = os.path.join(os.path.dirname(sys.executable), "mpiexec")
-    mpiexec = shutil.which("mpiexec") or (beside if os.access(beside, os.X_OK) else None)
-    mpiexec = mpiexec or shutil.which("mpirun")
-    if mpiexec is None:
-        raise EvorobotError("-w needs an MPI launcher (mpiexec) on PATH: pip install mpi4py mpich")
     env = dict(os.environ, **{RELAUNCHED: "1"})
-    cmd = [mpiexec, "-n", str(nprocs), sys.executable, *argv]
+    cmd = [find_mpiexec(), "-n", str(nprocs), sys.executable, *argv]
     return subprocess.call(cmd, env=env)
 
 
@@ -99,7 +105,7 @@ def evaluate_share(
     size: int,
 ) -> list[tuple[int, Result]]:
     if normalization is not None:
-        policy.net.set_normalization(normalization)
+        policy.set_normalization(normalization)
     return [(i, run_task(policy, candidates, tasks[i])) for i in range(rank, len(tasks), size)]
 
 

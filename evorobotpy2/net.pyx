@@ -288,10 +288,6 @@ cdef class Evonet:
         """While ``flag`` is true, :meth:`activate` accumulates input statistics."""
         self._collect = bool(flag)
 
-    @property
-    def collecting(self):
-        return bool(self._collect)
-
     def update_normalization(self):
         """Recompute means and standard deviations from the statistics collected so far:
         ``std = sqrt(max(sumsq/count - mean**2, 0.01))``."""

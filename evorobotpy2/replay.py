@@ -4,18 +4,15 @@ without a new seed."""
 
 from __future__ import annotations
 
-import os
-import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from .config import Config
-from .errors import DisplayError, GenotypeError, InputError
-from .policy import Episode, Policy
-from .results import load_npy
-from .training import POSTEVAL_SEED_OFFSET
+from .agents import load_agent
+from .envs import has_display
+from .errors import DisplayError
+from .rollout import POSTEVAL_SEED_OFFSET, Episode, StepHook
 
 
 @dataclass(frozen=True)
@@ -31,69 +28,28 @@ class ReplayResult:
         return sum(ep.steps for ep in self.episodes)
 
 
-def has_display() -> bool:
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
-
-
-def load_genotype_file(path: str) -> np.ndarray:
-    if not os.path.isfile(path):
-        raise InputError(f"{path}: genotype file not found")
-    try:
-        return np.asarray(load_npy(path), dtype=np.float64)
-    except (ValueError, OSError, EOFError, zipfile.BadZipFile) as exc:
-        raise GenotypeError(f"{path}: not a .npy genotype file ({exc})") from None
-
-
-class EvolvedAgent:
-    """An evonet genotype file on its ini's policy."""
-
-    def __init__(self, config: Config, path: str, render: bool = False) -> None:
-        vector = load_genotype_file(path)
-        self.policy = Policy(config, render_mode="human" if render else None)
-        try:
-            self.policy.load_vector(vector, source=path)
-        except Exception:
-            self.policy.close()
-            raise
-
-    def episode(self, env_seed: int | None) -> Episode:
-        return self.policy.episode(env_seed)
-
-    def close(self) -> None:
-        self.policy.close()
-
-
-def load_agent(config: Config, path: str, render: bool = False):
-    """The saved agent at ``path``: an evolved genotype (.npy) or an RL model (.zip)."""
-    from .algorithms import find_algorithm
-
-    if find_algorithm(config.exp.algo).family == "rl":
-        if render:
-            raise InputError("--render is not available for RL replays yet")
-        from .rl import load_agent as load_rl_agent
-
-        return load_rl_agent(config, path)
-    return EvolvedAgent(config, path, render)
-
-
 def replay(
-    config: Config,
+    config,
     seed: int,
     path: str,
     *,
     render: bool = False,
+    render_mode: str | None = None,
     episodes: int | None = None,
     echo: Callable[[str], None] | None = print,
+    on_step: StepHook | None = None,
 ) -> ReplayResult:
-    """Run ``episodes`` (default: pepisodes, or episodes when pepisodes = 0) episodes."""
+    """Run ``episodes`` (default: pepisodes, or episodes when pepisodes = 0) episodes;
+    ``render`` shows them in a window; ``render_mode`` and ``on_step`` let a caller watch
+    them otherwise (a video)."""
     if render and not has_display():
         raise DisplayError("--render needs a display (DISPLAY is not set); replay without it")
-    agent = load_agent(config, path, render)
+    agent = load_agent(config, path, "human" if render else render_mode)
     try:
         n = episodes if episodes is not None else config.post_episodes
         done = []
         for k in range(n):
-            ep = agent.episode(seed + POSTEVAL_SEED_OFFSET if k == 0 else None)
+            ep = agent.episode(seed + POSTEVAL_SEED_OFFSET if k == 0 else None, on_step)
             done.append(ep)
             if echo is not None:
                 echo(f"Trial {k} Fit {ep.reward:.4f} Steps {ep.steps}")

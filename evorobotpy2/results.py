@@ -1,25 +1,38 @@
-"""Output files, written atomically in evorobotpy2's formats.
+"""A run's output files, in evorobotpy2's formats, and the recorder that writes them.
 
-- ``bestS{seed}.npy``: the best sample so far (genotype, then the normalisation vector in use
-  when it was found, when normalize = 1);
-- ``bestgS{seed}.npy``: the same for the best post-evaluated sample;
-- ``statS{seed}.npy``: flat float64, six values per generation: steps, bestfit, bestgfit,
-  bestsam, avgfit, weightsize;
-- ``S{seed}.fit``: a one-line summary.
+Files of replication ``seed`` in its output folder:
 
-Each file is written to a temporary name in the same folder, flushed to disk and renamed
+- ``bestS{seed}`` / ``bestgS{seed}`` + the agent's suffix: the best sample so far and the
+  best post-evaluated one (``.npy`` evolved genotypes: the genotype, then the
+  normalisation vector in use when normalize = 1; ``.zip`` stable-baselines3 models, with
+  ``_vecnormalize.pkl`` beside them);
+- ``statS{seed}.npy``: flat float64, six values (:data:`STAT_COLUMNS`) per record (a
+  generation of OpenAI-ES, a post-evaluation of an RL run);
+- ``S{seed}.fit``: a one-line summary, worded as evorobotpy2 words it;
+- ``checkpointS{seed}`` (``.npz`` or ``.zip``): everything ``--resume`` needs.
+
+Every file is written to a temporary name in the same folder, flushed to disk and renamed
 over the old one, so a run killed while saving leaves the previous version whole.
+
+:class:`Recorder` owns the statistics of a run, the two summary files, the progress line,
+the step budget and the closing summary; the training loops (OpenAI-ES's generations, the
+RL callback) only feed it.
 """
 
 from __future__ import annotations
 
 import io
+import math
 import os
 import tempfile
+import time
 from collections.abc import Callable
-from typing import IO
+from dataclasses import dataclass
+from typing import IO, Any
 
 import numpy as np
+
+from .formatting import format_duration
 
 STAT_COLUMNS = ("steps", "bestfit", "bestgfit", "bestsam", "avgfit", "weightsize")
 
@@ -53,13 +66,45 @@ def load_npy(path: str) -> np.ndarray:
         return np.load(io.BytesIO(fh.read()), allow_pickle=False)
 
 
-def run_paths(outdir: str, seed: int) -> dict[str, str]:
-    return {
-        "best": os.path.join(outdir, f"bestS{seed}.npy"),
-        "bestg": os.path.join(outdir, f"bestgS{seed}.npy"),
-        "stat": os.path.join(outdir, f"statS{seed}.npy"),
-        "fit": os.path.join(outdir, f"S{seed}.fit"),
-    }
+def read_stat(path: str) -> np.ndarray:
+    """A ``statS*.npy`` file as a (records, 6) array."""
+    flat = np.asarray(load_npy(path), dtype=np.float64).ravel()
+    if flat.size % len(STAT_COLUMNS):
+        raise ValueError(f"{path}: {flat.size} values is not a multiple of {len(STAT_COLUMNS)}")
+    return flat.reshape(-1, len(STAT_COLUMNS))
+
+
+@dataclass(frozen=True)
+class RunPaths:
+    """Where the files of one replication go."""
+
+    outdir: str
+    seed: int
+    agent_suffix: str = ".npy"  # of bestS/bestgS: ".npy" genotypes, ".zip" RL models
+    checkpoint_suffix: str = ".npz"
+
+    def _file(self, name: str) -> str:
+        return os.path.join(self.outdir, name)
+
+    @property
+    def best(self) -> str:
+        return self._file(f"bestS{self.seed}{self.agent_suffix}")
+
+    @property
+    def bestg(self) -> str:
+        return self._file(f"bestgS{self.seed}{self.agent_suffix}")
+
+    @property
+    def stat(self) -> str:
+        return self._file(f"statS{self.seed}.npy")
+
+    @property
+    def fit(self) -> str:
+        return self._file(f"S{self.seed}.fit")
+
+    @property
+    def checkpoint(self) -> str:
+        return self._file(f"checkpointS{self.seed}{self.checkpoint_suffix}")
 
 
 def fit_line(
@@ -81,9 +126,154 @@ def fit_line(
     )
 
 
-def read_stat(path: str) -> np.ndarray:
-    """A ``statS*.npy`` file as a (generations, 6) array."""
-    flat = np.asarray(load_npy(path), dtype=np.float64).ravel()
-    if flat.size % len(STAT_COLUMNS):
-        raise ValueError(f"{path}: {flat.size} values is not a multiple of {len(STAT_COLUMNS)}")
-    return flat.reshape(-1, len(STAT_COLUMNS))
+@dataclass(frozen=True)
+class Improved:
+    """What a record improved: the trainer saves bestS / bestgS when they did."""
+
+    best: bool
+    bestg: bool
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """How one replication went, for the closing line and for callers."""
+
+    seed: int
+    steps: int  # environment steps of the whole run (a resumed run included)
+    steps_here: int  # steps done by this process (a resumed run counts anew)
+    seconds: float
+    outside_share: float | None = None  # share of generation time outside evaluation
+
+    def line(self) -> str:
+        minutes, seconds = divmod(int(self.seconds), 60)
+        rate = self.steps_here / self.seconds if self.seconds > 0 else 0.0
+        text = f"Simulation time: {minutes}m{seconds}s, {rate:.0f} steps/s"
+        if self.outside_share is not None:
+            text += f", {self.outside_share * 100:.2f}% of generation time outside evaluation"
+        return text
+
+
+class Recorder:
+    """The statistics, summary files, progress line and step budget of one replication.
+
+    ``record`` appends one row to ``statS`` (see :data:`STAT_COLUMNS`): ``sample_fitness``
+    updates ``bestfit`` (the best sample of a generation, or an RL run's mean training
+    return), ``postevaluation`` updates ``bestgfit``; the row's ``bestsam`` is given.
+    """
+
+    def __init__(
+        self,
+        paths: RunPaths,
+        maxsteps: int,
+        progress: Callable[[str], None] | None = None,
+    ) -> None:
+        self.paths = paths
+        self.maxsteps = maxsteps
+        self.progress = progress
+        self.steps = 0
+        self.records = 0
+        self.bestfit = -math.inf
+        self.bestgfit = -math.inf
+        self.last = (math.nan, math.nan, math.nan)  # bestsam, avgfit, weightsize
+        self.stat: list[float] = []
+        self.nonfinite = 0
+        self._start = time.monotonic()
+        self._steps_at_start = 0
+
+    @property
+    def finished(self) -> bool:
+        return self.steps >= self.maxsteps
+
+    def add_steps(self, steps: int) -> None:
+        self.steps += int(steps)
+
+    def record(
+        self,
+        *,
+        sample_fitness: float,
+        postevaluation: float,
+        bestsam: float,
+        avgfit: float,
+        weightsize: float,
+        steps: int | None = None,
+    ) -> Improved:
+        if steps is not None:
+            self.steps = int(steps)
+        improved = Improved(sample_fitness > self.bestfit, postevaluation > self.bestgfit)
+        if improved.best:
+            self.bestfit = float(sample_fitness)
+        if improved.bestg:
+            self.bestgfit = float(postevaluation)
+        self.records += 1
+        self.last = (float(bestsam), float(avgfit), float(weightsize))
+        self.stat.extend([self.steps, self.bestfit, self.bestgfit, *self.last])
+        if self.progress is not None:
+            self.progress(self.line())
+        return improved
+
+    def line(self) -> str:
+        """The progress line, the same for every algorithm."""
+        elapsed = time.monotonic() - self._start
+        here = self.steps - self._steps_at_start
+        rate = here / elapsed if elapsed > 0 else 0.0
+        left = (self.maxsteps - self.steps) / rate if rate > 0 else math.inf
+        bestsam, avgfit, weightsize = self.last
+        text = (
+            f"Seed {self.paths.seed} ({self.steps / self.maxsteps * 100:.1f}%) "
+            f"gen {self.records} msteps {self.steps // 1000000} "
+            f"bestfit {self.bestfit:.2f} bestgfit {self.bestgfit:.2f} bestsam {bestsam:.2f} "
+            f"avg {avgfit:.2f} weightsize {weightsize:.2f} "
+            f"steps/s {rate:.0f} left {format_duration(max(left, 0.0))}"
+        )
+        if self.nonfinite:
+            text += f" nonfinite {self.nonfinite}"
+        return text
+
+    def save(self) -> None:
+        """Write ``statS`` and ``S.fit`` (each atomically)."""
+        os.makedirs(self.paths.outdir, exist_ok=True)
+        save_npy(self.paths.stat, np.array(self.stat, dtype=np.float64))
+        save_text(
+            self.paths.fit,
+            fit_line(
+                self.paths.seed,
+                self.steps / float(self.maxsteps) * 100,
+                self.records,
+                self.steps,
+                self.bestfit,
+                self.bestgfit,
+                *self.last,
+            ),
+        )
+
+    def result(self, outside_share: float | None = None) -> RunResult:
+        return RunResult(
+            seed=self.paths.seed,
+            steps=self.steps,
+            steps_here=self.steps - self._steps_at_start,
+            seconds=time.monotonic() - self._start,
+            outside_share=outside_share,
+        )
+
+    # Checkpoints: the recorder's part of a run's state.
+    def state(self) -> dict[str, Any]:
+        return {
+            "steps": self.steps,
+            "records": self.records,
+            "bestfit": self.bestfit,
+            "bestgfit": self.bestgfit,
+            "last": np.array(self.last, dtype=np.float64),
+            "stat": np.array(self.stat, dtype=np.float64),
+            "nonfinite": self.nonfinite,
+        }
+
+    def load_state(self, state: dict[str, Any]) -> None:
+        self.steps = int(state["steps"])
+        self.records = int(state["records"])
+        self.bestfit = float(state["bestfit"])
+        self.bestgfit = float(state["bestgfit"])
+        self.last = tuple(float(x) for x in np.asarray(state["last"]))  # type: ignore[assignment]
+        self.stat = np.asarray(state["stat"], dtype=np.float64).tolist()
+        self.nonfinite = int(state["nonfinite"])
+        self._start = time.monotonic()
+        self._steps_at_start = self.steps

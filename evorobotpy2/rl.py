@@ -1,48 +1,58 @@
 """Reinforcement learning with stable-baselines3 (PPO, TD3, SAC) from the same ini files,
-on the same environments, measured and saved the same way as OpenAI-ES.
+on the same environments, measured, saved and resumed like OpenAI-ES.
 
-- Training: stable-baselines3's implementation on ``[EXP] environment`` (``-w N``: N
-  environments in subprocesses), observations normalised by a running VecNormalize when
-  ``normalize = 1``; every ``evaleach`` steps the current policy is post-evaluated for
-  ``pepisodes`` deterministic episodes on seeds ``seed + 100000 + t`` (as OpenAI-ES's best
-  sample is), through the same rollout loop.
-- Files: ``bestgS{seed}.zip`` (the best post-evaluated model) and
-  ``bestgS{seed}_vecnormalize.pkl`` (its normalisation), ``bestS{seed}.zip`` (the model at
-  the end), ``statS{seed}.npy`` with six values per post-evaluation (see
-  :data:`RL_STAT_COLUMNS`), ``S{seed}.fit``.
+- Training: stable-baselines3's implementation on ``[EXP] environment``, ``[ALGO] n_envs``
+  environments side by side (in-process with ``-w 1``, one subprocess each with ``-w
+  n_envs``); observations (and, with ``normalize_reward``, rewards) normalised by a
+  running VecNormalize. Environments whose actions are buttons (``metadata
+  ["button_actions"]``, Slime Volley) get a ``MultiBinary`` action space, so that the
+  policy samples each button (a Bernoulli distribution).
+- Post-evaluation every ``evaleach`` steps: ``pepisodes`` deterministic episodes on seeds
+  ``seed + 100000 + t`` (as OpenAI-ES's best sample), through the same rollout loop.
+- Files (:mod:`evorobotpy2.results`): ``bestgS{seed}.zip`` (the best post-evaluated model)
+  and ``bestgS{seed}_vecnormalize.pkl`` (its normalisation), ``bestS{seed}.zip`` (the model
+  at the end), ``statS{seed}.npy`` (one row per post-evaluation: steps, best mean training
+  return so far, best post-evaluation so far, this post-evaluation, mean training return
+  of the last 100 episodes, mean absolute parameter), ``S{seed}.fit``.
+- Checkpoints: ``checkpointS{seed}.zip`` between two rollouts (after an update), at the
+  start and every ``saveeach`` minutes: the model with its optimiser, the replay buffer
+  (TD3, SAC), the VecNormalize statistics, the random generators (python, numpy, torch),
+  the recorder and the evaluation schedule. ``--resume`` continues to the ini's budget.
+  The environments cannot be saved mid-episode, so a resumed run starts fresh episodes
+  (seeded from the seed and the step count): it is a faithful continuation, not a
+  bit-identical one. A run that is not interrupted gives the same files for one seed.
 - stable-baselines3 and torch come with the ``rl`` extra (``pip install -e '.[rl]'``).
+
+This module is the registry's implementation of PPO, TD3 and SAC: :func:`workers`,
+:func:`train` and :func:`load_agent`.
 """
 
 from __future__ import annotations
 
 import contextlib
 import io
+import json
 import math
 import os
+import pickle
+import random
 import time
 import warnings
-from collections.abc import Callable
+import zipfile
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import Any
 
+import gymnasium as gym
 import numpy as np
 
-from .algorithms.rl_config import parse_net_arch, parse_schedule
-from .config import Config
-from .envs import make_env
-from .errors import EvorobotError, InputError
-from .policy import Episode, run_episode
-from .results import fit_line, save_npy, save_text
-from .training import POSTEVAL_SEED_OFFSET, format_duration
+from . import checkpoint
+from .envs import make_config_env
+from .errors import CheckpointError, EvorobotError, InputError
+from .results import Recorder, RunResult, write_atomic
+from .rollout import Episode, StepHook, postevaluation_seed, run_episode
 
-# statS columns for RL runs: the names of the OpenAI-ES columns, with these meanings.
-RL_STAT_COLUMNS = {
-    "steps": "environment steps so far",
-    "bestfit": "best mean training return so far (over the last 100 training episodes)",
-    "bestgfit": "best post-evaluation so far",
-    "bestsam": "this post-evaluation",
-    "avgfit": "mean training return (last 100 training episodes)",
-    "weightsize": "mean absolute policy parameter",
-}
+CLIP_OBS = 10.0  # VecNormalize's default clipping of normalised observations
 
 
 def import_sb3():
@@ -54,7 +64,7 @@ def import_sb3():
             from stable_baselines3.common import vec_env
     except ImportError as exc:
         raise InputError(
-            "algo = PPO/TD3/SAC needs stable-baselines3 and torch: "
+            "algo = PPO/TD3/SAC needs stable-baselines3 and torch, the rl extra: "
             "pip install torch==2.13.0 && pip install -e '.[rl]' "
             f"(the CPU build of torch first; {exc})"
         ) from None
@@ -66,290 +76,352 @@ def model_class(name: str):
     return {"PPO": sb3.PPO, "TD3": sb3.TD3, "SAC": sb3.SAC}[name]
 
 
-def schedule(text: str) -> float | Callable[[float], float]:
-    kind, value = parse_schedule(text)
-    if kind == "constant":
-        return value
-    return lambda progress_remaining: progress_remaining * value
+class ButtonActions(gym.ActionWrapper):
+    """Buttons as ``MultiBinary(n)`` (1: pressed) for an environment that reads a float
+    action as pressed when > 0 (``metadata["button_actions"]``)."""
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        self.action_space = gym.spaces.MultiBinary(env.action_space.shape[0])
+
+    def action(self, action: Any) -> np.ndarray:
+        return np.where(np.asarray(action) > 0, 1.0, -1.0).astype(np.float32)
 
 
-def model_kwargs(config: Config) -> dict:
-    """stable-baselines3 keyword arguments from the [ALGO] section."""
-    import torch
-
-    a = config.algo
-    policy_kwargs = {
-        "net_arch": parse_net_arch(a.net_arch),
-        "activation_fn": {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[a.activation_fn],
-    }
-    if a.weight_decay > 0:
-        policy_kwargs["optimizer_kwargs"] = {"weight_decay": a.weight_decay}
-    kw = {"learning_rate": schedule(a.learning_rate), "gamma": a.gamma, "batch_size": a.batch_size}
-    name = config.exp.algo
-    if name == "PPO":
-        policy_kwargs["log_std_init"] = a.log_std_init
-        policy_kwargs["ortho_init"] = bool(a.ortho_init)
-        kw.update(
-            n_steps=a.n_steps,
-            n_epochs=a.n_epochs,
-            gae_lambda=a.gae_lambda,
-            clip_range=a.clip_range,
-            clip_range_vf=a.clip_range_vf or None,
-            ent_coef=a.ent_coef,
-            vf_coef=a.vf_coef,
-            max_grad_norm=a.max_grad_norm,
-        )
-    else:
-        kw.update(
-            buffer_size=a.buffer_size,
-            learning_starts=a.learning_starts,
-            tau=a.tau,
-            train_freq=a.train_freq,
-            gradient_steps=a.gradient_steps,
-        )
-        if name == "TD3":
-            kw.update(
-                policy_delay=a.policy_delay,
-                target_policy_noise=a.target_policy_noise,
-                target_noise_clip=a.target_noise_clip,
-            )
-        else:
-            ent = a.ent_coef
-            kw.update(
-                ent_coef=ent if ent.startswith("auto") else float(ent), use_sde=bool(a.use_sde)
-            )
-    kw["policy_kwargs"] = policy_kwargs
-    return kw
-
-
-def rl_paths(outdir: str, seed: int) -> dict[str, str]:
-    return {
-        "bestg": os.path.join(outdir, f"bestgS{seed}.zip"),
-        "bestg_norm": os.path.join(outdir, f"bestgS{seed}_vecnormalize.pkl"),
-        "last": os.path.join(outdir, f"bestS{seed}.zip"),
-        "last_norm": os.path.join(outdir, f"bestS{seed}_vecnormalize.pkl"),
-        "stat": os.path.join(outdir, f"statS{seed}.npy"),
-        "fit": os.path.join(outdir, f"S{seed}.fit"),
-    }
+def rl_env(config, render_mode: str | None = None) -> gym.Env:
+    """The ini's environment as the RL side sees it (limited to ``maxsteps``, buttons as
+    MultiBinary)."""
+    env = make_config_env(config, render_mode=render_mode)
+    if env.unwrapped.metadata.get("button_actions"):
+        env = ButtonActions(env)
+    return gym.wrappers.TimeLimit(env, config.policy.maxsteps)
 
 
 class RLAgent:
-    """A stable-baselines3 model acting deterministically, with its normalisation."""
+    """A stable-baselines3 model acting deterministically, with its observation
+    normalisation."""
 
-    def __init__(
-        self, config: Config, model, obs_rms=None, clip_obs: float = 10.0, env=None
-    ) -> None:
+    def __init__(self, config, model, obs_rms=None, env: gym.Env | None = None) -> None:
         self.config = config
         self.model = model
         self.obs_rms = obs_rms
-        self.clip_obs = clip_obs
-        self.env = env if env is not None else make_env(config.exp.environment, ini=config.path)
+        self.env = env if env is not None else rl_env(config)
 
     def act(self, obs: np.ndarray):
         if self.obs_rms is not None:
             obs = np.clip(
-                (obs - self.obs_rms.mean) / np.sqrt(self.obs_rms.var + 1e-8),
-                -self.clip_obs,
-                self.clip_obs,
+                (obs - self.obs_rms.mean) / np.sqrt(self.obs_rms.var + 1e-8), -CLIP_OBS, CLIP_OBS
             ).astype(np.float32)
         action, _ = self.model.predict(obs, deterministic=True)
         return action
 
-    def episode(self, env_seed: int | None) -> Episode:
-        return run_episode(self.env, self.act, self.config.policy.maxsteps, env_seed)
+    def episode(self, env_seed: int | None, on_step: StepHook | None = None) -> Episode:
+        return run_episode(self.env, self.act, self.config.policy.maxsteps, env_seed, on_step)
 
     def close(self) -> None:
         self.env.close()
 
 
-def load_agent(config: Config, path: str) -> RLAgent:
-    """The model saved at ``path`` (and its ``_vecnormalize.pkl`` beside it, if any)."""
-    import pickle
+def normalization_path(model_path: str) -> str:
+    return model_path[: -len(".zip")] + "_vecnormalize.pkl"
 
+
+def load_agent(config, path: str, render_mode: str | None = None) -> RLAgent:
+    """The model saved at ``path`` (and its ``_vecnormalize.pkl`` beside it, if any)."""
     if not os.path.isfile(path):
         raise InputError(f"{path}: model file not found")
+    if not path.endswith(".zip"):
+        raise InputError(f"{path}: an algo = {config.exp.algo} agent is a .zip model")
     try:
         model = model_class(config.exp.algo).load(path, device="cpu")
-    except (ValueError, KeyError, OSError, RuntimeError) as exc:
+    except (ValueError, KeyError, OSError, RuntimeError, zipfile.BadZipFile) as exc:
         raise InputError(f"{path}: not a {config.exp.algo} model ({exc})") from None
-    norm_path = path[: -len(".zip")] + "_vecnormalize.pkl" if path.endswith(".zip") else ""
-    obs_rms, clip = None, 10.0
-    if norm_path and os.path.isfile(norm_path):
+    obs_rms = None
+    norm_path = normalization_path(path)
+    if os.path.isfile(norm_path):
         with open(norm_path, "rb") as fh:
             stats = pickle.load(fh)
-        obs_rms, clip = stats.obs_rms, stats.clip_obs
-    return RLAgent(config, model, obs_rms, clip)
+        obs_rms = stats.obs_rms if stats.norm_obs else None
+    return RLAgent(config, model, obs_rms, rl_env(config, render_mode=render_mode))
 
 
-@dataclass
-class RLRun:
-    summary: object
+# ---------------------------------------------------------------------- workers
+@dataclass(frozen=True)
+class EnvProcesses:
+    """What ``train`` gets for ``-w``: whether the environments run in subprocesses."""
+
+    subprocesses: bool
+    count: int
+
+    def describe(self) -> str:
+        where = "subprocesses" if self.subprocesses else "this process"
+        return f"environments {self.count} in {where}"
 
 
-def train_rl(
-    config: Config,
-    seed: int,
-    outdir: str = ".",
-    workers: int = 1,
-    progress: Callable[[str], None] | None = print,
-    resume: bool = False,
-    **_: object,
-) -> RLRun:
-    """Train one replication with stable-baselines3; the registry's entry point."""
-    if resume:
-        raise InputError("--resume is not available for RL algorithms yet (start again)")
-    sb3, vec_env = import_sb3()
-    from stable_baselines3.common.callbacks import BaseCallback
-    from stable_baselines3.common.utils import set_random_seed
-
-    name, a = config.exp.algo, config.algo
-    env_id, ini = config.exp.environment, config.path
-    make_env(env_id, ini=ini).close()  # a bad id is an ini error, before any process starts
-    set_random_seed(seed)
-
-    def factory():
-        def make():
-            from gymnasium.wrappers import TimeLimit
-
-            env = make_env(env_id)
-            return TimeLimit(env, config.policy.maxsteps) if config.policy.maxsteps else env
-
-        return make
-
-    fns = [factory() for _ in range(workers)]
-    venv = vec_env.SubprocVecEnv(fns) if workers > 1 else vec_env.DummyVecEnv(fns)
-    venv = vec_env.VecMonitor(venv)
-    venv.seed(seed)
-    if a.normalize or a.normalize_reward:
-        venv = vec_env.VecNormalize(
-            venv, norm_obs=bool(a.normalize), norm_reward=bool(a.normalize_reward), gamma=a.gamma
+@contextlib.contextmanager
+def workers(config, n: int, argv: Sequence[str]) -> Iterator[EnvProcesses]:
+    """``-w 1``: the ``n_envs`` environments in this process; ``-w n_envs``: one subprocess
+    each. The rollout is ``n_steps`` × ``n_envs`` steps whatever ``-w`` is."""
+    n_envs = config.algo.n_envs
+    if n not in (1, n_envs):
+        raise InputError(
+            f"-w {n}: {config.path} [ALGO] n_envs = {n_envs}: algo = {config.exp.algo} runs its "
+            f"environments in this process (-w 1) or one process each (-w {n_envs}); change "
+            "n_envs to change the number of environments (and the rollout)"
         )
-    policy = "MlpPolicy"
-    try:
-        model = model_class(name)(
-            policy,
-            venv,
-            seed=seed,
-            device="cpu",
-            verbose=0,
-            **model_kwargs(config),
-            **({"action_noise": _action_noise(venv, a)} if name == "TD3" else {}),
-        )
-    except (ValueError, AssertionError) as exc:
-        venv.close()
-        raise InputError(f"{ini} [ALGO]: stable-baselines3 refused these settings: {exc}") from None
-
-    paths = rl_paths(outdir, seed)
-    os.makedirs(outdir, exist_ok=True)
-    maxsteps = int(round(a.maxmsteps * 1_000_000))
-    eval_agent = RLAgent(config, model)
-    npost = config.post_episodes
-    state = {
-        "bestfit": -math.inf,
-        "bestgfit": -math.inf,
-        "stat": [],
-        "evals": 0,
-        "last": math.nan,
-        "avg": math.nan,
-        "start": time.monotonic(),
-    }
-
-    def post_evaluate() -> None:
-        norm = model.get_vec_normalize_env()
-        eval_agent.obs_rms = norm.obs_rms if norm is not None and norm.norm_obs else None
-        eval_agent.clip_obs = norm.clip_obs if norm is not None else 10.0
-        fits = []
-        for t in range(npost):
-            ep = eval_agent.episode(seed + POSTEVAL_SEED_OFFSET + t)
-            fits.append(ep.reward if ep.finite else -math.inf)
-        gfit = float(np.mean(fits))
-        returns = [info["r"] for info in model.ep_info_buffer] if model.ep_info_buffer else []
-        avg = float(np.mean(returns)) if returns else math.nan
-        if returns and avg > state["bestfit"]:
-            state["bestfit"] = avg
-        if gfit > state["bestgfit"]:
-            state["bestgfit"] = gfit
-            model.save(paths["bestg"])
-            if norm is not None:
-                norm.save(paths["bestg_norm"])
-        weights = float(np.mean([p.abs().mean().item() for p in model.policy.parameters()]))
-        steps = int(model.num_timesteps)
-        state["stat"].extend([steps, state["bestfit"], state["bestgfit"], gfit, avg, weights])
-        state["evals"] += 1
-        state["last"], state["avg"], state["weights"] = gfit, avg, weights
-        save_npy(paths["stat"], np.array(state["stat"], dtype=np.float64))
-        save_text(
-            paths["fit"],
-            fit_line(
-                seed,
-                steps / maxsteps * 100,
-                state["evals"],
-                steps,
-                state["bestfit"],
-                state["bestgfit"],
-                gfit,
-                avg,
-                weights,
-            ),
-        )
-        if progress is not None:
-            elapsed = time.monotonic() - state["start"]
-            rate = steps / elapsed if elapsed > 0 else 0.0
-            left = (maxsteps - steps) / rate if rate > 0 else math.inf
-            progress(
-                f"Seed {seed} ({steps / maxsteps * 100:.1f}%) eval {state['evals']} msteps "
-                f"{steps // 1000000} bestfit {state['bestfit']:.2f} bestgfit "
-                f"{state['bestgfit']:.2f} last {gfit:.2f} avg {avg:.2f} weightsize "
-                f"{weights:.2f} steps/s {rate:.0f} left {format_duration(max(left, 0.0))}"
-            )
-
-    class Evaluate(BaseCallback):
-        def __init__(self) -> None:
-            super().__init__()
-            self.next_eval = a.evaleach
-
-        def _on_step(self) -> bool:
-            if self.num_timesteps >= self.next_eval:
-                post_evaluate()
-                self.next_eval += a.evaleach
-            return True
-
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)  # sb3's advice on CPU/GPU use
-            model.learn(total_timesteps=maxsteps, callback=Evaluate())
-        if not state["stat"] or state["stat"][-6] < model.num_timesteps:
-            post_evaluate()
-        model.save(paths["last"])
-        norm = model.get_vec_normalize_env()
-        if norm is not None:
-            norm.save(paths["last_norm"])
-    except InputError:
-        raise
-    except (RuntimeError, ValueError) as exc:
-        raise EvorobotError(f"{name} training failed: {exc}") from None
-    finally:
-        venv.close()
-        eval_agent.close()
-    elapsed = time.monotonic() - state["start"]
-    return RLRun(summary=_Summary(elapsed, int(model.num_timesteps)))
+    yield EnvProcesses(subprocesses=n > 1, count=n_envs)
 
 
-@dataclass
-class _Summary:
-    seconds: float
-    steps: int
+# ---------------------------------------------------------------------- training
+def _activations() -> dict[str, Any]:
+    import torch
 
-    def line(self) -> str:
-        minutes, seconds = divmod(int(self.seconds), 60)
-        rate = self.steps / self.seconds if self.seconds > 0 else 0.0
-        return f"Simulation time: {minutes}m{seconds}s, {rate:.0f} steps/s"
+    return {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}
 
 
 def _action_noise(venv, a):
-    if a.action_noise_std <= 0:
+    if getattr(a, "action_noise_std", 0.0) <= 0:
         return None
     from stable_baselines3.common.noise import NormalActionNoise
 
     n = venv.action_space.shape[0]
     return NormalActionNoise(np.zeros(n), a.action_noise_std * np.ones(n))
+
+
+def _rng_state() -> dict[str, Any]:
+    import torch
+
+    return {
+        "python": random.getstate(),
+        "numpy": np.random.get_state(),
+        "torch": torch.get_rng_state(),
+    }
+
+
+def _set_rng_state(state: dict[str, Any]) -> None:
+    import torch
+
+    random.setstate(state["python"])
+    np.random.set_state(state["numpy"])
+    torch.set_rng_state(state["torch"])
+
+
+class RLRun:
+    """One replication of PPO, TD3 or SAC."""
+
+    def __init__(
+        self,
+        config,
+        seed: int,
+        outdir: str,
+        processes: EnvProcesses,
+        progress: Callable[[str], None] | None,
+    ) -> None:
+        _, self.vec_env = import_sb3()  # first: without the rl extra, a clear error
+        import torch
+        from stable_baselines3.common.utils import set_random_seed
+
+        # torch would start a thread per core in every process: oversubscribed, a PPO update
+        # runs ten times slower on a busy machine (docs/parallel.md).
+        torch.set_num_threads(config.algo.threads)
+        self.config, self.seed, self.outdir = config, seed, outdir
+        self.name, self.a = config.exp.algo, config.algo
+        self.paths = config.run_paths(outdir, seed)
+        self.recorder = Recorder(self.paths, config.maxsteps_budget, progress)
+        rl_env(config).close()  # a bad id is an ini error, before any process starts
+        set_random_seed(seed)
+        self.venv = self._make_venv(processes)
+        self.venv.seed(seed)
+        self.model = self._make_model()
+        self.next_eval = self.a.evaleach
+        self.eval_agent = RLAgent(config, self.model)
+        self.last_checkpoint = -math.inf
+
+    def _make_venv(self, processes: EnvProcesses):
+        config, vec_env = self.config, self.vec_env
+        fns = [lambda: rl_env(config) for _ in range(self.a.n_envs)]
+        venv = vec_env.SubprocVecEnv(fns) if processes.subprocesses else vec_env.DummyVecEnv(fns)
+        venv = vec_env.VecMonitor(venv)
+        if self.a.normalize or self.a.normalize_reward:
+            venv = vec_env.VecNormalize(
+                venv,
+                norm_obs=bool(self.a.normalize),
+                norm_reward=bool(self.a.normalize_reward),
+                gamma=self.a.gamma,
+                clip_obs=CLIP_OBS,
+            )
+        return venv
+
+    def _make_model(self):
+        kwargs = self.a.sb3_kwargs(_activations())
+        noise = _action_noise(self.venv, self.a)
+        if noise is not None:
+            kwargs["action_noise"] = noise
+        try:
+            return model_class(self.name)(
+                "MlpPolicy", self.venv, seed=self.seed, device="cpu", verbose=0, **kwargs
+            )
+        except (ValueError, AssertionError, TypeError) as exc:
+            self.venv.close()
+            raise InputError(
+                f"{self.config.path} [ALGO]: stable-baselines3 refused these settings: {exc}"
+            ) from None
+
+    # ------------------------------------------------------------ post-evaluation
+    def post_evaluate(self) -> None:
+        model, rec = self.model, self.recorder
+        norm = model.get_vec_normalize_env()
+        self.eval_agent.obs_rms = norm.obs_rms if norm is not None and norm.norm_obs else None
+        fits = []
+        for t in range(self.config.post_episodes):
+            ep = self.eval_agent.episode(postevaluation_seed(self.seed, t))
+            fits.append(ep.reward if ep.finite else -math.inf)
+        gfit = float(np.mean(fits))
+        returns = [info["r"] for info in model.ep_info_buffer] if model.ep_info_buffer else []
+        avg = float(np.mean(returns)) if returns else math.nan
+        weights = float(np.mean([p.abs().mean().item() for p in model.policy.parameters()]))
+        improved = rec.record(
+            sample_fitness=avg if returns else -math.inf,
+            postevaluation=gfit,
+            bestsam=gfit,
+            avgfit=avg,
+            weightsize=weights,
+            steps=int(model.num_timesteps),
+        )
+        if improved.bestg:
+            self.save_model(self.paths.bestg)
+        rec.save()
+
+    def save_model(self, path: str) -> None:
+        os.makedirs(self.outdir, exist_ok=True)
+        write_atomic(path, self.model.save)
+        norm = self.model.get_vec_normalize_env()
+        if norm is not None:
+            write_atomic(normalization_path(path), lambda fh: pickle.dump(norm, fh))
+
+    # ------------------------------------------------------------ checkpoints
+    def save_checkpoint(self) -> None:
+        model = self.model
+        norm = model.get_vec_normalize_env()
+        state = {"recorder": _jsonable(self.recorder.state()), "next_eval": self.next_eval}
+        parts: dict[str, bytes] = {
+            "meta.json": json.dumps(checkpoint.metadata(self.config, self.seed)).encode(),
+            "state.json": json.dumps(state).encode(),
+            "rng.pkl": pickle.dumps(_rng_state()),
+        }
+        buf = io.BytesIO()
+        model.save(buf)
+        parts["model.zip"] = buf.getvalue()
+        if norm is not None:
+            parts["vecnormalize.pkl"] = pickle.dumps(norm)
+        if getattr(model, "replay_buffer", None) is not None:
+            buf = io.BytesIO()
+            model.save_replay_buffer(buf)
+            parts["replay_buffer.pkl"] = buf.getvalue()
+
+        def write(fh):
+            with zipfile.ZipFile(fh, "w", zipfile.ZIP_STORED) as z:
+                for name, data in parts.items():
+                    z.writestr(name, data)
+
+        os.makedirs(self.outdir, exist_ok=True)
+        write_atomic(self.paths.checkpoint, write)
+        self.last_checkpoint = time.monotonic()
+
+    def resume(self) -> None:
+        path = self.paths.checkpoint
+        if not os.path.isfile(path):
+            raise checkpoint.missing(path)
+        try:
+            with zipfile.ZipFile(path) as z:
+                parts = {name: z.read(name) for name in z.namelist()}
+            meta = json.loads(parts["meta.json"])
+            state = json.loads(parts["state.json"])
+        except (OSError, KeyError, ValueError, zipfile.BadZipFile) as exc:
+            raise CheckpointError(f"{path}: not a readable checkpoint ({exc})") from None
+        checkpoint.check_metadata(path, meta, self.config, self.seed)
+        venv = self.venv
+        if "vecnormalize.pkl" in parts:
+            stats = pickle.loads(parts["vecnormalize.pkl"])
+            stats.set_venv(venv.venv)
+            venv = self.venv = stats
+        model = model_class(self.name).load(
+            io.BytesIO(parts["model.zip"]), env=venv, device="cpu", print_system_info=False
+        )
+        if "replay_buffer.pkl" in parts:
+            model.load_replay_buffer(io.BytesIO(parts["replay_buffer.pkl"]))
+        self.model = self.eval_agent.model = model
+        self.recorder.load_state(state["recorder"])
+        self.next_eval = int(state["next_eval"])
+        _set_rng_state(pickle.loads(parts["rng.pkl"]))
+        # Environments restart their episodes, seeded from the seed and the step count.
+        model._last_obs = None
+        restart = np.random.SeedSequence([self.seed, model.num_timesteps]).generate_state(1)
+        venv.seed(int(restart[0]))
+
+    # ------------------------------------------------------------ the loop
+    def run(self) -> RunResult:
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        run = self
+        save_every = self.a.saveeach * 60.0
+
+        class Hooks(BaseCallback):
+            def _on_rollout_start(self) -> None:
+                # Between two rollouts (after an update): the state is whole.
+                if time.monotonic() - run.last_checkpoint > save_every:
+                    run.save_checkpoint()
+
+            def _on_step(self) -> bool:
+                if self.num_timesteps >= run.next_eval:
+                    run.post_evaluate()
+                    run.next_eval += run.a.evaleach
+                return True
+
+        model = self.model
+        remaining = self.config.maxsteps_budget - int(model.num_timesteps)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)  # sb3's advice on CPU/GPU use
+                if remaining > 0:
+                    model.learn(
+                        total_timesteps=remaining,
+                        callback=Hooks(),
+                        reset_num_timesteps=model.num_timesteps == 0,
+                    )
+            last = self.recorder.stat[-6] if self.recorder.stat else -1
+            if last < model.num_timesteps:
+                self.post_evaluate()
+            self.save_model(self.paths.best)
+            self.save_checkpoint()
+        except (RuntimeError, ValueError) as exc:
+            raise EvorobotError(f"{self.name} training failed: {exc}") from None
+        return self.recorder.result()
+
+    def close(self) -> None:
+        self.venv.close()
+        self.eval_agent.close()
+
+
+def _jsonable(state: dict[str, Any]) -> dict[str, Any]:
+    return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in state.items()}
+
+
+def train(
+    config,
+    seed: int,
+    outdir: str = ".",
+    *,
+    workers: EnvProcesses | None = None,
+    progress: Callable[[str], None] | None = None,
+    resume: bool = False,
+) -> RunResult:
+    """Train one replication with stable-baselines3; without ``workers``, in one process."""
+    processes = workers or EnvProcesses(subprocesses=False, count=config.algo.n_envs)
+    run = RLRun(config, seed, outdir, processes, progress)
+    try:
+        if resume:
+            run.resume()
+        return run.run()
+    finally:
+        run.close()

@@ -1,3 +1,12 @@
+"""Shared helpers of the suite, as fixtures: the command lines run as a user runs them,
+ini files written on the fly, and trained runs that several tests read (session-scoped, so
+that each is trained once).
+
+Markers (``pytest -m "not slow"`` is the one-minute inner loop; the README's command runs
+everything): ``slow`` (a test that trains for more than a few seconds), ``mpi`` (real MPI
+processes), ``rl`` (stable-baselines3).
+"""
+
 import os
 import subprocess
 import sys
@@ -7,35 +16,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-DATA = Path(__file__).resolve().parent / "data"
-ES = str(ROOT / "bin" / "es.py")
-
-
-def run_es(*args, cwd=None, timeout=600):
-    """Run bin/es.py as a user would; return the CompletedProcess (text)."""
-    env = dict(os.environ)
-    env.pop("EVOROBOTPY2_TRACEBACK", None)
-    return subprocess.run(
-        [sys.executable, ES, *map(str, args)],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=env,
-    )
-
-
-@pytest.fixture
-def write_ini(tmp_path):
-    """write_ini(text, name="x.ini") -> path of an ini file in a temporary folder."""
-
-    def write(text, name="test.ini"):
-        path = tmp_path / name
-        path.write_text(textwrap.dedent(text).lstrip())
-        return path
-
-    return write
-
+BIN = ROOT / "bin"
 
 CARTPOLE_INI = """
 [EXP]
@@ -58,3 +39,118 @@ winit = 2
 normalize = 1
 clip = 1
 """
+
+PPO_INI = """
+[EXP]
+environment = CartPole-v1
+algo = PPO
+
+[ALGO]
+maxmsteps = {budget}
+evaleach = 5000
+n_steps = 256
+batch_size = 64
+n_epochs = 4
+learning_rate = 0.001
+
+[POLICY]
+pepisodes = 3
+maxsteps = 500
+"""
+
+
+def _run(script, *args, cwd=None, timeout=900, env_extra=None, python=sys.executable):
+    env = dict(os.environ)
+    env.pop("EVOROBOTPY2_TRACEBACK", None)
+    env.pop("DISPLAY", None)
+    env.pop("WAYLAND_DISPLAY", None)
+    env.update(env_extra or {})
+    return subprocess.run(
+        [python, str(BIN / script), *map(str, args)],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=env,
+    )
+
+
+@pytest.fixture(scope="session")
+def root():
+    return ROOT
+
+
+@pytest.fixture(scope="session")
+def data():
+    return ROOT / "tests" / "data"
+
+
+@pytest.fixture(scope="session")
+def es():
+    """es(*args, cwd=None) runs bin/es.py as a user would (no display); returns the
+    CompletedProcess (text)."""
+    return lambda *args, **kw: _run("es.py", *args, **kw)
+
+
+@pytest.fixture(scope="session")
+def run_bin():
+    """run_bin(name, *args, cwd=None, env_extra=None) runs bin/NAME (no display)."""
+    return _run
+
+
+@pytest.fixture
+def write_ini(tmp_path):
+    """write_ini(text, name="test.ini") -> path of an ini file in a temporary folder."""
+
+    def write(text, name="test.ini"):
+        path = tmp_path / name
+        path.write_text(textwrap.dedent(text).lstrip())
+        return path
+
+    return write
+
+
+@pytest.fixture(scope="session")
+def cartpole_ini():
+    """cartpole_ini(budget, symseed=1) -> the text of an OpenAI-ES CartPole ini."""
+    return lambda budget, symseed=1: CARTPOLE_INI.format(budget=budget, symseed=symseed)
+
+
+@pytest.fixture(scope="session")
+def ppo_ini():
+    """ppo_ini(budget) -> the text of a PPO CartPole ini."""
+    return lambda budget: PPO_INI.format(budget=budget)
+
+
+def _train(tmp_path_factory, name, text, *args):
+    folder = tmp_path_factory.mktemp(name)
+    ini = folder / f"{name}.ini"
+    ini.write_text(text)
+    proc = _run("es.py", "-f", ini, *args, "-o", folder / "run")
+    assert proc.returncode == 0, proc.stderr
+    return folder / "run", ini, proc
+
+
+@pytest.fixture(scope="session")
+def cartpole_run(tmp_path_factory):
+    """OpenAI-ES on CartPole, seed 1, 60,000 steps: (run folder, ini, CompletedProcess)."""
+    return _train(tmp_path_factory, "cartpole", CARTPOLE_INI.format(budget=0.06, symseed=1))
+
+
+@pytest.fixture(scope="session")
+def two_conditions(tmp_path_factory):
+    """Two small CartPole conditions (symseed 1 and 0), three replications each."""
+    root = tmp_path_factory.mktemp("conditions")
+    for name, symseed in (("sym", 1), ("std", 0)):
+        ini = root / f"{name}.ini"
+        ini.write_text(CARTPOLE_INI.format(budget=0.004, symseed=symseed))
+        proc = _run("es.py", "-f", ini, "-s", 1, "-n", 3, "-o", root / name)
+        assert proc.returncode == 0, proc.stderr
+    return root
+
+
+@pytest.fixture(scope="session")
+def ppo_run(tmp_path_factory):
+    """PPO on CartPole, seed 1, 20,000 steps: (run folder, ini, CompletedProcess)."""
+    pytest.importorskip("stable_baselines3")
+    return _train(tmp_path_factory, "ppo", PPO_INI.format(budget=0.02))

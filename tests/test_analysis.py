@@ -3,32 +3,12 @@ plotting commands, and the study's pipeline end to end at a tiny budget."""
 
 import csv
 import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 from scipy.stats import mannwhitneyu
 
-from conftest import CARTPOLE_INI, ROOT, run_es
 from evorobotpy2 import analysis
-
-BIN = ROOT / "bin"
-
-
-def run_bin(name, *args, cwd=None, env_extra=None):
-    env = dict(os.environ)
-    env.pop("DISPLAY", None)
-    env.pop("WAYLAND_DISPLAY", None)
-    env.update(env_extra or {})
-    return subprocess.run(
-        [sys.executable, str(BIN / name), *map(str, args)],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=600,
-        env=env,
-    )
 
 
 def test_bootstrap_of_a_constant_is_the_constant():
@@ -71,37 +51,32 @@ def test_align_uses_the_last_value_on_a_common_grid():
     np.testing.assert_array_equal(values, [[1.0, 2.0, 2.0], [5.0, 5.0, 6.0]])
 
 
-@pytest.fixture(scope="module")
-def two_conditions(tmp_path_factory):
-    root = tmp_path_factory.mktemp("runs")
-    for name, symseed in (("sym", 1), ("std", 0)):
-        folder = root / name
-        ini = root / f"{name}.ini"
-        ini.write_text(CARTPOLE_INI.format(budget=0.004, symseed=symseed))
-        proc = run_es("-f", ini, "-s", 1, "-n", 3, "-o", folder)  # leaves a copy of the ini
-        assert proc.returncode == 0, proc.stderr
-    return root
-
-
-def test_postevaluate_writes_rows_and_skips_work_done(two_conditions, tmp_path):
+def test_postevaluate_writes_rows_and_skips_work_done(two_conditions, run_bin, tmp_path):
     out = tmp_path / "post.csv"
     folders = [two_conditions / "sym", two_conditions / "std"]
     proc = run_bin("postevaluate.py", *folders, "-e", 2, "-o", out)
     assert proc.returncode == 0, proc.stderr
-    assert "post-evaluated 6/6" in proc.stdout
+    assert "post-evaluated 6/6" in proc.stdout and "6 agents in 1 process(es)" in proc.stdout
     rows = list(csv.DictReader(out.open()))
     assert len(rows) == 2 * 3 * 2
     assert set(rows[0]) == set(analysis.CSV_FIELDS)
     again = run_bin("postevaluate.py", *folders, "-e", 2, "-o", out)
     assert again.returncode == 0 and "post-evaluated" not in again.stdout
     assert list(csv.DictReader(out.open())) == rows
-    parallel = tmp_path / "parallel.csv"
-    proc = run_bin("postevaluate.py", *folders, "-e", 2, "-o", parallel, "-w", 2)
-    assert proc.returncode == 0, proc.stderr
-    assert parallel.read_bytes() == out.read_bytes()  # the same rows with 2 processes
 
 
-def test_compare_draws_and_tests(two_conditions, tmp_path):
+def test_postevaluate_with_w_uses_that_many_processes_and_writes_the_same_rows(
+    two_conditions, tmp_path
+):
+    folders = [two_conditions / "sym", two_conditions / "std"]
+    serial = analysis.postevaluate(folders, str(tmp_path / "serial.csv"), episodes=2)
+    parallel = analysis.postevaluate(folders, str(tmp_path / "two.csv"), episodes=2, workers=2)
+    assert serial.processes == {os.getpid()}
+    assert len(parallel.processes) == 2 and os.getpid() not in parallel.processes
+    assert (tmp_path / "two.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
+
+
+def test_compare_draws_and_tests(two_conditions, run_bin, tmp_path):
     folders = [two_conditions / "sym", two_conditions / "std"]
     post = tmp_path / "post.csv"
     assert run_bin("postevaluate.py", *folders, "-e", 2, "-o", post).returncode == 0
@@ -121,7 +96,7 @@ def test_compare_draws_and_tests(two_conditions, tmp_path):
     assert bad.returncode == 2 and "unknown statS column" in bad.stderr
 
 
-def test_plotstat_and_plotave_without_display(two_conditions):
+def test_plotstat_and_plotave_without_display(two_conditions, run_bin):
     folder = two_conditions / "sym"
     proc = run_bin("plotstat.py", cwd=folder)
     assert proc.returncode == 0, proc.stderr
@@ -136,50 +111,45 @@ def test_plotstat_and_plotave_without_display(two_conditions):
     assert missing.returncode == 2
 
 
-def test_smoke_pipeline_of_figure6(tmp_path):
+def test_output_prefixes_that_cannot_be_written_are_bad_input(two_conditions, run_bin, tmp_path):
+    (tmp_path / "plain").write_text("x")
+    below = tmp_path / "plain" / "sub" / "x"
+    folders = [two_conditions / "sym", two_conditions / "std"]
+    for cmd in (
+        ["compare.py", *folders, "-o", below],
+        ["postevaluate.py", *folders, "-o", f"{below}.csv"],
+        ["plotave.py", "--folder", folders[0], "-o", f"{below}.png"],
+        ["reproduce.py", "figure6", "--smoke", "-o", below],
+    ):
+        proc = run_bin(*cmd)
+        assert proc.returncode == 2, (cmd, proc.stderr)
+        assert "cannot create this folder" in proc.stderr and "Traceback" not in proc.stderr
+        assert "post-evaluated" not in proc.stdout  # nothing was done first
+
+
+@pytest.mark.slow
+def test_smoke_pipeline_of_figure6(run_bin, tmp_path):
     out = tmp_path / "fig6"
-    proc = run_bin(
-        "reproduce.py",
-        "figure6",
-        "--smoke",
-        "-n",
-        "3",
-        "-e",
-        "2",
-        "-o",
-        out,
-        "--set",
-        "maxmsteps=0.002",
-    )
+    args = ["figure6", "--smoke", "-n", "3", "-e", "2", "-o", out, "--set", "maxmsteps=0.002"]
+    proc = run_bin("reproduce.py", *args)
     assert proc.returncode == 0, proc.stderr
-    rows = list(csv.DictReader((out / "posteval.csv").open()))
+    rows = list(csv.DictReader((out / "figure6_slimevolley_posteval.csv").open()))
     assert len(rows) == 2 * 3 * 2
     assert {r["condition"] for r in rows} == {"standard", "super-symmetric"}
-    for name in ("figure6_curves.png", "figure6_box_fitness.png"):
+    for name in ("figure6_slimevolley_curves.png", "figure6_slimevolley_box_fitness.png"):
         assert (out / name).stat().st_size > 1000
-    tests = list(csv.DictReader((out / "figure6_tests_fitness.csv").open()))
+    tests = list(csv.DictReader((out / "figure6_slimevolley_tests_fitness.csv").open()))
     groups = analysis.per_replication(rows, "fitness")
     ref = mannwhitneyu(groups["standard"], groups["super-symmetric"], alternative="two-sided")
     assert float(tests[0]["p_value"]) == pytest.approx(ref.pvalue)
-    summary = list(csv.DictReader((out / "figure6_summary_fitness.csv").open()))
+    summary = list(csv.DictReader((out / "figure6_slimevolley_summary_fitness.csv").open()))
     assert [int(r["n"]) for r in summary] == [3, 3]
-    # Each condition trained 3 replications with its own symseed.
+    # Each condition trained 3 replications with its own symseed, at the overridden budget.
     for cond, symseed in (("standard", "0"), ("super-symmetric", "1")):
         ini = next((out / cond).glob("*.ini")).read_text()
-        assert f"symseed = {symseed}" in ini
+        assert f"symseed = {symseed}" in ini and "maxmsteps = 0.002" in ini
         assert len(list((out / cond).glob("bestgS*.npy"))) == 3
     # Re-running skips the work done.
-    again = run_bin(
-        "reproduce.py",
-        "figure6",
-        "--smoke",
-        "-n",
-        "3",
-        "-e",
-        "2",
-        "-o",
-        out,
-        "--set",
-        "maxmsteps=0.002",
-    )
+    again = run_bin("reproduce.py", *args)
     assert again.returncode == 0 and again.stdout.count("already trained") == 6
+    assert "post-evaluated" not in again.stdout

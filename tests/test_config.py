@@ -4,14 +4,10 @@ import dataclasses
 
 import pytest
 
-from conftest import ROOT, run_es
-from evorobotpy2.config import (
-    OpenAIESConfig,
-    PolicyConfig,
-    all_markdown_tables,
-    load_config,
-)
+from evorobotpy2.algorithms import ALGORITHMS
+from evorobotpy2.config import all_markdown_tables, load_config
 from evorobotpy2.errors import ConfigError
+from evorobotpy2.policies import POLICIES
 
 GOOD = """
 [EXP]
@@ -41,7 +37,8 @@ def test_defaults_are_evorobotpy2s(write_ini):
     assert (p.nrobots, p.heterogeneous, p.nbins) == (1, 0, 1)
     assert (a.maxmsteps, a.stepsize, a.noisestddev, a.samplesize) == (1.0, 0.01, 0.02, 20)
     assert (a.wdecay, a.symseed, a.saveeach) == (0, 1, 60.0)
-    assert cfg.exp.algo == "OpenAI-ES"
+    assert cfg.exp.algo == "OpenAI-ES" and cfg.algorithm is ALGORITHMS["OpenAI-ES"]
+    assert cfg.policy.kind == "evonet"
     assert cfg.post_episodes == 1
 
 
@@ -89,50 +86,114 @@ def test_bad_ini_is_a_clear_error(write_ini, text, fragments):
         assert fragment in message
 
 
-def test_es_py_exits_2_on_a_bad_key_without_traceback(write_ini):
+def test_es_py_exits_2_on_a_bad_key_without_traceback(write_ini, es):
     path = write_ini(GOOD + "bogus = 3\n")
-    proc = run_es("-f", path, "-s", 1)
+    proc = es("-f", path, "-s", 1)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
     assert f"{path} [POLICY] bogus = 3: unknown key" in proc.stderr
     assert proc.stdout == ""
 
 
-def test_es_py_exits_2_on_a_missing_ini(tmp_path):
-    proc = run_es("-f", tmp_path / "nope.ini")
+def test_es_py_exits_2_on_a_missing_ini(tmp_path, es):
+    proc = es("-f", tmp_path / "nope.ini")
     assert proc.returncode == 2
     assert "nope.ini: configuration file not found" in proc.stderr
     assert "Traceback" not in proc.stderr
 
 
-def test_es_py_exits_2_on_an_unknown_environment(write_ini):
+def test_es_py_exits_2_on_an_unknown_environment(write_ini, es):
     path = write_ini("[EXP]\nenvironment = CartPol-v1\n")
-    proc = run_es("-f", path)
+    proc = es("-f", path)
     assert proc.returncode == 2
     assert "[EXP] environment = CartPol-v1: cannot make" in proc.stderr
     assert "CartPole-v1" in proc.stderr  # the close match
     assert "Traceback" not in proc.stderr
 
 
-def test_es_py_exits_2_on_bad_flags(write_ini):
+def test_es_py_exits_2_on_bad_flags(write_ini, es):
     path = write_ini(GOOD)
-    assert run_es("-f", path, "-s", "x").returncode == 2
-    assert run_es("-f", path, "-n", "0").returncode == 2
-    assert run_es("-s", "1").returncode == 2  # -f is required
-    proc = run_es("-f", path, "-p")
+    assert es("-f", path, "-s", "x").returncode == 2
+    assert es("-f", path, "-n", "0").returncode == 2
+    proc = es("-s", "1")
+    assert proc.returncode == 2 and "-f INI is required to train" in proc.stderr
+    proc = es("-f", path, "-p")
     assert proc.returncode == 2 and "-g" in proc.stderr
 
 
-def test_every_key_is_documented_in_the_readme():
-    readme = (ROOT / "README.md").read_text()
+def test_an_output_folder_that_cannot_be_made_is_bad_input(write_ini, es, tmp_path):
+    path = write_ini(GOOD)
+    (tmp_path / "plain").write_text("x")
+    target = tmp_path / "plain" / "runs"
+    proc = es("-f", path, "-o", target)
+    assert proc.returncode == 2, proc.stderr
+    assert f"-o {target}: cannot create this folder" in proc.stderr
+    assert proc.stdout == "" and "Traceback" not in proc.stderr  # before any work
+
+
+def test_every_key_is_documented_in_the_readme(root):
+    readme = (root / "README.md").read_text()
     assert all_markdown_tables() in readme, "regenerate: python -m evorobotpy2.config"
-    for cls in (PolicyConfig, OpenAIESConfig):
+    classes = [k.config_class for k in POLICIES.values()]
+    classes += [a.config_class for a in ALGORITHMS.values()]
+    for cls in classes:
         for f in dataclasses.fields(cls):
             assert f.metadata["doc"]
 
 
-def test_every_study_ini_loads():
-    inis = sorted((ROOT / "ini" / "study").glob("*.ini"))
+def test_rl_algorithms_refuse_evonet_keys(write_ini):
+    path = write_ini("[EXP]\nenvironment = CartPole-v1\nalgo = PPO\n[POLICY]\nnhiddens = 64\n")
+    with pytest.raises(ConfigError, match=r"\[POLICY\] nhiddens = 64: unknown key.*net_arch"):
+        load_config(path)
+    kind = write_ini("[EXP]\nenvironment = CartPole-v1\nalgo = PPO\n[POLICY]\nkind = evonet\n")
+    with pytest.raises(ConfigError, match="algo = PPO trains policies of kind sb3"):
+        load_config(kind)
+
+
+def test_env_kwargs_reach_the_environment_and_bad_ones_are_errors(write_ini):
+    from evorobotpy2.envs import make_config_env
+
+    ok = write_ini("[EXP]\nenvironment = SlimeVolleySymmetric-v0\nenv_kwargs = pairing=episodes\n")
+    env = make_config_env(load_config(ok))
+    assert env.unwrapped.pairing == "episodes"
+    env.close()
+    for text, fragment in (
+        ("pairing=games", "pairing must be one of serves, episodes"),
+        ("pairng=episodes", "unexpected keyword argument 'pairng'"),
+        ("pairing", "'pairing' is not NAME=VALUE"),
+    ):
+        bad = write_ini(
+            f"[EXP]\nenvironment = SlimeVolleySymmetric-v0\nenv_kwargs = {text}\n", "bad.ini"
+        )
+        with pytest.raises(ConfigError, match=r"\[EXP\] env_kwargs = ") as info:
+            make_config_env(load_config(bad))
+        assert fragment in str(info.value)
+
+
+def test_overrides_go_to_the_section_that_has_the_key(write_ini):
+    path = write_ini(GOOD)
+    cfg = load_config(path, {"maxmsteps": "0.2", "episodes": "3", "POLICY.nhiddens": "7"})
+    assert (cfg.algo.maxmsteps, cfg.policy.episodes, cfg.policy.nhiddens) == (0.2, 3, 7)
+    with pytest.raises(ConfigError, match="no section of algo = OpenAI-ES has this key"):
+        load_config(path, {"n_steps": "5"})
+    with pytest.raises(ConfigError, match="not an integer"):
+        load_config(path, {"episodes": "many"})
+    assert load_config(path, optional={"n_steps": "5"}).algo.maxmsteps == 0.05
+
+
+def test_ini_text_reads_back_to_the_same_configuration(write_ini, root):
+    for ini in (
+        "hopper.ini",
+        "study/hopper_v0_ppo.ini",
+        "study/slimevolley_symmetric_supersymmetric_es.ini",
+    ):
+        cfg = load_config(root / "ini" / ini)
+        again = load_config(write_ini(cfg.ini_text(), name="again.ini"))
+        assert again.as_dict() == cfg.as_dict()
+
+
+def test_every_study_ini_loads(root):
+    inis = sorted((root / "ini" / "study").glob("*.ini"))
     assert len(inis) >= 40
     algos = {load_config(p).exp.algo for p in inis}
     assert algos == {"OpenAI-ES", "PPO", "TD3", "SAC"}

@@ -6,15 +6,20 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
+import pytest
 
-from conftest import CARTPOLE_INI, ES, run_es
-from evorobotpy2.checkpoint import checkpoint_path
 from evorobotpy2.config import load_config
-from evorobotpy2.policy import Policy
-from evorobotpy2.training import EvolutionRun
+from evorobotpy2.errors import CheckpointError
+from evorobotpy2.evolution import EvolutionRun
+from evorobotpy2.mpi import find_mpiexec
+from evorobotpy2.policies import make_policy
+
+pytestmark = pytest.mark.mpi
+ES = str(Path(__file__).resolve().parent.parent / "bin" / "es.py")
 
 FILES = ("bestS{s}.npy", "bestgS{s}.npy", "statS{s}.npy", "S{s}.fit")
 
@@ -25,20 +30,57 @@ def same_files(a, b, seed):
         assert (a / name).read_bytes() == (b / name).read_bytes(), name
 
 
-def test_one_two_and_three_workers_write_identical_files(write_ini, tmp_path):
-    ini = write_ini(CARTPOLE_INI.format(budget=0.02, symseed=1))
+def test_one_two_and_three_workers_write_identical_files(write_ini, cartpole_ini, es, tmp_path):
+    ini = write_ini(cartpole_ini(0.02))
     for w in (1, 2, 3):
-        proc = run_es("-f", ini, "-s", 2, "-w", w, "-o", tmp_path / f"w{w}")
+        proc = es("-f", ini, "-s", 2, "-w", w, "-o", tmp_path / f"w{w}")
         assert proc.returncode == 0, proc.stderr
         assert f"workers {w}" in proc.stdout
     same_files(tmp_path / "w1", tmp_path / "w2", 2)
     same_files(tmp_path / "w1", tmp_path / "w3", 2)
 
 
-def test_mpiexec_started_by_hand_uses_all_ranks(write_ini, tmp_path):
-    ini = write_ini(CARTPOLE_INI.format(budget=0.005, symseed=0))
+SLIME_INI = """
+[EXP]
+environment = SlimeVolleySymmetric-v0
+env_kwargs = pairing={pairing}
+
+[ALGO]
+maxmsteps = 0.012
+sampleSize = 4
+symseed = 1
+
+[POLICY]
+episodes = {episodes}
+pepisodes = 2
+maxsteps = 400
+nhiddens = 8
+bias = 1
+out_type = 3
+winit = 1
+normalize = 1
+clip = 1
+"""
+
+
+@pytest.mark.parametrize("pairing,episodes", [("serves", 1), ("episodes", 2)])
+def test_slime_volley_pairs_do_not_depend_on_the_worker_count(
+    write_ini, es, tmp_path, pairing, episodes
+):
+    ini = write_ini(SLIME_INI.format(pairing=pairing, episodes=episodes))
+    for w in (1, 2, 3):
+        proc = es("-f", ini, "-s", 3, "-w", w, "-o", tmp_path / f"w{w}")
+        assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "w1" / "statS3.npy").stat().st_size > 6 * 8 * 2  # a few generations
+    same_files(tmp_path / "w1", tmp_path / "w2", 3)
+    same_files(tmp_path / "w1", tmp_path / "w3", 3)
+
+
+def test_mpiexec_started_by_hand_uses_all_ranks(write_ini, cartpole_ini, tmp_path):
+    ini = write_ini(cartpole_ini(0.005, symseed=0))
+    mpiexec = find_mpiexec()  # beside the interpreter, as es.py -w finds it
     proc = subprocess.run(
-        ["mpiexec", "-n", "2", sys.executable, ES, "-f", str(ini), "-s", "1", "-o", str(tmp_path)],
+        [mpiexec, "-n", "2", sys.executable, ES, "-f", str(ini), "-s", "1", "-o", str(tmp_path)],
         capture_output=True,
         text=True,
         timeout=300,
@@ -63,11 +105,10 @@ def wait_for_checkpoint(path, proc, generation, timeout=120):
     raise AssertionError("no checkpoint appeared")
 
 
-def test_sigkill_then_resume_gives_the_uninterrupted_files(write_ini, tmp_path):
-    ini = write_ini(
-        CARTPOLE_INI.format(budget=0.25, symseed=1).replace("[ALGO]", "[ALGO]\nsaveeach = 0.002")
-    )
-    assert run_es("-f", ini, "-s", 4, "-o", tmp_path / "whole").returncode == 0
+@pytest.mark.slow
+def test_sigkill_then_resume_gives_the_uninterrupted_files(write_ini, cartpole_ini, es, tmp_path):
+    ini = write_ini(cartpole_ini(0.25).replace("[ALGO]", "[ALGO]\nsaveeach = 0.002"))
+    assert es("-f", ini, "-s", 4, "-o", tmp_path / "whole").returncode == 0
     out = tmp_path / "killed"
     proc = subprocess.Popen(
         [sys.executable, ES, "-f", str(ini), "-s", "4", "-o", str(out)],
@@ -75,27 +116,25 @@ def test_sigkill_then_resume_gives_the_uninterrupted_files(write_ini, tmp_path):
         stderr=subprocess.DEVNULL,
     )
     try:
-        wait_for_checkpoint(checkpoint_path(str(out), 4), proc, generation=5)
+        wait_for_checkpoint(out / "checkpointS4.npz", proc, generation=5)
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=30)
     finally:
         if proc.poll() is None:
             proc.kill()
-    with np.load(checkpoint_path(str(out), 4)) as data:
+    with np.load(out / "checkpointS4.npz") as data:
         killed_at = int(data["generation"])
     final = np.load(tmp_path / "whole" / "statS4.npy").size // 6
     assert 5 <= killed_at < final
-    resumed = run_es("-f", ini, "-s", 4, "-o", out, "--resume")
+    resumed = es("-f", ini, "-s", 4, "-o", out, "--resume")
     assert resumed.returncode == 0, resumed.stderr
     first_gen = int(resumed.stdout.split(" gen ")[1].split()[0])
     assert first_gen == killed_at + 1
     same_files(tmp_path / "whole", out, 4)
 
 
-def test_a_dead_worker_stops_the_run_with_a_resumable_checkpoint(write_ini, tmp_path):
-    ini = write_ini(
-        CARTPOLE_INI.format(budget=2.0, symseed=1).replace("[ALGO]", "[ALGO]\nsaveeach = 0.002")
-    )
+def test_a_dead_worker_stops_the_run_with_a_resumable_checkpoint(write_ini, cartpole_ini, tmp_path):
+    ini = write_ini(cartpole_ini(2.0).replace("[ALGO]", "[ALGO]\nsaveeach = 0.002"))
     proc = subprocess.Popen(
         [sys.executable, ES, "-f", str(ini), "-s", "1", "-w", "2", "-o", str(tmp_path)],
         stdout=subprocess.PIPE,
@@ -103,7 +142,7 @@ def test_a_dead_worker_stops_the_run_with_a_resumable_checkpoint(write_ini, tmp_
         text=True,
     )
     try:
-        wait_for_checkpoint(checkpoint_path(str(tmp_path), 1), proc, generation=3)
+        wait_for_checkpoint(tmp_path / "checkpointS1.npz", proc, generation=3)
         worker = find_rank(1)
         os.kill(worker, signal.SIGKILL)
         _, stderr = proc.communicate(timeout=60)
@@ -112,7 +151,7 @@ def test_a_dead_worker_stops_the_run_with_a_resumable_checkpoint(write_ini, tmp_
             proc.kill()
     assert proc.returncode == 1
     assert "--resume" in stderr and "Traceback" not in stderr.split("es.py: failed")[-1]
-    with np.load(checkpoint_path(str(tmp_path), 1)) as data:
+    with np.load(tmp_path / "checkpointS1.npz") as data:
         assert int(data["generation"]) >= 3
 
 
@@ -133,21 +172,25 @@ def find_rank(rank):
     raise AssertionError(f"no MPI rank {rank} found")
 
 
-def test_resume_refuses_a_changed_ini(write_ini, tmp_path):
-    ini = write_ini(CARTPOLE_INI.format(budget=0.005, symseed=1))
-    assert run_es("-f", ini, "-s", 1, "-o", tmp_path).returncode == 0
-    changed = write_ini(
-        CARTPOLE_INI.format(budget=0.01, symseed=1).replace("nhiddens = 10", "nhiddens = 12"),
-        name="changed.ini",
-    )
-    proc = run_es("-f", changed, "-s", 1, "-o", tmp_path, "--resume")
+def test_resume_refuses_a_changed_ini(write_ini, cartpole_ini, es, tmp_path):
+    ini = write_ini(cartpole_ini(0.005))
+    runs = tmp_path / "runs"
+    assert es("-f", ini, "-s", 1, "-o", runs).returncode == 0
+    changed = write_ini(cartpole_ini(0.01).replace("nhiddens = 10", "nhiddens = 12"), "new.ini")
+    proc = es("-f", changed, "-s", 1, "-o", runs, "--resume")
     assert proc.returncode == 2
-    assert "[POLICY] nhiddens: 10 in the checkpoint, 12 in" in proc.stderr
-    # A longer budget alone is allowed: the run continues.
-    longer = write_ini(CARTPOLE_INI.format(budget=0.01, symseed=1), name="longer.ini")
-    proc = run_es("-f", longer, "-s", 1, "-o", tmp_path, "--resume")
+    assert "holds the runs of another configuration (test.ini" in proc.stderr
+    # The checkpoint itself says what differs.
+    run = EvolutionRun(load_config(changed), seed=1, outdir=str(runs))
+    with pytest.raises(CheckpointError, match=r"\[POLICY\] nhiddens: 10 in the checkpoint, 12"):
+        run.resume()
+    # A longer budget alone is allowed: the run continues (and the ini copy follows).
+    longer = write_ini(cartpole_ini(0.01), name="longer.ini")
+    proc = es("-f", longer, "-s", 1, "-o", runs, "--resume")
     assert proc.returncode == 0, proc.stderr
-    missing = run_es("-f", longer, "-s", 9, "-o", tmp_path, "--resume")
+    assert [p.name for p in runs.glob("*.ini")] == ["test.ini"]
+    assert "maxmsteps = 0.01" in (runs / "test.ini").read_text()
+    missing = es("-f", longer, "-s", 9, "-o", runs, "--resume")
     assert missing.returncode == 2 and "no checkpoint" in missing.stderr
 
 
@@ -175,11 +218,12 @@ def test_non_finite_observations_get_the_lowest_fitness(write_ini):
         "[POLICY]\nnhiddens = 3\npepisodes = 1\n"
     )
     config = load_config(ini)
-    run = EvolutionRun(
-        config, seed=1, outdir=str(ini.parent), policy=Policy(config, env=SometimesNaN())
-    )
-    report = run.generation()
-    assert report.nonfinite > 0
-    assert f"nonfinite {report.nonfinite}" in report.line()
+    lines = []
+    policy = make_policy(config, env=SometimesNaN())
+    run = EvolutionRun(config, seed=1, outdir=str(ini.parent), policy=policy, progress=lines.append)
+    run.generation()
+    nonfinite = run.recorder.nonfinite
+    assert nonfinite > 0
+    assert lines[-1].endswith(f"nonfinite {nonfinite}")
     assert np.isfinite(run.es.center).all()
-    assert np.isfinite(run.avgfit)
+    assert np.isfinite(run.recorder.stat[4])  # the generation's average fitness

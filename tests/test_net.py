@@ -1,10 +1,13 @@
 """evorobotpy2.net against evonet's recordings, and its own contract."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from conftest import DATA
 from evorobotpy2.net import Evonet
+
+DATA = Path(__file__).resolve().parent / "data"
 
 RECORDINGS = sorted((DATA / "net").glob("net_*.npz"))
 

@@ -3,8 +3,7 @@
 import numpy as np
 import pytest
 
-from evorobotpy2.algorithms.openaies import OpenAIES, centered_ranks, noise_vector
-from evorobotpy2.config import OpenAIESConfig
+from evorobotpy2.algorithms.openaies import OpenAIES, OpenAIESConfig, centered_ranks, noise_vector
 
 
 def test_centered_ranks():

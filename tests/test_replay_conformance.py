@@ -2,18 +2,18 @@
 
 import json
 import re
+from pathlib import Path
 
 import pytest
 
-from conftest import DATA, run_es
-
+DATA = Path(__file__).resolve().parent / "data"
 REPLAY = DATA / "replay"
 EXPECTED = json.loads((REPLAY / "expected.json").read_text())
 
 
 @pytest.mark.parametrize("case", EXPECTED["results"], ids=lambda c: f"seed{c['seed']}")
-def test_replay_of_an_evorobotpy2_genotype(case):
-    proc = run_es(
+def test_replay_of_an_evorobotpy2_genotype(case, es):
+    proc = es(
         "-f", REPLAY / EXPECTED["ini"], "-s", case["seed"], "-t", REPLAY / EXPECTED["genotype"]
     )
     assert proc.returncode == 0, proc.stderr

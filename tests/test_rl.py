@@ -1,36 +1,25 @@
-"""PPO, TD3 and SAC through stable-baselines3, from ini files, measured like OpenAI-ES."""
+"""PPO, TD3 and SAC through stable-baselines3, from ini files, measured, saved and resumed
+like OpenAI-ES."""
 
 import csv
-import importlib.util
+import json
+import signal
+import subprocess
+import sys
+import time
+import zipfile
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import CARTPOLE_INI, run_es
+from evorobotpy2.algorithms.sb3 import schedule
 from evorobotpy2.config import load_config
-from evorobotpy2.errors import ConfigError
+from evorobotpy2.errors import ConfigError, InputError
 from evorobotpy2.results import read_stat
 
-HAVE_SB3 = importlib.util.find_spec("stable_baselines3") is not None
-needs_sb3 = pytest.mark.skipif(not HAVE_SB3, reason="the rl extra is not installed")
-
-PPO_INI = """
-[EXP]
-environment = CartPole-v1
-algo = PPO
-
-[ALGO]
-maxmsteps = {budget}
-evaleach = 5000
-n_steps = 256
-batch_size = 64
-n_epochs = 4
-learning_rate = 0.001
-
-[POLICY]
-pepisodes = 3
-maxsteps = 500
-"""
+pytestmark = pytest.mark.rl
+ES = str(Path(__file__).resolve().parent.parent / "bin" / "es.py")
 
 OFF_POLICY_INI = """
 [EXP]
@@ -38,11 +27,12 @@ environment = Pendulum-v1
 algo = {algo}
 
 [ALGO]
-maxmsteps = 0.0015
+maxmsteps = {budget}
 evaleach = 1000
 learning_starts = 500
 net_arch = 64,64
 activation_fn = relu
+saveeach = {saveeach}
 
 [POLICY]
 pepisodes = 2
@@ -50,80 +40,264 @@ maxsteps = 200
 """
 
 
-def test_unknown_or_bad_hyperparameters_are_clear_errors(write_ini):
-    bad_key = write_ini(PPO_INI.format(budget=0.01).replace("n_epochs = 4", "n_epoch = 4"))
+def rl_run(config, tmp_path):
+    from evorobotpy2 import rl
+
+    return rl.RLRun(config, 1, str(tmp_path), rl.EnvProcesses(False, config.algo.n_envs), None)
+
+
+def test_unknown_or_bad_hyperparameters_are_clear_errors(write_ini, ppo_ini, es):
+    bad_key = write_ini(ppo_ini(0.01).replace("n_epochs = 4", "n_epoch = 4"))
     with pytest.raises(
         ConfigError, match=r"\[ALGO\] n_epoch = 4: unknown key \(did you mean n_epochs\?\)"
     ):
         load_config(bad_key)
-    proc = run_es("-f", bad_key)
+    proc = es("-f", bad_key)
     assert proc.returncode == 2 and "n_epoch" in proc.stderr and "Traceback" not in proc.stderr
-    bad_lr = write_ini(PPO_INI.format(budget=0.01).replace("0.001", "fast"), name="lr.ini")
-    proc = run_es("-f", bad_lr)
+    bad_lr = write_ini(ppo_ini(0.01).replace("0.001", "fast"), name="lr.ini")
+    proc = es("-f", bad_lr)
     assert proc.returncode == 2 and "lin_NUMBER" in proc.stderr
     td3_key = write_ini(
-        OFF_POLICY_INI.format(algo="TD3").replace(
+        OFF_POLICY_INI.format(algo="TD3", budget=0.01, saveeach=60).replace(
             "evaleach = 1000", "evaleach = 1000\nn_steps = 5"
         ),
         name="td3.ini",
     )
-    proc = run_es("-f", td3_key)
+    proc = es("-f", td3_key)
     assert proc.returncode == 2 and "[ALGO] n_steps = 5: unknown key" in proc.stderr
 
 
-def test_linear_schedule_is_expressible(write_ini):
-    cfg = load_config(write_ini(PPO_INI.format(budget=0.01).replace("0.001", "lin_0.004")))
-    assert cfg.algo.learning_rate == "lin_0.004"
+def test_linear_schedules_go_from_their_value_down_to_zero(write_ini, ppo_ini, tmp_path):
+    lin = schedule("lin_0.004")
+    assert (lin(1.0), lin(0.5), lin(0.0)) == (0.004, 0.002, 0.0)
+    assert schedule("0.0003") == 0.0003
+    text = ppo_ini(0.002).replace(
+        "learning_rate = 0.001", "learning_rate = lin_0.004\nclip_range = lin_0.1"
+    )
+    config = load_config(write_ini(text))
+    assert config.algo.learning_rate == "lin_0.004"
+    run = rl_run(config, tmp_path)
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    seen = []
+
+    class Watch(BaseCallback):
+        def _on_rollout_start(self):
+            seen.append(self.model.policy.optimizer.param_groups[0]["lr"])
+
+        def _on_step(self):
+            return True
+
+    try:
+        model = run.model
+        # stable-baselines3 calls the schedules with the progress remaining (1 at the start).
+        assert model.clip_range(0.5) == pytest.approx(0.05)
+        model.learn(total_timesteps=1024, callback=Watch())  # four rollouts of 256 steps
+        end = model.policy.optimizer.param_groups[0]["lr"]
+    finally:
+        run.close()
+    # The rate of each update: at the start, a quarter, half, three quarters, the end.
+    np.testing.assert_allclose(seen + [end], [0.004, 0.003, 0.002, 0.001, 0.0], atol=1e-12)
 
 
-@needs_sb3
-def test_ppo_learns_cartpole_and_replays(write_ini, tmp_path):
-    ini = write_ini(PPO_INI.format(budget=0.02))
-    proc = run_es("-f", ini, "-s", 1, "-o", tmp_path)
+def test_rollout_size_does_not_depend_on_w(write_ini, ppo_ini, es, tmp_path):
+    text = ppo_ini(0.003).replace("evaleach = 5000", "evaleach = 1000\nn_envs = 2")
+    config = load_config(write_ini(text))
+    run = rl_run(config, tmp_path)
+    try:
+        assert run.model.n_steps * run.model.n_envs == 512
+    finally:
+        run.close()
+    proc = es("-f", write_ini(text, "two.ini"), "-s", 1, "-w", 2, "-o", tmp_path / "w2")
     assert proc.returncode == 0, proc.stderr
-    stat = read_stat(str(tmp_path / "statS1.npy"))
+    assert "environments 2 in subprocesses" in proc.stdout
+    assert read_stat(str(tmp_path / "w2" / "statS1.npy"))[-1, 0] >= 3000
+    refused = es("-f", write_ini(ppo_ini(0.003), "one.ini"), "-w", 2, "-o", tmp_path / "x")
+    assert refused.returncode == 2 and "n_envs = 1" in refused.stderr
+
+
+def test_slime_volley_buttons_are_binary_for_rl(write_ini, tmp_path):
+    config = load_config(
+        write_ini(
+            "[EXP]\nenvironment = SlimeVolley-v0\nalgo = PPO\n[ALGO]\nn_steps = 64\n"
+            "batch_size = 32\n[POLICY]\nmaxsteps = 300\n"
+        )
+    )
+    run = rl_run(config, tmp_path)
+    try:
+        import gymnasium as gym
+
+        assert isinstance(run.model.action_space, gym.spaces.MultiBinary)
+        assert type(run.model.policy.action_dist).__name__ == "BernoulliDistribution"
+        ep = run.eval_agent.episode(3)
+        assert ep.finite and ep.steps > 0 and -5 <= ep.reward <= 5
+    finally:
+        run.close()
+
+
+@pytest.mark.slow
+def test_ppo_learns_cartpole_and_replays(ppo_run, es):
+    run, ini, _ = ppo_run
+    stat = read_stat(str(run / "statS1.npy"))
     assert stat.shape[1] == 6 and stat[-1, 0] >= 20000
     assert stat[-1, 2] >= 400  # best post-evaluation: a balancing policy (random: ~20)
-    assert (tmp_path / "bestgS1.zip").exists() and (tmp_path / "bestgS1_vecnormalize.pkl").exists()
-    fit = (tmp_path / "S1.fit").read_text()
+    assert (run / "bestgS1.zip").exists() and (run / "bestgS1_vecnormalize.pkl").exists()
+    fit = (run / "S1.fit").read_text()
     assert fit.startswith("Seed 1 (") and "bestgfit" in fit
-    replay = run_es("-f", ini, "-s", 1, "-t", tmp_path / "bestgS1.zip")
+    replay = es("-f", ini, "-s", 1, "-t", run / "bestgS1.zip")
     assert replay.returncode == 0, replay.stderr
     assert replay.stdout.count("Trial ") == 3
     assert float(replay.stdout.split("Average Fitness ")[1].split()[0]) >= 200
+    alone = es("-t", run / "bestgS1.zip", "-s", 1)  # the ini beside the model
+    assert alone.stdout.splitlines()[1:] == replay.stdout.splitlines()
 
 
-@needs_sb3
-def test_same_seed_same_files(write_ini, tmp_path):
-    ini = write_ini(PPO_INI.format(budget=0.006).replace("evaleach = 5000", "evaleach = 2000"))
-    for out in ("a", "b"):
-        assert run_es("-f", ini, "-s", 3, "-o", tmp_path / out).returncode == 0
-    a, b = (
-        (tmp_path / "a" / "statS3.npy").read_bytes(),
-        (tmp_path / "b" / "statS3.npy").read_bytes(),
+def test_es_and_rl_print_the_same_progress_line_and_write_the_same_files(
+    write_ini, ppo_ini, cartpole_ini, es, tmp_path
+):
+    names = {}
+    lines = {}
+    for algo, text in (("es", cartpole_ini(0.004)), ("ppo", ppo_ini(0.004))):
+        text = text.replace("evaleach = 5000", "evaleach = 2000")
+        proc = es("-f", write_ini(text, f"{algo}.ini"), "-s", 1, "-o", tmp_path / algo)
+        assert proc.returncode == 0, proc.stderr
+        lines[algo] = [x for x in proc.stdout.splitlines() if x.startswith("Seed 1 (")][-1]
+        names[algo] = sorted(p.stem.split(".")[0] for p in (tmp_path / algo).iterdir())
+    pattern = (
+        r"Seed 1 \(\d+\.\d%\) gen \d+ msteps \d+ bestfit \S+ bestgfit \S+ bestsam \S+ "
+        r"avg \S+ weightsize \S+ steps/s \d+ left \S+$"
     )
-    assert a == b
+    assert all(__import__("re").match(pattern, line) for line in lines.values()), lines
+    common = {"bestS1", "bestgS1", "statS1", "S1", "checkpointS1"}
+    assert common <= set(names["es"]) and common <= set(names["ppo"])
 
 
-@needs_sb3
+def test_same_seed_same_files(write_ini, ppo_ini, es, tmp_path):
+    ini = write_ini(ppo_ini(0.006).replace("evaleach = 5000", "evaleach = 2000"))
+    for out in ("a", "b"):
+        assert es("-f", ini, "-s", 3, "-o", tmp_path / out).returncode == 0
+    for name in ("statS3.npy", "S3.fit"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("algo", ["TD3", "SAC"])
-def test_off_policy_algorithms_train_and_replay(write_ini, tmp_path, algo):
-    ini = write_ini(OFF_POLICY_INI.format(algo=algo))
-    proc = run_es("-f", ini, "-s", 1, "-o", tmp_path)
+def test_off_policy_algorithms_train_and_replay(write_ini, es, tmp_path, algo):
+    ini = write_ini(OFF_POLICY_INI.format(algo=algo, budget=0.0015, saveeach=60))
+    proc = es("-f", ini, "-s", 1, "-o", tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert np.isfinite(read_stat(str(tmp_path / "statS1.npy"))[:, 2]).all()
-    replay = run_es("-f", ini, "-s", 1, "-t", tmp_path / "bestgS1.zip")
+    replay = es("-f", ini, "-s", 1, "-t", tmp_path / "bestgS1.zip")
     assert replay.returncode == 0 and "Average Fitness" in replay.stdout
 
 
-@needs_sb3
-def test_analysis_handles_es_and_ppo_folders_side_by_side(write_ini, tmp_path):
-    es_ini = write_ini(CARTPOLE_INI.format(budget=0.01, symseed=1), name="es.ini")
-    ppo_ini = write_ini(PPO_INI.format(budget=0.006), name="ppo.ini")
-    assert run_es("-f", es_ini, "-s", 1, "-n", 2, "-o", tmp_path / "es").returncode == 0
-    assert run_es("-f", ppo_ini, "-s", 1, "-n", 2, "-o", tmp_path / "ppo").returncode == 0
-    from test_analysis import run_bin
+def kill_when(cmd, ready, timeout=300):
+    """Start ``cmd``; SIGKILL it as soon as ``ready()`` holds."""
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + timeout
+    try:
+        while not ready():
+            assert proc.poll() is None, proc.stderr.read().decode()
+            assert time.monotonic() < deadline, "the run never got there"
+            time.sleep(0.02)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
 
+
+def records(path):
+    try:
+        return len(read_stat(str(path)))
+    except (OSError, ValueError):
+        return 0
+
+
+def checkpoint_rows(path):
+    """The statS rows a checkpoint holds (what a resumed run continues from)."""
+    with zipfile.ZipFile(path) as z:
+        stat = json.loads(z.read("state.json"))["recorder"]["stat"]
+    return np.array(stat, dtype=np.float64).reshape(-1, 6)
+
+
+def assert_continues(saved, resumed, whole, budget):
+    """The resumed statS starts with the rows of the checkpoint, which the uninterrupted
+    run wrote too, and reaches the budget with steps that only grow."""
+    assert len(saved) >= 1
+    np.testing.assert_array_equal(resumed[: len(saved)], saved)
+    np.testing.assert_array_equal(whole[: len(saved)], saved)
+    assert len(resumed) > len(saved)
+    assert np.all(np.diff(resumed[:, 0]) > 0) and resumed[-1, 0] >= budget
+    assert np.all(np.diff(resumed[:, 2]) >= 0)  # best-so-far kept across the kill
+
+
+@pytest.mark.slow
+def test_ppo_killed_and_resumed_continues_to_the_budget(write_ini, ppo_ini, es, tmp_path):
+    text = ppo_ini(0.012).replace("evaleach = 5000", "evaleach = 1024\nsaveeach = 0.0005")
+    ini = write_ini(text)
+    assert es("-f", ini, "-s", 2, "-o", tmp_path / "whole").returncode == 0
+    out = tmp_path / "killed"
+    kill_when(
+        [sys.executable, ES, "-f", str(ini), "-s", "2", "-o", str(out)],
+        lambda: records(out / "statS2.npy") >= 3,
+    )
+    saved = checkpoint_rows(out / "checkpointS2.zip")
+    resumed = es("-f", ini, "-s", 2, "-o", out, "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    whole = read_stat(str(tmp_path / "whole" / "statS2.npy"))
+    final = read_stat(str(out / "statS2.npy"))
+    assert_continues(saved, final, whole, 12000)
+    # Not bit-identical (the environments restart their episodes), as documented.
+    assert len(final) == len(whole)
+    replay = es("-t", out / "bestgS2.zip")
+    assert replay.returncode == 0 and "Average Fitness" in replay.stdout
+
+
+@pytest.mark.slow
+def test_td3_resumes_with_its_replay_buffer(write_ini, tmp_path):
+    from evorobotpy2 import rl
+
+    ini = write_ini(OFF_POLICY_INI.format(algo="TD3", budget=0.002, saveeach=60))
+    config = load_config(ini)
+    first = rl_run(config, tmp_path)
+    try:
+        first.model.learn(total_timesteps=1200)
+        first.recorder.record(
+            sample_fitness=0.0, postevaluation=0.0, bestsam=0.0, avgfit=0.0, weightsize=0.0
+        )
+        first.save_checkpoint()
+        stored = first.model.replay_buffer.size()
+        observations = first.model.replay_buffer.observations[:stored].copy()
+    finally:
+        first.close()
+    assert stored == 1200
+    second = rl_run(config, tmp_path)
+    try:
+        second.resume()
+        buffer = second.model.replay_buffer
+        assert buffer.size() == stored
+        np.testing.assert_array_equal(buffer.observations[:stored], observations)
+        assert second.model.num_timesteps == 1200
+        result = second.run()
+        assert result.steps >= 2000
+    finally:
+        second.close()
+    with pytest.raises(InputError):  # another seed's checkpoint is not this run's
+        other = rl.RLRun(config, 5, str(tmp_path), rl.EnvProcesses(False, 1), None)
+        try:
+            other.resume()
+        finally:
+            other.close()
+
+
+def test_analysis_handles_es_and_ppo_folders_side_by_side(
+    write_ini, ppo_ini, cartpole_ini, es, run_bin, tmp_path
+):
+    es_ini = write_ini(cartpole_ini(0.01), name="es.ini")
+    ppo_ini_path = write_ini(ppo_ini(0.006), name="ppo.ini")
+    assert es("-f", es_ini, "-s", 1, "-n", 2, "-o", tmp_path / "es").returncode == 0
+    assert es("-f", ppo_ini_path, "-s", 1, "-n", 2, "-o", tmp_path / "ppo").returncode == 0
     post = tmp_path / "post.csv"
     proc = run_bin("postevaluate.py", tmp_path / "es", tmp_path / "ppo", "-e", 2, "-o", post)
     assert proc.returncode == 0, proc.stderr
@@ -144,16 +318,14 @@ def test_analysis_handles_es_and_ppo_folders_side_by_side(write_ini, tmp_path):
     assert "es vs ppo" in cmp.stdout and (tmp_path / "cmp_box_fitness.png").exists()
 
 
-@pytest.mark.skipif(HAVE_SB3, reason="only meaningful without the rl extra")
-def test_without_the_rl_extra_the_error_says_what_to_install(write_ini):
-    proc = run_es("-f", write_ini(PPO_INI.format(budget=0.01)))
-    assert proc.returncode == 2 and "pip install" in proc.stderr
-
-
-@needs_sb3
-def test_ppo_with_parallel_environments(write_ini, tmp_path):
-    ini = write_ini(PPO_INI.format(budget=0.003).replace("evaleach = 5000", "evaleach = 1000"))
-    proc = run_es("-f", ini, "-s", 1, "-w", 2, "-o", tmp_path)
-    assert proc.returncode == 0, proc.stderr
-    assert "environments 2" in proc.stdout
-    assert read_stat(str(tmp_path / "statS1.npy"))[-1, 0] >= 3000
+def test_without_the_rl_extra_the_error_says_what_to_install(write_ini, ppo_ini, es, tmp_path):
+    # stable-baselines3 made unimportable in the child process, as on a machine without it.
+    hide = tmp_path / "hide"
+    hide.mkdir()
+    (hide / "sitecustomize.py").write_text("import sys\nsys.modules['stable_baselines3'] = None\n")
+    proc = es(
+        "-f", write_ini(ppo_ini(0.01)), "-o", tmp_path / "out", env_extra={"PYTHONPATH": str(hide)}
+    )
+    assert proc.returncode == 2, proc.stderr
+    assert "the rl extra" in proc.stderr and "pip install" in proc.stderr
+    assert "Traceback" not in proc.stderr

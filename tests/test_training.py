@@ -1,15 +1,15 @@
 """OpenAI-ES runs end to end: learning, symseed, determinism, files, replay."""
 
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import CARTPOLE_INI, ROOT, run_es
 from evorobotpy2.config import load_config
 from evorobotpy2.envs import make_env
+from evorobotpy2.evolution import EvolutionRun, training_tasks
 from evorobotpy2.results import STAT_COLUMNS, read_stat
-from evorobotpy2.training import EvolutionRun, training_tasks
 
 
 def initial_observations(task):
@@ -38,27 +38,30 @@ def test_symseed_decides_who_shares_environment_conditions(symseed):
     assert later[0].seed != tasks[0].seed
 
 
-def test_openai_es_learns_cartpole(write_ini, tmp_path):
-    ini = write_ini(CARTPOLE_INI.format(budget=0.06, symseed=1))
-    proc = run_es("-f", ini, "-s", 1, "-o", tmp_path / "out")
-    assert proc.returncode == 0, proc.stderr
+@pytest.mark.slow
+def test_openai_es_learns_cartpole(cartpole_run):
+    run, _, proc = cartpole_run
     lines = [x for x in proc.stdout.splitlines() if x.startswith("Seed 1 (")]
     assert len(lines) > 5
-    assert "bestgfit" in lines[-1] and "steps/s" in lines[-1] and "left" in lines[-1]
-    stat = read_stat(str(tmp_path / "out" / "statS1.npy"))
+    assert re.match(
+        r"Seed 1 \(\d+\.\d%\) gen \d+ msteps \d+ bestfit \S+ bestgfit \S+ bestsam \S+ avg \S+ "
+        r"weightsize \S+ steps/s \d+ left \S+$",
+        lines[-1],
+    )
+    stat = read_stat(str(run / "statS1.npy"))
     assert stat.shape[1] == len(STAT_COLUMNS)
     assert stat[0, 2] < 100  # a random network balances for a few dozen steps at most
     assert stat[-1, 2] >= 450  # the best post-evaluated agent balances (almost) to the limit
     assert stat[-1, 0] >= 60000 and np.all(np.diff(stat[:, 0]) > 0)
     assert np.all(np.diff(stat[:, 2]) >= 0)  # best-so-far never decreases
-    fit = (tmp_path / "out" / "S1.fit").read_text()
+    fit = (run / "S1.fit").read_text()
     assert fit.startswith("Seed 1 (") and "bestgfit" in fit and "paramsize" in fit
 
 
-def test_same_seed_same_files_other_seed_other_files(write_ini, tmp_path):
-    ini = write_ini(CARTPOLE_INI.format(budget=0.01, symseed=0))
+def test_same_seed_same_files_other_seed_other_files(write_ini, cartpole_ini, es, tmp_path):
+    ini = write_ini(cartpole_ini(0.01, symseed=0))
     for out, seed in (("a", 3), ("b", 3), ("c", 4)):
-        assert run_es("-f", ini, "-s", seed, "-o", tmp_path / out).returncode == 0
+        assert es("-f", ini, "-s", seed, "-o", tmp_path / out).returncode == 0
     for name in ("bestS3.npy", "bestgS3.npy", "statS3.npy", "S3.fit"):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
     a = read_stat(str(tmp_path / "a" / "statS3.npy"))
@@ -66,17 +69,18 @@ def test_same_seed_same_files_other_seed_other_files(write_ini, tmp_path):
     assert not np.array_equal(a[:, 1:], c[: len(a), 1:])
 
 
-def test_replications_use_consecutive_seeds(write_ini, tmp_path):
-    ini = write_ini(CARTPOLE_INI.format(budget=0.003, symseed=1))
-    proc = run_es("-f", ini, "-s", 5, "-n", 2, "-o", tmp_path)
+def test_replications_use_consecutive_seeds(write_ini, cartpole_ini, es, tmp_path):
+    ini = write_ini(cartpole_ini(0.003))
+    proc = es("-f", ini, "-s", 5, "-n", 2, "-o", tmp_path / "runs")
     assert proc.returncode == 0, proc.stderr
-    for seed in (5, 6):
-        assert (tmp_path / f"bestgS{seed}.npy").exists()
-        assert (tmp_path / f"S{seed}.fit").exists()
+    assert [int(s) for s in re.findall(r"^OpenAI-ES: seed (\d+)", proc.stdout, re.M)] == [5, 6]
+    stats = [read_stat(str(tmp_path / "runs" / f"statS{seed}.npy")) for seed in (5, 6)]
+    assert not np.array_equal(stats[0][0, 1:], stats[1][0, 1:])  # two different runs
+    assert (tmp_path / "runs" / "test.ini").read_text() == ini.read_text()  # the ini copy
 
 
-def test_genotype_files_hold_the_normalisation_vector(write_ini, tmp_path):
-    ini = write_ini(CARTPOLE_INI.format(budget=0.01, symseed=1))
+def test_genotype_files_hold_the_normalisation_vector(write_ini, cartpole_ini, tmp_path):
+    ini = write_ini(cartpole_ini(0.01))
     run = EvolutionRun(load_config(ini), seed=2, outdir=str(tmp_path))
     run.run()
     best = np.load(tmp_path / "bestgS2.npy")
@@ -85,10 +89,10 @@ def test_genotype_files_hold_the_normalisation_vector(write_ini, tmp_path):
     assert np.all(stds > 0) and not np.all(stds == 1.0)  # normalisation data was collected
 
 
-def test_replay_round_trip(write_ini, tmp_path):
-    ini = write_ini(CARTPOLE_INI.format(budget=0.06, symseed=1))
-    assert run_es("-f", ini, "-s", 1, "-o", tmp_path).returncode == 0
-    proc = run_es("-f", ini, "-s", 1, "-t", tmp_path / "bestgS1.npy")
+@pytest.mark.slow
+def test_replay_round_trip(cartpole_run, es):
+    run, ini, _ = cartpole_run
+    proc = es("-f", ini, "-s", 1, "-t", run / "bestgS1.npy")
     assert proc.returncode == 0, proc.stderr
     lines = proc.stdout.strip().splitlines()
     trials = [x for x in lines if x.startswith("Trial ")]
@@ -99,51 +103,73 @@ def test_replay_round_trip(write_ini, tmp_path):
     assert average == pytest.approx(np.mean(fits), abs=1e-3)
     assert average >= 200  # a random network: about 20
     # evorobotpy2's -p -g spelling gives the same replay.
-    again = run_es("-f", ini, "-s", 1, "-p", "-g", tmp_path / "bestgS1.npy")
+    again = es("-f", ini, "-s", 1, "-p", "-g", run / "bestgS1.npy")
     assert again.stdout == proc.stdout
 
 
-def test_replay_of_a_genotype_that_does_not_fit(write_ini, tmp_path):
-    ini = write_ini(CARTPOLE_INI.format(budget=0.01, symseed=1))
+@pytest.mark.slow
+def test_replay_without_f_uses_the_ini_beside_the_genotype(cartpole_run, es, tmp_path):
+    run, ini, _ = cartpole_run
+    with_f = es("-f", ini, "-s", 2, "-t", run / "bestgS1.npy")
+    alone = es("-s", 2, "-t", "bestgS1.npy", cwd=run)
+    assert alone.returncode == 0, alone.stderr
+    first, rest = alone.stdout.split("\n", 1)
+    assert first == "using ./cartpole.ini" and rest == with_f.stdout
+    pg = es("-s", 2, "-p", "-g", run / "bestgS1.npy")
+    assert pg.stdout.splitlines()[1:] == with_f.stdout.splitlines()
+    # No ini beside the file, or two of them: a clear error naming them.
+    lonely = tmp_path / "lonely"
+    lonely.mkdir()
+    (lonely / "bestgS1.npy").write_bytes((run / "bestgS1.npy").read_bytes())
+    proc = es("-t", lonely / "bestgS1.npy")
+    assert proc.returncode == 2 and "no .ini file in" in proc.stderr
+    (lonely / "a.ini").write_text(ini.read_text())
+    (lonely / "b.ini").write_text(ini.read_text())
+    proc = es("-t", lonely / "bestgS1.npy")
+    assert proc.returncode == 2 and "2 .ini files" in proc.stderr and "a.ini, b.ini" in proc.stderr
+
+
+def test_replay_of_a_genotype_that_does_not_fit(write_ini, cartpole_ini, es, tmp_path):
+    ini = write_ini(cartpole_ini(0.01))
     np.save(tmp_path / "wrong.npy", np.zeros(17))
-    proc = run_es("-f", ini, "-t", tmp_path / "wrong.npy")
+    proc = es("-f", ini, "-t", tmp_path / "wrong.npy")
     assert proc.returncode == 2
     assert "holds 17 values" in proc.stderr and "needs 80" in proc.stderr
     assert "Traceback" not in proc.stderr
-    missing = run_es("-f", ini, "-t", tmp_path / "absent.npy")
+    missing = es("-f", ini, "-t", tmp_path / "absent.npy")
     assert missing.returncode == 2 and "not found" in missing.stderr
 
 
-def test_render_without_display_exits_1(write_ini, tmp_path, monkeypatch):
-    ini = write_ini(CARTPOLE_INI.format(budget=0.01, symseed=1))
+def test_render_without_display_exits_1(write_ini, cartpole_ini, es, tmp_path):
+    ini = write_ini(cartpole_ini(0.01))
     np.save(tmp_path / "g.npy", np.zeros(80))
-    monkeypatch.delenv("DISPLAY", raising=False)
-    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
-    proc = run_es("-f", ini, "-t", tmp_path / "g.npy", "--render")
+    proc = es("-f", ini, "-t", tmp_path / "g.npy", "--render")
     assert proc.returncode == 1
     assert "display" in proc.stderr and "Traceback" not in proc.stderr
 
 
-SHIPPED = sorted(p for p in (ROOT / "ini").glob("*.ini"))
+SHIPPED = sorted((Path(__file__).resolve().parent.parent / "ini").glob("*.ini"))
 
 
 @pytest.mark.parametrize("ini", SHIPPED, ids=lambda p: p.stem)
-def test_shipped_ini_files_train(ini, tmp_path):
+def test_shipped_ini_files_train(ini, es, tmp_path):
     """Every ini in ini/ loads and trains (one or two small generations) and replays."""
-    text = ini.read_text()
-    for key, value in (
-        ("maxmsteps", "0.001"),
-        ("sampleSize", "2"),
-        ("maxsteps", "300"),
-        ("pepisodes", "2"),
-    ):
-        text = re.sub(rf"(?im)^{key}\s*=.*$", f"{key} = {value}", text)
-    text = re.sub(r"(?im)^episodes\s*=\s*(\d+)", lambda m: f"episodes = {min(int(m[1]), 2)}", text)
     short = tmp_path / ini.name
-    short.write_text(text)
-    proc = run_es("-f", short, "-s", 1, "-o", tmp_path)
+    config = load_config(ini, optional={"maxmsteps": "0.001", "sampleSize": "2"})
+    config = load_config(
+        ini,
+        optional={
+            "maxmsteps": "0.001",
+            "sampleSize": "2",
+            "maxsteps": "300",
+            "pepisodes": "2",
+            "episodes": str(min(config.policy.episodes, 2)),
+        },
+    )
+    short.write_text(config.ini_text())
+    proc = es("-f", short, "-s", 1, "-o", tmp_path / "run")
     assert proc.returncode == 0, proc.stderr
-    assert (tmp_path / "bestgS1.npy").exists() and (tmp_path / "statS1.npy").exists()
-    replay = run_es("-f", short, "-s", 1, "-t", tmp_path / "bestgS1.npy")
+    assert read_stat(str(tmp_path / "run" / "statS1.npy"))[-1, 0] >= 1000
+    replay = es("-f", short, "-s", 1, "-t", tmp_path / "run" / "bestgS1.npy")
     assert replay.returncode == 0, replay.stderr
-    assert "Average Fitness" in replay.stdout
+    assert replay.stdout.count("Trial ") == 2 and "Average Fitness" in replay.stdout

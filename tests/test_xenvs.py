@@ -1,6 +1,8 @@
 """xenvs locomotors: conformance with pybullet_envs' recordings, seeding, info, rendering,
 independence of several environments, gymnasium's checker."""
 
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 import pybullet as pb
@@ -8,7 +10,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import xenvs
-from conftest import DATA
+
+DATA = Path(__file__).resolve().parent / "data"
 
 RECORDINGS = sorted((DATA / "env").glob("*.npz"))
 

@@ -73,28 +73,79 @@ def test_check_env_and_headless_rendering(env_id):
         env.close()
 
 
-def play(env, seed=None, policy=None):
+def play(env, seed=None, policy=None, steps=None):
+    """One episode (or its first ``steps`` steps); returns (total reward, last info, ended)."""
     obs, info = env.reset(seed=seed)
     total = 0.0
-    while True:
+    for _ in range(steps or 10**9):
         action = policy(obs) if policy else np.array([1.0, -1.0, 1.0], np.float32)
         obs, reward, terminated, truncated, info = env.step(action)
         total += reward
         if terminated or truncated:
-            return total, info
+            return total, info, "terminated" if terminated else "truncated"
+    return total, info, "cut"
 
 
 def mirrored(launches):
     return [(-vx, vy) for vx, vy in launches]
 
 
-def test_symmetric_version_mirrors_the_launches_of_odd_episodes():
+STILL = lambda obs: np.zeros(3, np.float32)  # noqa: E731 - stands still: long rallies
+
+
+def assert_serves_paired(launches):
+    assert len(launches) >= 2
+    for k in range(1, len(launches), 2):
+        assert launches[k] == mirrored([launches[k - 1]])[0]
+    evens = launches[0::2]
+    assert len(set(evens)) == len(evens)  # the even serves are drawn, not repeated
+    for vx, vy in launches:
+        assert -20 <= vx <= 20 and 10 <= vy <= 25
+
+
+@pytest.mark.parametrize("policy", [None, STILL], ids=["loses-fast", "stands-still"])
+def test_serve_pairing_mirrors_every_odd_serve_of_a_game(policy):
+    env = make("SlimeVolleySymmetric-v0")  # pairing="serves" by default
+    try:
+        _, info, how = play(env, seed=11, policy=policy)
+        assert how == "terminated"
+        assert_serves_paired(info["launches"])
+        _, again, _ = play(env, policy=policy)  # the next game pairs its own serves
+        assert_serves_paired(again["launches"])
+        assert again["launches"][0] not in (info["launches"][0], mirrored(info["launches"])[0])
+    finally:
+        env.close()
+
+
+def test_serve_pairing_holds_when_the_time_limit_ends_the_game():
+    env = make("SlimeVolleySymmetric-v0", max_episode_steps=400)
+    try:
+        _, info, how = play(env, seed=3, policy=STILL)
+        assert how == "truncated"
+        assert_serves_paired(info["launches"])
+    finally:
+        env.close()
+
+
+def test_serve_pairing_balances_the_sides_of_every_game():
     env = make("SlimeVolleySymmetric-v0")
     try:
-        _, first = play(env, seed=11)
-        _, second = play(env)
-        _, third = play(env)
-        _, fourth = play(env)
+        for seed in range(6):
+            _, info, _ = play(env, seed=seed)
+            played = info["launches"][:-1]  # the launch after the last point is not played
+            towards_agent = sum(vx > 0 for vx, _ in played)
+            assert abs(2 * towards_agent - len(played)) <= 1
+    finally:
+        env.close()
+
+
+def test_episode_pairing_mirrors_the_previous_episode():
+    env = make("SlimeVolleySymmetric-v0", pairing="episodes")
+    try:
+        _, first, _ = play(env, seed=11)
+        _, second, _ = play(env)
+        _, third, _ = play(env)
+        _, fourth, _ = play(env)
     finally:
         env.close()
     assert (first["episode"], second["episode"], third["episode"]) == (0, 1, 2)
@@ -102,38 +153,73 @@ def test_symmetric_version_mirrors_the_launches_of_odd_episodes():
     n = min(len(a), len(b))
     assert n >= 5
     assert b[:n] == mirrored(a[:n])
-    assert third["launches"][0] != mirrored(b[:1])[0]  # a new pair starts at random
+    assert third["launches"][0] not in (a[0], b[0])  # a new pair starts at random
     m = min(len(third["launches"]), len(fourth["launches"]))
     assert fourth["launches"][:m] == mirrored(third["launches"][:m])
-    for vx, vy in a:
-        assert -20 <= vx <= 20 and 10 <= vy <= 25
+    assert a[1] != mirrored(a[:1])[0]  # serves are not paired within a game here
 
 
-def test_extra_launches_of_an_odd_episode_are_random():
-    env = make("SlimeVolleySymmetric-v0")
+def test_episode_pairing_mirrors_an_episode_cut_by_the_time_limit():
+    env = make("SlimeVolleySymmetric-v0", pairing="episodes", max_episode_steps=300)
     try:
-        # Episode 0 ends fast (always jumping towards the net loses quickly); episode 1
-        # stands still, which plays other points.
-        _, first = play(env, seed=5)
-        _, second = play(env, policy=lambda obs: np.zeros(3, np.float32))
+        _, first, how = play(env, seed=5, policy=STILL)
+        assert how == "truncated"
+        _, second, _ = play(env, policy=STILL)
     finally:
         env.close()
     a, b = first["launches"], second["launches"]
-    n = min(len(a), len(b))
-    assert b[:n] == mirrored(a[:n])
-    if len(b) > len(a):
-        assert b[len(a)] != mirrored(a)[-1]
+    assert len(a) >= 2
+    assert b[: len(a)] == mirrored(a)[: len(b)]
+
+
+def test_the_stale_launch_defect_is_gone():
+    # One environment: seed 1 for a whole game, then seed 2 cut after 50 steps by the
+    # caller: the next episode mirrors seed 2's launches, not seed 1's.
+    env = make("SlimeVolleySymmetric-v0", pairing="episodes")
+    try:
+        _, one, how = play(env, seed=1)
+        assert how == "terminated"
+        _, two, how = play(env, seed=2, steps=50)
+        assert how == "cut"
+        _, after, _ = play(env)
+    finally:
+        env.close()
+    assert after["episode"] == 1
+    assert after["launches"][0] == mirrored(two["launches"])[0]
+    assert after["launches"][0] != mirrored(one["launches"])[0]
+
+
+def test_a_seeded_reset_in_the_middle_of_a_pair_starts_a_new_pair():
+    env = make("SlimeVolleySymmetric-v0", pairing="episodes")
+    try:
+        _, first, _ = play(env, seed=7)
+        _, fresh, _ = play(env, seed=8)  # would have been the odd episode of seed 7's pair
+        _, partner, _ = play(env)
+        _, alone, _ = play(env, seed=8)
+    finally:
+        env.close()
+    assert fresh["episode"] == 0 and partner["episode"] == 1
+    assert fresh["launches"][0] != mirrored(first["launches"])[0]
+    assert fresh["launches"] == alone["launches"]  # as if seed 7 had never been played
+    n = min(len(fresh["launches"]), len(partner["launches"]))
+    assert partner["launches"][:n] == mirrored(fresh["launches"][:n])
+
+
+def test_an_unknown_pairing_is_refused():
+    with pytest.raises(ValueError, match="pairing must be one of serves, episodes"):
+        make("SlimeVolleySymmetric-v0", pairing="games")
 
 
 def test_standard_version_never_mirrors_and_is_seeded():
     env = make("SlimeVolley-v0")
     try:
-        r1, first = play(env, seed=11)
-        _, second = play(env)
-        r1_again, again = play(env, seed=11)
+        r1, first, _ = play(env, seed=11)
+        _, second, _ = play(env)
+        r1_again, again, _ = play(env, seed=11)
     finally:
         env.close()
     assert second["launches"][0] != mirrored(first["launches"])[0]
+    assert first["launches"][1] != mirrored(first["launches"])[0]
     assert again["launches"] == first["launches"] and r1_again == r1
     assert first["lives"] == 0 or first["opponent_lives"] == 0
     assert -5 <= r1 <= 5

@@ -80,4 +80,4 @@ def register_others() -> list[str]:
 
 
 LOCOMOTOR_IDS = register_all()
-ENV_IDS = LOCOMOTOR_IDS + register_others()
+register_others()

@@ -1,28 +1,44 @@
 """SlimeVolley: the ``slimevolleygym`` game through the gymnasium API, standard and symmetric.
 
-The trained agent plays the right side against the package's built-in baseline policy (a
-tiny fixed RNN), as in the package and in Milano & Nolfi's study.
+The trained agent plays against the package's built-in baseline policy (a tiny fixed RNN),
+as in the package and in Milano & Nolfi's study. The package controls its right-hand slime
+and the study speaks of the left one; the game is the same seen in a mirror (observations
+are given from each agent's own point of view), so nothing depends on the side.
 
 - Action space: ``Box(-1, 1, (3,))``: forward, backward, jump, each pressed when its value
   is > 0 (the package's own reading of a float action), so continuous policies use it as is.
+  ``metadata["button_actions"]`` says so, and the RL side gives its policies a
+  ``MultiBinary(3)`` space (three coin flips) through a wrapper.
 - Observation space: ``Box(..., (12,))`` float32: the package's 12 state values (agent,
   ball and opponent positions and speeds, from the agent's point of view, divided by 10).
 - Reward: +1 when the opponent misses the ball, −1 when the agent does.
 - Episode end: terminated when a side has lost its 5 lives; truncated after 3000 steps.
-- Seeding: ``reset(seed=s)`` seeds gymnasium's ``np_random``, from which every ball launch
-  is drawn (the package's uniform(−20, 20) horizontal and uniform(10, 25) vertical speed);
-  the baseline policy's state is reset with every episode, so that an episode depends on its
-  seed only.
-- ``SlimeVolleySymmetric-v0``: episodes come in pairs, counted from the last
-  ``reset(seed=...)``. Even episodes (0, 2, ...) launch the ball at random; in the odd
-  episode that follows, the k-th launch is the mirror image of the k-th launch of the
-  previous episode (horizontal speed negated, vertical kept); launches beyond those of the
-  previous episode are random.
-- ``info``: ``launches`` (the (vx, vy) launches of this episode so far), ``episode``
-  (index since the last seeded reset), ``lives`` and ``opponent_lives``.
+- Serves: every point starts with the ball launched from above the net with a horizontal
+  speed drawn from uniform(−20, 20) (its sign says to which side) and a vertical one from
+  uniform(10, 25), as in the package. The launch drawn after a game's last point is never
+  played.
+- Seeding: ``reset(seed=s)`` seeds gymnasium's ``np_random``, from which every launch is
+  drawn; ``reset()`` continues the generator. The baseline policy's state is reset with
+  every episode, so that an episode depends on its seed only.
+- ``SlimeVolleySymmetric-v0``: launches come in mirrored pairs (the second of a pair keeps
+  the vertical speed and negates the horizontal one: same speed, angle turned by 180°), so
+  that both sides receive as many balls at the same angles. ``pairing`` says what is paired:
+
+  - ``"serves"`` (default): serve 2k+1 of a game is the mirror image of serve 2k. Every game
+    is balanced on its own (the played serves to each side differ by at most one),
+    whatever the agents do and however many episodes an evaluation has. This is the
+    reading of the study that fits its appendix (one episode per evaluation).
+  - ``"episodes"``: episodes come in pairs, counted from the last ``reset(seed=...)``,
+    which always starts a new pair. Even episodes (0, 2, ...) launch at random; in the odd
+    episode that follows, the k-th launch mirrors the k-th launch of the episode before,
+    however that one ended (lost lives, the time limit, or a reset before its end);
+    launches beyond those are random. Needs two episodes per evaluation.
+- ``info``: ``launches`` (the (vx, vy) launches of this episode so far, the one in play
+  last), ``episode`` (index since the last seeded reset), ``lives`` and ``opponent_lives``.
 - Rendering: ``rgb_array`` (drawn with the package's pixel renderer, no display needed) and
   ``human`` (the same frames in a pygame window).
-- Versions: v0.
+- Versions: v0. (Before the serve pairing existed, ``SlimeVolleySymmetric-v0`` paired
+  episodes only, and an episode cut by the time limit was not recorded for its pair.)
 
 The package needs the old ``gym`` at import time: it is imported when an environment is
 first made, with gym's import-time notices kept out of the user's output.
@@ -37,6 +53,9 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+
+PAIRINGS = ("serves", "episodes")
+Launch = tuple[float, float]
 
 _module = None
 
@@ -56,49 +75,69 @@ def load_slimevolley():
     return _module
 
 
+def mirror(launch: Launch) -> Launch:
+    return (-launch[0], launch[1])
+
+
 class _Launcher:
     """Stands in for the game's random generator: draws, records and mirrors launches.
 
-    The game asks for ``uniform(-20, 20)`` then ``uniform(10, 25)`` at every launch.
+    The game asks for ``uniform(-20, 20)`` then ``uniform(10, 25)`` at every launch. A
+    launch that mirrors another draws nothing from the generator.
     """
 
     def __init__(self) -> None:
         self.rng: np.random.Generator | None = None
-        self.mirror: list[tuple[float, float]] = []
-        self.launches: list[tuple[float, float]] = []
-        self._vx: float | None = None
+        self.launches: list[Launch] = []
+        self._template: list[Launch] = []
+        self._pair_serves = False
+        self._pending: Launch | None = None
 
-    def start_episode(self, rng: np.random.Generator, mirror: list[tuple[float, float]]) -> None:
-        self.rng, self.mirror, self.launches, self._vx = rng, mirror, [], None
+    def start_episode(
+        self, rng: np.random.Generator, *, pair_serves: bool, template: list[Launch]
+    ) -> None:
+        """Launches of the next episode: serve pairs within it, or mirrors of ``template``."""
+        self.rng, self._pair_serves, self._template = rng, pair_serves, template
+        self.launches, self._pending = [], None
+
+    def _next_launch(self, low: float, high: float) -> Launch:
+        k = len(self.launches)
+        if self._pair_serves and k % 2 == 1:
+            return mirror(self.launches[k - 1])
+        if k < len(self._template):
+            return mirror(self._template[k])
+        assert self.rng is not None
+        vx = float(self.rng.uniform(low=low, high=high))
+        return vx, float(self.rng.uniform(low=10.0, high=25.0))
 
     def uniform(self, low: float, high: float) -> float:
         if self.rng is None:  # the game's construction: a placeholder never played
             return 0.5 * (low + high)
-        k = len(self.launches)
-        if self._vx is None:  # horizontal speed
-            if k < len(self.mirror):
-                self._vx = -self.mirror[k][0]
-            else:
-                self._vx = float(self.rng.uniform(low=low, high=high))
-            return self._vx
-        vy = self.mirror[k][1] if k < len(self.mirror) else float(self.rng.uniform(low, high))
-        self.launches.append((self._vx, vy))
-        self._vx = None
-        return vy
+        if self._pending is None:  # the horizontal speed: the game asks for it first
+            self._pending = self._next_launch(low, high)
+            return self._pending[0]
+        launch, self._pending = self._pending, None
+        self.launches.append(launch)
+        return launch[1]
 
 
 class SlimeVolleyEnv(gym.Env):
-    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50, "button_actions": True}
 
-    def __init__(self, render_mode: str | None = None, symmetric: bool = False) -> None:
+    def __init__(
+        self, render_mode: str | None = None, symmetric: bool = False, pairing: str = "serves"
+    ) -> None:
         if render_mode not in (None, "human", "rgb_array"):
             raise ValueError(
                 f"render_mode must be None, 'human' or 'rgb_array', got {render_mode!r}"
             )
+        if pairing not in PAIRINGS:
+            raise ValueError(f"pairing must be one of {', '.join(PAIRINGS)}, got {pairing!r}")
         sv = load_slimevolley()
         self._sv = sv
         self.render_mode = render_mode
         self.symmetric = symmetric
+        self.pairing = pairing
         self._game_env = sv.SlimeVolleyEnv()
         self._game_env.t_limit = 1 << 62  # gymnasium's TimeLimit truncates (3000 steps)
         self._launcher = _Launcher()
@@ -107,16 +146,21 @@ class SlimeVolleyEnv(gym.Env):
         high = np.full(12, np.finfo(np.float32).max, dtype=np.float32)
         self.observation_space = gym.spaces.Box(-high, high, dtype=np.float32)
         self._episode = -1
-        self._previous: list[tuple[float, float]] = []
         self._window = None
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
+        # The episode that ends here, however it ended, is the one an odd episode mirrors.
+        previous = self._launcher.launches
         self._episode = 0 if seed is not None or self._episode < 0 else self._episode + 1
-        odd = self.symmetric and self._episode % 2 == 1
-        self._launcher.start_episode(self.np_random, self._previous if odd else [])
+        mirror_previous = self.symmetric and self.pairing == "episodes" and self._episode % 2 == 1
+        self._launcher.start_episode(
+            self.np_random,
+            pair_serves=self.symmetric and self.pairing == "serves",
+            template=list(previous) if mirror_previous else [],
+        )
         self._game_env.policy.reset()
         obs = self._game_env.reset()
         if self.render_mode == "human":
@@ -130,8 +174,6 @@ class SlimeVolleyEnv(gym.Env):
         obs, reward, _, _ = self._game_env.step(a)
         game = self._game_env.game
         terminated = game.agent_left.life <= 0 or game.agent_right.life <= 0
-        if terminated:
-            self._previous = list(self._launcher.launches)
         if self.render_mode == "human":
             self._show()
         return (

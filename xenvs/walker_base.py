@@ -92,21 +92,23 @@ class StepTerms:
     action: Sequence[float]  # as given (float32 values, not clipped)
 
 
+VERSIONS = ("v0", "v5")  # v0: pybullet_envs' rewards; v5: evorobotpy2's, no upright bonus
+
+
 class WalkerBulletEnv(gym.Env):
     """Base class; subclasses give ``robot`` (a :class:`RobotSpec`), the ``alive_bonus``, the
     reward of each version, and the termination rule."""
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 60}
     robot: RobotSpec
-    versions: tuple[str, ...] = ("v0", "v5")
 
     def __init__(self, render_mode: str | None = None, version: str = "v0") -> None:
         if render_mode not in (None, "human", "rgb_array"):
             raise ValueError(
                 f"render_mode must be None, 'human' or 'rgb_array', got {render_mode!r}"
             )
-        if version not in self.versions:
-            raise ValueError(f"version must be one of {self.versions}, got {version!r}")
+        if version not in VERSIONS:
+            raise ValueError(f"version must be one of {', '.join(VERSIONS)}, got {version!r}")
         self.render_mode = render_mode
         self.version = version
         self._client = -1

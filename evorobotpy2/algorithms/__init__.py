@@ -1,44 +1,60 @@
 """The algorithm registry: ``[EXP] algo`` names an entry here.
 
-Each entry gives the dataclass of its ``[ALGO]`` section and the function that trains with
-it. Entries import their implementation lazily so that an optional dependency (an RL
-library, say) is needed only by the runs that use it.
+An entry gives the dataclass of its ``[ALGO]`` section, which ``[POLICY]`` kinds it can
+train, how its agents are saved, and the module that implements it. That module is
+imported only when a run, a replay or an analysis needs it (so that an optional dependency,
+an RL library say, is needed only by the runs that use it), and provides the same three
+functions for every algorithm:
+
+- ``workers(config, n, argv)``: a context manager for ``-w n``; it yields what ``train``
+  takes as ``workers``, or None in a process that has nothing more to do (an MPI worker
+  rank once the root is done, or the parent of a relaunched command);
+- ``train(config, seed, outdir, *, workers, progress, resume) -> RunResult``;
+- ``load_agent(config, path, render_mode=None) -> Agent`` (see :mod:`evorobotpy2.agents`).
 """
 
 from __future__ import annotations
 
 import importlib
-from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from types import ModuleType
 
-from ..config import OpenAIESConfig
-from .rl_config import PPOConfig, SACConfig, TD3Config
+from .openaies import OpenAIESConfig
+from .sb3 import PPOConfig, SACConfig, TD3Config
 
 
 @dataclass(frozen=True)
 class AlgorithmSpec:
     name: str
     config_class: type
-    trainer: str  # "module:function", imported when a run starts
+    module: str  # the implementation: workers(), train(), load_agent()
+    policy_kinds: tuple[str, ...]  # [POLICY] kinds it trains (the first is the default)
+    agent_suffix: str  # of bestS/bestgS files
+    checkpoint_suffix: str
     aliases: tuple[str, ...] = ()
-    family: str = "es"  # "es": evolved evonet genotypes; "rl": stable-baselines3 models
 
-    def load_trainer(self) -> Callable[..., Any]:
-        module, func = self.trainer.split(":")
-        return getattr(importlib.import_module(module), func)
+    def implementation(self) -> ModuleType:
+        return importlib.import_module(self.module)
 
 
 ALGORITHMS: dict[str, AlgorithmSpec] = {
     "OpenAI-ES": AlgorithmSpec(
         name="OpenAI-ES",
         config_class=OpenAIESConfig,
-        trainer="evorobotpy2.training:train_es",
+        module="evorobotpy2.evolution",
+        policy_kinds=("evonet",),
+        agent_suffix=".npy",
+        checkpoint_suffix=".npz",
         aliases=("openaies", "openai_es", "es"),
     ),
     **{
         name: AlgorithmSpec(
-            name=name, config_class=cls, trainer="evorobotpy2.rl:train_rl", family="rl"
+            name=name,
+            config_class=cls,
+            module="evorobotpy2.rl",
+            policy_kinds=("sb3",),
+            agent_suffix=".zip",
+            checkpoint_suffix=".zip",
         )
         for name, cls in (("PPO", PPOConfig), ("TD3", TD3Config), ("SAC", SACConfig))
     },

@@ -11,16 +11,52 @@ Fitnesses are turned into centered ranks in [-0.5, 0.5]; the gradient is
 
 from __future__ import annotations
 
+import typing
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..config import OpenAIESConfig
+from ..schema import key
 
 ADAM_BETA1 = 0.9
 ADAM_BETA2 = 0.999
 ADAM_EPSILON = 1e-8
 WEIGHT_DECAY = 0.005
+
+
+@dataclass
+class OpenAIESConfig:
+    """[ALGO] for algo = OpenAI-ES (Salimans et al. 2017, as in evorobotpy2's openaies.py)."""
+
+    SECTION: typing.ClassVar[str] = "ALGO"
+
+    maxmsteps: float = key(
+        1.0,
+        "budget in millions of environment steps, post-evaluation included "
+        "(a decimal is fine: 0.05 is 50,000 steps)",
+        low=0,
+        low_open=True,
+    )
+    stepsize: float = key(0.01, "Adam learning rate", low=0, low_open=True)
+    noisestddev: float = key(
+        0.02, "std of the parameter perturbations", ini="noiseStdDev", low=0, low_open=True
+    )
+    samplesize: int = key(
+        20, "number of mirrored pairs per generation (popsize / 2)", ini="sampleSize", low=1
+    )
+    wdecay: int = key(0, "1: weight decay (adds 0.005 * center to the gradient)", choices=(0, 1))
+    symseed: int = key(
+        1,
+        "1: super-symmetric, both members of a mirrored pair meet the same environment seeds; "
+        "0: standard, every individual gets its own seeds",
+        choices=(0, 1),
+    )
+    saveeach: float = key(
+        60.0,
+        "save the output files every this many minutes (a decimal is fine)",
+        low=0,
+        low_open=True,
+    )
 
 
 def noise_vector(run_seed: int, generation: int, pair: int, nparams: int) -> np.ndarray:

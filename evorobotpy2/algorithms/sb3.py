@@ -1,21 +1,34 @@
 """[ALGO] sections of the reinforcement-learning algorithms (stable-baselines3's PPO, TD3,
-SAC). Keys are stable-baselines3's hyperparameter names; their defaults are
-stable-baselines3's. Nothing here imports stable-baselines3."""
+SAC), and their translation into stable-baselines3's keyword arguments.
+
+Keys are stable-baselines3's hyperparameter names; their defaults are stable-baselines3's.
+Nothing here imports stable-baselines3 or torch (reading an ini must not need them).
+"""
 
 from __future__ import annotations
 
 import typing
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
-from ..config import key
+from ..schema import key
 
 
 def parse_schedule(text: str) -> tuple[str, float]:
-    """'0.0003' -> ('constant', 3e-4); 'lin_0.004' -> ('linear', 0.004): rl-baselines3-zoo's
+    """'0.0003' -> ('constant', 3e-4); 'lin_0.004' -> ('linear', 0.004): rl-baselines-zoo's
     linear schedule, from the value at the start down to 0 at the end of training."""
     text = text.strip()
     kind, number = ("linear", text[4:]) if text.startswith("lin_") else ("constant", text)
     return kind, float(number)
+
+
+def schedule(text: str) -> float | Callable[[float], float]:
+    """A constant, or stable-baselines3's schedule of the remaining progress (1 -> 0)."""
+    kind, value = parse_schedule(text)
+    if kind == "constant":
+        return value
+    return lambda progress_remaining: progress_remaining * value
 
 
 def _check_schedule(value: str) -> str | None:
@@ -23,7 +36,7 @@ def _check_schedule(value: str) -> str | None:
         _, v = parse_schedule(value)
     except ValueError:
         return "expected a number or lin_NUMBER (a linear schedule from NUMBER down to 0)"
-    return None if v > 0 else "the learning rate must be > 0"
+    return None if v > 0 else "must be > 0"
 
 
 def parse_net_arch(text: str) -> list[int]:
@@ -60,14 +73,25 @@ class RLCommonConfig:
         low=1,
     )
     saveeach: float = key(
-        60.0, "kept for compatibility: RL runs save at every post-evaluation", low=0, low_open=True
+        60.0,
+        "write a checkpoint (for --resume) every this many minutes (a decimal is fine)",
+        low=0,
+        low_open=True,
+    )
+    n_envs: int = key(
+        1,
+        "environments collecting experience side by side (a rollout is n_steps from each); "
+        "-w N runs them in N processes",
+        low=1,
     )
     normalize: int = key(
         1,
         "1: running observation normalisation (VecNormalize), saved with the model",
         choices=(0, 1),
     )
-    normalize_reward: int = key(0, "1: VecNormalize also scales the rewards", choices=(0, 1))
+    normalize_reward: int = key(
+        0, "1: VecNormalize also scales the rewards (training only)", choices=(0, 1)
+    )
     learning_rate: str = key(
         "0.0003", "a number, or lin_NUMBER for a linear schedule down to 0", check=_check_schedule
     )
@@ -78,6 +102,28 @@ class RLCommonConfig:
     )
     activation_fn: str = key("tanh", "hidden activation", choices=("tanh", "relu"))
     weight_decay: float = key(0.0, "weight decay of the Adam optimiser", low=0)
+    threads: int = key(
+        1,
+        "torch threads of the training process (1: runs and environment processes that "
+        "share the cores do not oversubscribe them)",
+        low=1,
+    )
+
+    def sb3_kwargs(self, activations: dict[str, Any]) -> dict[str, Any]:
+        """stable-baselines3's keyword arguments (``activations`` maps activation names to
+        torch classes, so that this module needs no torch)."""
+        policy_kwargs: dict[str, Any] = {
+            "net_arch": parse_net_arch(self.net_arch),
+            "activation_fn": activations[self.activation_fn],
+        }
+        if self.weight_decay > 0:
+            policy_kwargs["optimizer_kwargs"] = {"weight_decay": self.weight_decay}
+        return {
+            "learning_rate": schedule(self.learning_rate),
+            "gamma": self.gamma,
+            "batch_size": self.batch_size,
+            "policy_kwargs": policy_kwargs,
+        }
 
 
 @dataclass
@@ -87,13 +133,32 @@ class PPOConfig(RLCommonConfig):
     n_steps: int = key(2048, "steps per environment per rollout", low=1)
     n_epochs: int = key(10, "optimisation epochs per rollout", low=1)
     gae_lambda: float = key(0.95, "GAE lambda", low=0, high=1)
-    clip_range: float = key(0.2, "clipping of the policy ratio (actor)", low=0, low_open=True)
+    clip_range: str = key(
+        "0.2",
+        "clipping of the policy ratio (actor): a number, or lin_NUMBER",
+        check=_check_schedule,
+    )
     clip_range_vf: float = key(0.0, "clipping of the value function (critic); 0: none", low=0)
     ent_coef: float = key(0.0, "entropy coefficient", low=0)
     vf_coef: float = key(0.5, "value loss coefficient", low=0)
     max_grad_norm: float = key(0.5, "gradient clipping", low=0, low_open=True)
     log_std_init: float = key(0.0, "initial log std of the gaussian policy")
     ortho_init: int = key(1, "1: orthogonal initialisation", choices=(0, 1))
+
+    def sb3_kwargs(self, activations: dict[str, Any]) -> dict[str, Any]:
+        kw = super().sb3_kwargs(activations)
+        kw["policy_kwargs"].update(log_std_init=self.log_std_init, ortho_init=bool(self.ortho_init))
+        kw.update(
+            n_steps=self.n_steps,
+            n_epochs=self.n_epochs,
+            gae_lambda=self.gae_lambda,
+            clip_range=schedule(self.clip_range),
+            clip_range_vf=self.clip_range_vf or None,
+            ent_coef=self.ent_coef,
+            vf_coef=self.vf_coef,
+            max_grad_norm=self.max_grad_norm,
+        )
+        return kw
 
 
 @dataclass
@@ -110,6 +175,17 @@ class OffPolicyConfig(RLCommonConfig):
     tau: float = key(0.005, "soft update coefficient", low=0, high=1)
     train_freq: int = key(1, "update the model every this many steps", low=1)
     gradient_steps: int = key(1, "gradient steps per update", low=1)
+
+    def sb3_kwargs(self, activations: dict[str, Any]) -> dict[str, Any]:
+        kw = super().sb3_kwargs(activations)
+        kw.update(
+            buffer_size=self.buffer_size,
+            learning_starts=self.learning_starts,
+            tau=self.tau,
+            train_freq=self.train_freq,
+            gradient_steps=self.gradient_steps,
+        )
+        return kw
 
 
 @dataclass
@@ -128,6 +204,15 @@ class TD3Config(OffPolicyConfig):
     target_noise_clip: float = key(0.5, "clipping of the target noise", low=0)
     action_noise_std: float = key(0.1, "std of the gaussian exploration noise (0: none)", low=0)
 
+    def sb3_kwargs(self, activations: dict[str, Any]) -> dict[str, Any]:
+        kw = super().sb3_kwargs(activations)
+        kw.update(
+            policy_delay=self.policy_delay,
+            target_policy_noise=self.target_policy_noise,
+            target_noise_clip=self.target_noise_clip,
+        )
+        return kw
+
 
 @dataclass
 class SACConfig(OffPolicyConfig):
@@ -141,3 +226,11 @@ class SACConfig(OffPolicyConfig):
         "auto", "entropy coefficient: auto, auto_INIT or a number", check=_check_ent_coef
     )
     use_sde: int = key(0, "1: generalised state-dependent exploration", choices=(0, 1))
+
+    def sb3_kwargs(self, activations: dict[str, Any]) -> dict[str, Any]:
+        kw = super().sb3_kwargs(activations)
+        ent = self.ent_coef
+        kw.update(
+            ent_coef=ent if ent.startswith("auto") else float(ent), use_sde=bool(self.use_sde)
+        )
+        return kw

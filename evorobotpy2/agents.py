@@ -1,0 +1,52 @@
+"""Saved agents, whatever trained them: one loader for replay, post-evaluation and videos.
+
+An agent has ``env`` (the environment it acts in), ``episode(env_seed, on_step=None) ->
+Episode`` (through the one rollout loop of :mod:`evorobotpy2.rollout`) and ``close()``.
+The algorithm that trained it (``[EXP] algo`` of its ini) knows how to load it: an evolved
+genotype (``.npy``) on its policy, or a stable-baselines3 model (``.zip``).
+"""
+
+from __future__ import annotations
+
+import glob
+import os
+from typing import Any, Protocol
+
+from .errors import InputError
+from .rollout import Episode, StepHook
+
+
+class Agent(Protocol):
+    env: Any
+
+    def episode(self, env_seed: int | None, on_step: StepHook | None = None) -> Episode: ...
+
+    def close(self) -> None: ...
+
+
+def load_agent(config: Any, path: str, render_mode: str | None = None) -> Agent:
+    """The agent saved at ``path``, trained with the ini ``config``."""
+    return config.algorithm.implementation().load_agent(config, path, render_mode)
+
+
+def ini_in_folder(folder: str, what: str | None = None) -> str:
+    """The one ini in ``folder`` (es.py leaves a copy of its ini beside the runs); ``what``
+    names what asked (an agent file) in the error when there is none, or several."""
+    inis = sorted(glob.glob(os.path.join(folder, "*.ini")))
+    if len(inis) == 1:
+        return inis[0]
+    who = what or folder
+    if not inis:
+        raise InputError(
+            f"{who}: no .ini file in {folder or '.'} to say how it was trained "
+            "(give one with -f INI, or copy the training ini there)"
+        )
+    names = ", ".join(os.path.basename(p) for p in inis)
+    raise InputError(
+        f"{who}: {len(inis)} .ini files in {folder or '.'} ({names}); choose one with -f INI"
+    )
+
+
+def ini_beside(path: str) -> str:
+    """The ini in the folder of an agent file."""
+    return ini_in_folder(os.path.dirname(path) or ".", path)

@@ -1,0 +1,337 @@
+"""OpenAI-ES training runs: generations, post-evaluation, normalisation, checkpoints.
+
+The optimiser (:mod:`evorobotpy2.algorithms.openaies`) only asks and tells; the episodes run
+in an evaluator (serial or MPI) that a run is given; the :class:`~evorobotpy2.results.Recorder`
+keeps the statistics and writes them. Environment seeds (:mod:`evorobotpy2.rollout`):
+
+- training: one seed per evaluation unit of generation ``g``, from ``SeedSequence([seed,
+  g])``: the mirrored pair with ``symseed = 1`` (both members meet the same conditions) and
+  the individual with ``symseed = 0``;
+- post-evaluation of each generation's best sample: episode ``t`` on ``seed + 100000 + t``.
+
+This module is the registry's implementation of ``algo = OpenAI-ES``: :func:`workers`,
+:func:`train` and :func:`load_agent`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import sys
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import checkpoint, mpi
+from .algorithms.openaies import OpenAIES
+from .errors import EvorobotError, GenotypeError, InputError
+from .evaluation import Evaluator, FixedGenotypes, Result, SerialEvaluator, Task
+from .policies import Policy, make_policy
+from .results import Recorder, RunResult, load_npy, save_npy
+from .rollout import Episode, StepHook, postevaluation_seed, training_seeds
+
+
+def training_tasks(
+    run_seed: int, generation: int, popsize: int, episodes: int, symseed: int
+) -> list[Task]:
+    """One task per individual; with ``symseed = 1`` mirrored pairs share their seed."""
+    units = popsize // 2 if symseed == 1 else popsize
+    seeds = training_seeds(run_seed, generation, units)
+    return [Task(i, seeds[i // 2 if symseed == 1 else i], episodes) for i in range(popsize)]
+
+
+@dataclass
+class EvolutionState:
+    """What a run carries from one generation to the next, beside the optimiser and the
+    recorder."""
+
+    best_vector: np.ndarray | None = None
+    bestg_vector: np.ndarray | None = None
+    norm_sums: np.ndarray | None = None  # collected count, sums, sums of squares
+    norm_due: float = 0.0  # post-evaluation episodes that should have collected so far
+    norm_done: int = 0  # post-evaluation episodes that did collect
+    timing: list[float] = field(default_factory=lambda: [0.0, 0.0])  # total, outside eval
+
+
+class EvolutionRun:
+    """One replication (one seed) of OpenAI-ES on the ini's problem."""
+
+    def __init__(
+        self,
+        config,
+        seed: int,
+        outdir: str = ".",
+        evaluator: Evaluator | None = None,
+        policy: Policy | None = None,
+        progress: Callable[[str], None] | None = None,
+    ) -> None:
+        self.config = config
+        self.seed = seed
+        self.outdir = outdir
+        self.policy = policy if policy is not None else make_policy(config)
+        self.evaluator = evaluator if evaluator is not None else SerialEvaluator(self.policy)
+        self.paths = config.run_paths(outdir, seed)
+        self.recorder = Recorder(self.paths, config.maxsteps_budget, progress)
+        center = self.policy.init_genotype(seed)
+        self.es = OpenAIES(config.algo, center, seed)
+        self.state = EvolutionState(norm_sums=self.policy.initial_normalization_sums())
+        self.normalization = self.policy.normalization
+        self.recorder.last = (math.nan, math.nan, float(np.mean(np.abs(center))))
+
+    @property
+    def popsize(self) -> int:
+        return self.es.popsize
+
+    @property
+    def finished(self) -> bool:
+        return self.recorder.finished
+
+    def generation(self) -> None:
+        """Evaluate one population, post-evaluate its best, update the center."""
+        t0 = time.perf_counter()
+        cfg, st, rec = self.config, self.state, self.recorder
+        samples = self.es.ask()
+        tasks = training_tasks(
+            self.seed, self.es.generation, self.popsize, cfg.policy.episodes, cfg.algo.symseed
+        )
+        t_eval = time.perf_counter()
+        results = self.evaluator.evaluate(samples, tasks, self.normalization)
+        eval_seconds = time.perf_counter() - t_eval
+        fitness = self._fitness(results)
+        rec.add_steps(sum(r.steps for r in results))
+
+        # Ties go to the highest index, as evorobotpy2's ascending sort leaves them.
+        best = int(np.argsort(fitness, kind="stable")[-1])
+        bestsam = float(fitness[best])
+        bestsol = samples.genotype(best)
+
+        t_eval = time.perf_counter()
+        gfit, collected = self._post_evaluate(bestsol)
+        eval_seconds += time.perf_counter() - t_eval
+
+        self.es.tell(fitness)
+        improved = rec.record(
+            sample_fitness=bestsam,
+            postevaluation=gfit,
+            bestsam=bestsam,
+            avgfit=float(np.mean(fitness)),
+            weightsize=float(np.mean(np.abs(self.es.center))),
+        )
+        if improved.best:
+            st.best_vector = self.policy.file_vector(bestsol)
+        if improved.bestg:
+            st.bestg_vector = self.policy.file_vector(bestsol)
+        if collected:
+            self.policy.apply_normalization_sums(st.norm_sums)
+            self.normalization = self.policy.normalization
+        total = time.perf_counter() - t0
+        st.timing[0] += total
+        st.timing[1] += total - eval_seconds
+
+    def _fitness(self, results: list[Result]) -> np.ndarray:
+        fitness = np.array([r.fitness for r in results], dtype=np.float64)
+        bad = np.array([not (r.finite and math.isfinite(r.fitness)) for r in results])
+        if bad.any():
+            # A non-finite evaluation gets the generation's lowest fitness, so that it
+            # cannot poison the gradient.
+            self.recorder.nonfinite += int(bad.sum())
+            good = fitness[~bad]
+            fitness[bad] = good.min() if good.size else 0.0
+        return fitness
+
+    def _post_evaluate(self, bestsol: np.ndarray) -> tuple[float, bool]:
+        """Post-evaluate ``bestsol``; collect normalisation data in ~1% of the episodes."""
+        cfg, st = self.config, self.state
+        st.norm_due += self.popsize * cfg.policy.episodes / 100.0
+        tasks = []
+        for t in range(cfg.post_episodes):
+            collect = self.policy.adapts_normalization and st.norm_done < st.norm_due
+            if collect:
+                st.norm_done += 1
+            tasks.append(Task(0, postevaluation_seed(self.seed, t), 1, collect))
+        results = self.evaluator.evaluate(FixedGenotypes((bestsol,)), tasks, self.normalization)
+        self.recorder.add_steps(sum(r.steps for r in results))
+        collected = False
+        for r in results:
+            if r.normalization_sums is not None:
+                st.norm_sums = st.norm_sums + r.normalization_sums
+                collected = True
+        fits = [r.fitness if r.finite else -math.inf for r in results]
+        return float(np.mean(fits)), collected
+
+    def save(self) -> None:
+        """Write bestS, bestgS, statS and S.fit (each atomically)."""
+        os.makedirs(self.outdir, exist_ok=True)
+        if self.state.best_vector is not None:
+            save_npy(self.paths.best, self.state.best_vector)
+        if self.state.bestg_vector is not None:
+            save_npy(self.paths.bestg, self.state.bestg_vector)
+        self.recorder.save()
+
+    # ------------------------------------------------------------------ checkpoints
+    def save_checkpoint(self) -> None:
+        os.makedirs(self.outdir, exist_ok=True)
+        st = self.state
+        arrays = {
+            **self.es.state_dict(),
+            **self.recorder.state(),
+            "best_vector": st.best_vector,
+            "bestg_vector": st.bestg_vector,
+            "norm_sums": st.norm_sums,
+            "norm_due": st.norm_due,
+            "norm_done": st.norm_done,
+            "normalization": self.normalization,
+        }
+        checkpoint.save_arrays(self.paths.checkpoint, self.config, self.seed, arrays)
+
+    def resume(self) -> None:
+        """Continue from this run's checkpoint (refused if the ini changed the run)."""
+        a = checkpoint.load_arrays(self.paths.checkpoint, self.config, self.seed)
+        self.es.load_state_dict(a)
+        self.recorder.load_state(a)
+        self.state = EvolutionState(
+            best_vector=a.get("best_vector"),
+            bestg_vector=a.get("bestg_vector"),
+            norm_sums=np.array(a["norm_sums"], dtype=np.float64),
+            norm_due=float(a["norm_due"]),
+            norm_done=int(a["norm_done"]),
+        )
+        if "normalization" in a:
+            self.normalization = np.array(a["normalization"], dtype=np.float64)
+            self.policy.set_normalization(self.normalization)
+
+    # ------------------------------------------------------------------ the loop
+    def run(self) -> RunResult:
+        """Train until the step budget is spent; save the files and a checkpoint every
+        ``saveeach`` minutes and at the end (and a checkpoint before the first generation,
+        so that a run is always resumable)."""
+        last_save = time.monotonic()
+        save_every = self.config.algo.saveeach * 60.0
+        self.save_checkpoint()
+        while not self.finished:
+            self.generation()
+            if time.monotonic() - last_save > save_every:
+                self.save()
+                self.save_checkpoint()
+                last_save = time.monotonic()
+        self.save()
+        self.save_checkpoint()
+        total, outside = self.state.timing
+        return self.recorder.result(outside / total if total > 0 else 0.0)
+
+
+# ---------------------------------------------------------------------- the registry's API
+@dataclass
+class Workers:
+    """What ``train`` gets for ``-w``: the evaluator the root uses and the policy behind it."""
+
+    policy: Policy
+    evaluator: Evaluator
+
+    def describe(self) -> str:
+        return f"workers {self.evaluator.nworkers}"
+
+
+@contextlib.contextmanager
+def workers(config, n: int, argv: Sequence[str]) -> Iterator[Workers | None]:
+    """``-w n``: relaunch the command under ``mpiexec -n n`` (yields None here: the
+    relaunched command did the work); under MPI, rank 0 yields an MPI evaluator and the
+    other ranks evaluate until it is done (they yield None); else a serial evaluator."""
+    if n > 1 and not mpi.launched_by_mpi():
+        status = mpi.relaunch(n, [sys.argv[0], *argv])
+        if status != 0:
+            command = " ".join(a for a in argv if a != "--resume")
+            raise EvorobotError(
+                f"the MPI run stopped (mpiexec exit status {status}: a process died or "
+                f"failed); its files and checkpoints are kept: continue with "
+                f"es.py {command} --resume"
+            )
+        yield None
+        return
+    comm = mpi.world() if mpi.launched_by_mpi() else None
+    policy = make_policy(config)
+    try:
+        if comm is not None and comm.Get_size() > 1:
+            if comm.Get_rank() != 0:
+                mpi.worker_loop(policy, comm)
+                yield None
+                return
+            evaluator: Evaluator = mpi.MPIEvaluator(policy, comm)
+        else:
+            evaluator = SerialEvaluator(policy)
+        try:
+            yield Workers(policy, evaluator)
+        finally:
+            evaluator.close()
+    finally:
+        policy.close()
+
+
+def train(
+    config,
+    seed: int,
+    outdir: str = ".",
+    *,
+    workers: Workers | None = None,
+    progress: Callable[[str], None] | None = None,
+    resume: bool = False,
+) -> RunResult:
+    """Train one replication; without ``workers``, on one process."""
+    if workers is None:
+        policy = make_policy(config)
+        try:
+            return train(
+                config,
+                seed,
+                outdir,
+                workers=Workers(policy, SerialEvaluator(policy)),
+                progress=progress,
+                resume=resume,
+            )
+        finally:
+            policy.close()
+    run = EvolutionRun(
+        config, seed, outdir, evaluator=workers.evaluator, policy=workers.policy, progress=progress
+    )
+    if resume:
+        run.resume()
+    return run.run()
+
+
+class EvolvedAgent:
+    """A genotype file on its ini's policy."""
+
+    def __init__(self, config, path: str, render_mode: str | None = None) -> None:
+        vector = load_genotype_file(path)
+        self.policy = make_policy(config, render_mode=render_mode)
+        self.env = self.policy.env
+        try:
+            self.policy.load_vector(vector, source=path)
+        except Exception:
+            self.policy.close()
+            raise
+
+    def episode(self, env_seed: int | None, on_step: StepHook | None = None) -> Episode:
+        return self.policy.episode(env_seed, on_step)
+
+    def close(self) -> None:
+        self.policy.close()
+
+
+def load_genotype_file(path: str) -> np.ndarray:
+    if not os.path.isfile(path):
+        raise InputError(f"{path}: genotype file not found")
+    try:
+        data = load_npy(path)
+        if not isinstance(data, np.ndarray):
+            raise ValueError("it holds an archive, not one array")
+        return np.asarray(data, dtype=np.float64)
+    except (ValueError, TypeError, OSError, EOFError) as exc:
+        raise GenotypeError(f"{path}: not a .npy genotype file ({exc})") from None
+
+
+def load_agent(config, path: str, render_mode: str | None = None) -> EvolvedAgent:
+    return EvolvedAgent(config, path, render_mode)

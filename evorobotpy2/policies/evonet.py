@@ -1,0 +1,214 @@
+"""evorobotpy2's feedforward network (the Cython :mod:`evorobotpy2.net`) as a policy.
+
+Box actions take the network outputs as they are; Discrete actions take the argmax.
+Genotype files: the genotype (evonet's layout, see the net's docstring), then the
+normalisation vector (means, then standard deviations) when ``normalize = 1``.
+"""
+
+from __future__ import annotations
+
+import typing
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..envs import space_sizes
+from ..errors import GenotypeError
+from ..rollout import Episode, NonFiniteObservation, StepHook, run_episode
+from ..schema import key
+from .base import PolicyConfig
+
+
+@dataclass
+class EvonetConfig(PolicyConfig):
+    """[POLICY] for kind = evonet: the network and its action noise."""
+
+    SECTION: typing.ClassVar[str] = "POLICY"
+
+    nhiddens: int = key(50, "units per hidden layer (0: inputs connect to the outputs)", low=0)
+    nlayers: int = key(1, "number of hidden layers", low=0)
+    bias: int = key(0, "1: every hidden and output unit has an evolved bias", choices=(0, 1))
+    out_type: int = key(
+        2, "output activation: 1 logistic, 2 tanh, 3 linear, 4 binary", choices=(1, 2, 3, 4)
+    )
+    architecture: int = key(
+        0,
+        "network architecture: 0 feedforward",
+        choices=(0,),
+        unsupported="recurrent architectures (1, 2, 3 in evorobotpy2) are not implemented",
+    )
+    afunction: int = key(
+        2, "hidden activation: 1 logistic, 2 tanh, 3 linear, 4 binary", choices=(1, 2, 3, 4)
+    )
+    winit: int = key(
+        0,
+        "weight initialisation: 0 xavier, 1 norm-incoming (normc), 2 uniform in [-wrange, wrange]",
+        choices=(0, 1, 2),
+    )
+    action_noise: int = key(
+        0,
+        "action noise: 0 deterministic, 1 gaussian with std `action_noise_range`, "
+        "2 parametric diagonal gaussian (evolved log-stds, starting at 0)",
+        choices=(0, 1, 2),
+    )
+    action_noise_range: float = key(0.01, "std of the action noise when action_noise = 1", low=0)
+    normalize: int = key(0, "1: normalise observations with running means and stds", choices=(0, 1))
+    clip: int = key(0, "1: clip the (normalised) observations to [-5, 5]", choices=(0, 1))
+    wrange: float = key(
+        1.0, "range of the uniform initialisation (winit = 2)", low=0, low_open=True
+    )
+    nrobots: int = key(
+        1,
+        "robots per environment",
+        choices=(1,),
+        unsupported="multi-robot setups are not implemented",
+    )
+    heterogeneous: int = key(
+        0,
+        "1: one network per robot",
+        choices=(0,),
+        unsupported="heterogeneous teams are not implemented",
+    )
+    nbins: int = key(
+        1,
+        "output bins per action",
+        choices=(1,),
+        unsupported="binned (discretised) outputs are not implemented",
+    )
+
+
+class EvonetPolicy:
+    """The network of ``config`` wired to ``env``."""
+
+    def __init__(self, config: Any, env: Any) -> None:
+        # Imported here, not at the top: reading an ini never loads the compiled network.
+        from ..net import Evonet
+
+        p: EvonetConfig = config.policy
+        self.config = config
+        self.env = env
+        self.ninputs, self.noutputs, self.discrete = space_sizes(env, config.path)
+        self.net = Evonet(
+            self.ninputs,
+            p.nhiddens,
+            self.noutputs,
+            nlayers=p.nlayers,
+            bias=p.bias,
+            afunction=p.afunction,
+            out_type=p.out_type,
+            winit=p.winit,
+            wrange=p.wrange,
+            clip=p.clip,
+            normalize=p.normalize,
+            action_noise=p.action_noise,
+            action_noise_range=p.action_noise_range,
+        )
+        self.maxsteps = p.maxsteps
+        self.adapts_normalization = p.normalize == 1
+
+    @property
+    def nparams(self) -> int:
+        return self.net.nparams
+
+    def init_genotype(self, seed: int) -> np.ndarray:
+        return self.net.init_weights(seed)
+
+    def set_genotype(self, genotype: np.ndarray) -> None:
+        self.net.set_genotype(genotype)
+
+    def episode(self, env_seed: int | None, on_step: StepHook | None = None) -> Episode:
+        """Run one episode with the current genotype.
+
+        ``env_seed`` seeds the environment's reset and the network's action noise; None
+        continues both generators (evorobotpy2's replay after its first episode).
+        """
+        net = self.net
+        if env_seed is not None:
+            net.seed(env_seed)
+        activate, discrete = net.activate, self.discrete
+        bad_before = net.nonfinite_inputs
+
+        def act(obs):
+            out = activate(obs)
+            if net.nonfinite_inputs != bad_before:
+                raise NonFiniteObservation
+            return int(out.argmax()) if discrete else out
+
+        return run_episode(self.env, act, self.maxsteps, env_seed, on_step)
+
+    # ------------------------------------------------------------ normalisation
+    @property
+    def normalization(self) -> np.ndarray | None:
+        return self.net.normalization if self.adapts_normalization else None
+
+    def set_normalization(self, vector: np.ndarray) -> None:
+        self.net.set_normalization(vector)
+
+    def start_collecting(self) -> None:
+        self.net.clear_normalization_data()
+        self.net.collect_normalization(True)
+
+    def stop_collecting(self) -> np.ndarray:
+        self.net.collect_normalization(False)
+        return self.net.normalization_data
+
+    def initial_normalization_sums(self) -> np.ndarray:
+        self.net.reset_normalization()
+        return self.net.normalization_data
+
+    def apply_normalization_sums(self, sums: np.ndarray) -> None:
+        self.net.set_normalization_data(sums)
+        self.net.update_normalization()
+
+    # ------------------------------------------------------------ genotype files
+    def file_vector(self, genotype: np.ndarray) -> np.ndarray:
+        genotype = np.asarray(genotype, dtype=np.float64)
+        if self.adapts_normalization:
+            return np.concatenate([genotype, self.net.normalization])
+        return genotype.copy()
+
+    def load_vector(self, vector: np.ndarray, source: str = "genotype") -> None:
+        """Install a genotype file's contents (checked against the ini's network).
+
+        evorobotpy2 files may hold the normalisation vector twice (genotype, vector, vector);
+        identical extra copies are accepted.
+        """
+        vector = np.asarray(vector, dtype=np.float64).ravel()
+        nnorm = 2 * self.ninputs if self.adapts_normalization else 0
+        expected = self.nparams + nnorm
+        extra = vector.size - expected
+        duplicated = (
+            nnorm > 0
+            and extra > 0
+            and extra % nnorm == 0
+            and all(
+                np.array_equal(vector[expected - nnorm : expected], vector[k : k + nnorm])
+                for k in range(expected, vector.size, nnorm)
+            )
+        )
+        if vector.size != expected and not duplicated:
+            p = self.config.policy
+            what = (
+                f"{self.nparams} parameters + {nnorm} normalisation values"
+                if nnorm
+                else f"{self.nparams} parameters"
+            )
+            raise GenotypeError(
+                f"{source}: holds {vector.size} values, but the network of {self.config.path} "
+                f"needs {expected} ({what}; environment {self.config.exp.environment}, "
+                f"nhiddens {p.nhiddens}, nlayers {p.nlayers}, bias {p.bias}, "
+                f"action_noise {p.action_noise})"
+            )
+        vector = vector[:expected]
+        if not np.all(np.isfinite(vector)):
+            raise GenotypeError(f"{source}: holds non-finite values")
+        self.net.set_genotype(vector[: self.nparams])
+        if nnorm:
+            try:
+                self.net.set_normalization(vector[self.nparams :])
+            except ValueError as exc:
+                raise GenotypeError(f"{source}: {exc}") from None
+
+    def close(self) -> None:
+        self.env.close()
