@@ -12,6 +12,20 @@ def test_centered_ranks():
     assert centered_ranks(np.arange(40.0)).min() == -0.5
 
 
+def test_tied_fitnesses_share_their_rank_and_give_no_gradient():
+    f = np.array([-5.0, -5.0, -4.0, -5.0, -5.0, -5.0])
+    u = centered_ranks(f)
+    np.testing.assert_allclose(u, [-0.1, -0.1, 0.5, -0.1, -0.1, -0.1])  # mean of ranks 0-4
+    # evorobotpy2's order: the later of two equal fitnesses ranks higher.
+    np.testing.assert_allclose(centered_ranks(f, "index"), [-0.5, -0.3, 0.5, -0.1, 0.1, 0.3])
+    es = OpenAIES(OpenAIESConfig(samplesize=3), np.zeros(4), run_seed=3)
+    pop = es.ask()
+    g = es.gradient(pop, f)  # pairs (0,1) and (2,3) tie or not, (4,5) tie
+    np.testing.assert_allclose(g, (u[2] - u[3]) * pop.noise(1) / 6)
+    es.config.ties = "index"
+    assert not np.allclose(es.gradient(pop, f), g)  # tied pairs push along their noise
+
+
 def test_mirrored_population_and_regenerated_noise():
     es = OpenAIES(OpenAIESConfig(samplesize=3, noisestddev=0.1), np.ones(5), run_seed=7)
     pop = es.ask()

@@ -4,7 +4,8 @@ Each generation draws ``samplesize`` gaussian vectors ε, one per mirrored pair,
 generator seeded with (run seed, generation, pair): any process can regenerate any sample
 from three integers, so evaluators never need the noise matrix sent to them. The population
 is ``center + σ·ε_b`` (even index ``2b``) and ``center - σ·ε_b`` (odd index ``2b+1``).
-Fitnesses are turned into centered ranks in [-0.5, 0.5]; the gradient is
+Fitnesses are turned into centered ranks in [-0.5, 0.5] (equal fitnesses share their mean
+rank unless ``ties = index``); the gradient is
 ``Σ_b (u⁺_b − u⁻_b)·ε_b / popsize``; ``wdecay = 1`` adds ``0.005·center``; Adam
 (β1 0.9, β2 0.999, ε 1e-8, ``stepsize``) moves the center.
 """
@@ -45,6 +46,13 @@ class OpenAIESConfig:
         20, "number of mirrored pairs per generation (popsize / 2)", ini="sampleSize", low=1
     )
     wdecay: int = key(0, "1: weight decay (adds 0.005 * center to the gradient)", choices=(0, 1))
+    ties: str = key(
+        "average",
+        "ranks of equal fitnesses: average (tied individuals share their mean rank, so a "
+        "tied mirrored pair adds nothing to the gradient) or index (evorobotpy2's: the later "
+        "individual ranks higher, which gives every tied pair a spurious weight)",
+        choices=("average", "index"),
+    )
     symseed: int = key(
         1,
         "1: super-symmetric, both members of a mirrored pair meet the same environment seeds; "
@@ -105,12 +113,23 @@ class MirroredSamples:
         return self.center + sign * self.sigma * eps
 
 
-def centered_ranks(fitness: np.ndarray) -> np.ndarray:
-    """Utilities in [-0.5, 0.5] from the fitness ranks (ties broken by index, stably)."""
+def centered_ranks(fitness: np.ndarray, ties: str = "average") -> np.ndarray:
+    """Utilities in [-0.5, 0.5] from the fitness ranks.
+
+    ``ties = "average"``: equal fitnesses share their mean rank; ``"index"``: they are ranked
+    by index, the later one higher (evorobotpy2's ascending sort).
+    """
+    fitness = np.asarray(fitness, dtype=np.float64)
     n = fitness.size
     order = np.argsort(fitness, kind="stable")
     ranks = np.empty(n, dtype=np.float64)
     ranks[order] = np.arange(n, dtype=np.float64)
+    if ties == "average":
+        values, first, counts = np.unique(fitness[order], return_index=True, return_counts=True)
+        for start, count in zip(first[counts > 1], counts[counts > 1], strict=True):
+            ranks[order[start : start + count]] = start + (count - 1) / 2.0
+    elif ties != "index":
+        raise ValueError(f"ties must be average or index, got {ties!r}")
     return ranks / (n - 1) - 0.5
 
 
@@ -146,7 +165,7 @@ class OpenAIES:
         return self._asked
 
     def gradient(self, samples: MirroredSamples, fitness: np.ndarray) -> np.ndarray:
-        utilities = centered_ranks(fitness)
+        utilities = centered_ranks(fitness, self.config.ties)
         weights = utilities[0::2] - utilities[1::2]
         g = np.zeros_like(self.center)
         for pair in range(samples.npairs):
