@@ -120,10 +120,16 @@ def column_index(column: str) -> int:
     return STAT_COLUMNS.index(column)
 
 
-def load_curves(folder: str, column: str = "bestgfit") -> list[tuple[np.ndarray, np.ndarray]]:
+def load_curves(
+    folder: str, column: str = "bestgfit", seeds: Sequence[int] | None = None
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(steps, values of ``column``) of each replication in ``folder`` (of ``seeds`` only,
+    when given)."""
     col = column_index(column)
     curves = []
     for path in stat_files(folder):
+        if seeds is not None and _seed_of(path) not in seeds:
+            continue
         stat = read_stat(path)
         if len(stat):
             curves.append((stat[:, 0], stat[:, col]))
@@ -350,16 +356,17 @@ def compare(
     column: str = "distance",
     curve: str = "bestgfit",
     svg: bool = False,
+    seeds: Sequence[int] | None = None,
 ) -> ComparisonReport:
     """Training curves of ``curve`` for each folder (one condition each); with a
     post-evaluation CSV, boxplots of ``column`` (one value per replication) and the
     pairwise rank-sum tests, saved as ``{prefix}_summary_{column}.csv`` and
-    ``{prefix}_tests_{column}.csv``."""
+    ``{prefix}_tests_{column}.csv``. ``seeds`` keeps those replications only."""
     labels = list(labels) if labels else [os.path.basename(os.path.normpath(f)) for f in folders]
     if len(labels) != len(folders):
         raise InputError("give one label per run folder")
     column_index(curve)
-    curves = {lab: load_curves(f, curve) for lab, f in zip(labels, folders, strict=True)}
+    curves = {lab: load_curves(f, curve, seeds) for lab, f in zip(labels, folders, strict=True)}
     groups = None
     if csv_path:
         rows = read_csv(csv_path)

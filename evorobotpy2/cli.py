@@ -96,6 +96,13 @@ def es_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="continue each replication from its checkpoint in -o DIR",
     )
+    p.add_argument(
+        "--continue",
+        dest="continue_",
+        action="store_true",
+        help="resume the replications that have a checkpoint, start the others (for job "
+        "schedulers that restart pre-empted tasks)",
+    )
     return p
 
 
@@ -132,13 +139,16 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
         keep_ini_copy(config, args.outdir)
         for seed in range(args.seed, args.seed + args.nreplications):
             print(f"{header(config, seed)} {pool.describe()}", flush=True)
+            resume = args.resume or (
+                args.continue_ and os.path.exists(config.run_paths(args.outdir, seed).checkpoint)
+            )
             result = implementation.train(
                 config,
                 seed,
                 args.outdir,
                 workers=pool,
                 progress=lambda line: print(line, flush=True),
-                resume=args.resume,
+                resume=resume,
             )
             print(result.line(), flush=True)
     return EXIT_OK

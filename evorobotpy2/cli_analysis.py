@@ -229,14 +229,26 @@ def reproduce_main(argv: Sequence[str] | None = None) -> int:
 
     p = argparse.ArgumentParser(
         prog="reproduce.py",
-        description="Run one comparison of the study from nothing to its figures and tests: "
-        "train every condition, post-evaluate, compare. Re-running skips what is done.",
+        description="Reproduce figures of the study from nothing to their figures and tests: "
+        "train every replication of every condition (N at a time, or as a SLURM job array), "
+        "post-evaluate, compare. Re-running skips what is done and resumes what was "
+        "interrupted. `reproduce.py list` shows the figures.",
     )
-    p.add_argument("experiment", choices=sorted(EXPERIMENTS))
+    p.add_argument(
+        "experiments",
+        nargs="+",
+        metavar="FIGURE",
+        help=f"list, or one or more of: {', '.join(EXPERIMENTS)}",
+    )
     p.add_argument("-o", "--outdir", default="reproduce", help="folder of everything (reproduce)")
-    p.add_argument("-n", "--nreplications", type=int, default=10, help="replications (10)")
+    p.add_argument(
+        "-n", "--nreplications", type=int, help="replications, seeds 1..N (the study's: 10)"
+    )
+    p.add_argument("--seeds", help="these seeds instead, e.g. 1-5 or 1,3,8")
+    p.add_argument("--only", nargs="+", metavar="CONDITION", help="only these conditions")
+    p.add_argument("-j", "--jobs", type=int, default=1, help="replications at a time (1)")
+    p.add_argument("-w", "--workers", type=int, default=1, help="processes per replication (1)")
     p.add_argument("-e", "--episodes", type=int, default=5, help="post-evaluation episodes (5)")
-    p.add_argument("-w", "--workers", type=int, default=1, help="post-evaluation processes (1)")
     p.add_argument("--smoke", action="store_true", help="a tiny budget, to check the pipeline")
     p.add_argument(
         "--set",
@@ -245,27 +257,118 @@ def reproduce_main(argv: Sequence[str] | None = None) -> int:
         metavar="KEY=VALUE",
         help="override ini keys of every condition (e.g. maxmsteps=0.01, POLICY.episodes=2)",
     )
+    p.add_argument("--analysis-only", action="store_true", help="post-evaluate and compare only")
+    p.add_argument(
+        "--print-commands",
+        action="store_true",
+        help="print the command of every replication left, then the analysis command",
+    )
+    p.add_argument("--slurm", action="store_true", help="write SLURM scripts instead of running")
+    p.add_argument("--partition", help="SLURM partition")
+    p.add_argument("--time", default="24:00:00", help="SLURM time limit per task (24:00:00)")
+    p.add_argument("--cpus-per-task", type=int, default=1, help="SLURM cpus (and -w) per task")
+    p.add_argument("--account", help="SLURM account")
+    p.add_argument("--mem", help="SLURM memory per task, e.g. 4G")
     args = p.parse_args(argv)
     return guarded("reproduce.py", lambda: _reproduce(args))
 
 
-def _reproduce(args) -> int:
-    from . import experiments
+def _reproduce_list(names: Sequence[str]) -> int:
+    from . import experiments as ex
 
-    if args.episodes < 1:
-        raise InputError(f"-e {args.episodes}: at least one episode")
-    output_folder(args.outdir)
-    reports = experiments.run_experiment(
-        experiments.EXPERIMENTS[args.experiment],
-        args.outdir,
-        args.nreplications,
-        episodes=args.episodes,
-        overrides=experiments.parse_overrides(args.set),
-        smoke=args.smoke,
-        workers=args.workers,
-        echo=lambda line: print(line, flush=True),
+    for name in names or list(ex.EXPERIMENTS):
+        e = ex.EXPERIMENTS[name]
+        the_plan = ex.plan([e], "reproduce", write=False)
+        print(f"{e.name}: {e.title}")
+        print(
+            f"  {len(the_plan.folders)} conditions x {e.replications} replications, "
+            f"compares {e.column}; about {the_plan.cpu_hours():.1f} CPU-hours on one core"
+        )
+        for panel, conditions in e.panels.items():
+            items = []
+            for c in conditions:
+                config = ex.condition_config(c)
+                items.append(
+                    f"{c.name} ({c.shown}, {config.exp.algo}, {config.exp.environment}, "
+                    f"{config.algo.maxmsteps:g} M steps)"
+                )
+            print(f"  {panel}: " + "; ".join(items))
+    return 0
+
+
+def _reproduce(args) -> int:
+    from . import experiments as ex
+
+    names = args.experiments
+    if names[0] == "list":
+        unknown = [n for n in names[1:] if n not in ex.EXPERIMENTS]
+        if unknown:
+            raise InputError(f"unknown figure {unknown[0]}; known: {', '.join(ex.EXPERIMENTS)}")
+        return _reproduce_list(names[1:])
+    unknown = [n for n in names if n not in ex.EXPERIMENTS]
+    if unknown:
+        raise InputError(f"unknown figure {unknown[0]}; known: list, {', '.join(ex.EXPERIMENTS)}")
+    for flag, value in (("-e", args.episodes), ("-j", args.jobs), ("-w", args.workers)):
+        if value < 1:
+            raise InputError(f"{flag} {value}: must be >= 1")
+    if args.nreplications is not None and args.seeds:
+        raise InputError("give -n or --seeds, not both")
+    if args.nreplications is not None and args.nreplications < 1:
+        raise InputError(f"-n {args.nreplications}: at least one replication")
+    experiments = [ex.EXPERIMENTS[n] for n in names]
+    seeds = (
+        ex.parse_seeds(args.seeds)
+        if args.seeds
+        else list(range(1, args.nreplications + 1))
+        if args.nreplications
+        else None
     )
-    for panel, report in reports.items():
-        print(f"== {args.experiment} {panel}")
+    output_folder(args.outdir)
+    workers = args.cpus_per_task if args.slurm else args.workers
+    the_plan = ex.plan(
+        experiments,
+        args.outdir,
+        seeds=seeds,
+        overrides=ex.parse_overrides(args.set),
+        smoke=args.smoke,
+        only=args.only,
+        workers=workers,
+    )
+    # What the analysis command of a scheduler needs to see the same plan.
+    same = [*(["--seeds", args.seeds] if args.seeds else [])]
+    same += ["-n", str(args.nreplications)] if args.nreplications else []
+    same += ["--only", *args.only] if args.only else []
+    same += ["--smoke"] if args.smoke else []
+    same += ["--set", *args.set] if args.set else []
+    if args.print_commands:
+        for job in the_plan.jobs:
+            if not job.done:
+                print(ex.shell_command(job.command()))
+        print(
+            ex.shell_command(
+                ex.analysis_command(experiments, args.outdir, args.episodes, args.jobs, same)
+            )
+        )
+        return 0
+    if args.slurm:
+        options = ex.SlurmOptions(
+            partition=args.partition,
+            time=args.time,
+            cpus_per_task=args.cpus_per_task,
+            account=args.account,
+            memory=args.mem,
+        )
+        written = ex.write_scripts(ex.slurm_scripts(the_plan, options, args.episodes, same))
+        for path in written:
+            print(f"wrote {path}")
+        print(f"submit with: bash {written[-1]}")
+        return 0
+    if not args.analysis_only:
+        ex.run_jobs(the_plan.jobs, args.jobs, echo=lambda line: print(line, flush=True))
+    reports = ex.analyse(
+        the_plan, args.episodes, args.jobs, echo=lambda line: print(line, flush=True)
+    )
+    for (experiment, panel), report in reports.items():
+        print(f"== {experiment} {panel}")
         print_report(report)
     return 0

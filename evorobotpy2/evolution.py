@@ -18,7 +18,6 @@ from __future__ import annotations
 import contextlib
 import math
 import os
-import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
@@ -241,7 +240,7 @@ def workers(config, n: int, argv: Sequence[str]) -> Iterator[Workers | None]:
     relaunched command did the work); under MPI, rank 0 yields an MPI evaluator and the
     other ranks evaluate until it is done (they yield None); else a serial evaluator."""
     if n > 1 and not mpi.launched_by_mpi():
-        status = mpi.relaunch(n, [sys.argv[0], *argv])
+        status = mpi.relaunch(n, argv)
         if status != 0:
             command = " ".join(a for a in argv if a != "--resume")
             raise EvorobotError(

@@ -1,33 +1,57 @@
-"""The study's comparisons as data, and the pipeline that reproduces one: train every
-replication of every condition, post-evaluate, compare.
+"""The study's figures as data, and the pipeline that reproduces them: train every
+replication of every condition (several at a time, or as a SLURM job array), post-evaluate,
+compare.
 
-A condition is an ini of ``ini/study/`` with validated overrides (the schema puts each key
-in its section); an experiment groups conditions in panels (one comparison each: its
-curves, boxplots and rank-sum table) and says which post-evaluation column it compares.
-Run folders: ``OUTDIR/CONDITION/`` with the condition's full ini (every key written out),
-its replications' files and checkpoints. Re-running skips finished replications and
-resumes interrupted ones from their checkpoints.
+A condition is an ini of ``ini/`` (with validated overrides: the schema puts each key in its
+section) and a folder name; an experiment (a figure) groups conditions in panels, one
+comparison each (curves, boxplots, rank-sum table), and says which post-evaluation column
+it compares. A condition shared by two figures (figure 5's and figure 6's standard OpenAI-ES
+on the symmetrical game, say) is one folder, trained once.
+
+Files under the output folder ``OUTDIR``:
+
+- ``OUTDIR/CONDITION/``: the condition's full ini (every key written out), its
+  replications' files and checkpoints, ``logS{seed}.txt`` (what es.py printed), and
+  ``posteval_e{K}.csv`` (its post-evaluation, K episodes per agent);
+- ``OUTDIR/FIGURE/PANEL_*``: the panel's post-evaluation CSV (the conditions' rows under
+  their labels), curves, boxplots, summary and test tables.
+
+Invariants: every replication runs as a command of its own (``python -m evorobotpy2 es
+...``), the same command a lone run, ``--print-commands`` or a SLURM task gets, so it writes
+the files a lone run would; re-running skips finished replications, resumes interrupted
+ones from their checkpoints (``--continue``) and post-evaluates only the agents missing
+from the CSVs.
 """
 
 from __future__ import annotations
 
 import os
+import re
+import shlex
+import subprocess
+import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
-from . import analysis
+from . import analysis, launch
+from .checkpoint import settings
 from .config import Config, load_config
-from .errors import InputError
-from .results import read_stat
+from .errors import EvorobotError, InputError
+from .formatting import format_duration
+from .results import read_stat, save_text
 
-STUDY_INI = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "ini")
+INI_ROOT = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "ini")
 
 
 @dataclass(frozen=True)
 class Condition:
-    name: str  # its folder and its label in figures and tables
+    name: str  # its folder under OUTDIR (unique across the figures)
     ini: str  # relative to the project's ini/ folder
-    overrides: Mapping[str, str] = field(default_factory=dict)
+    label: str = ""  # in figures and tables (default: the name)
+
+    @property
+    def shown(self) -> str:
+        return self.label or self.name
 
 
 @dataclass(frozen=True)
@@ -36,52 +60,104 @@ class Experiment:
     title: str
     panels: Mapping[str, tuple[Condition, ...]]  # one comparison per panel
     column: str  # the post-evaluation column compared (distance, fitness)
+    replications: int = 10  # the study's
 
     @property
     def conditions(self) -> list[Condition]:
         return [c for panel in self.panels.values() for c in panel]
 
 
-def _es(name: str, ini: str) -> Condition:
-    return Condition(name, f"study/{ini}")
+def _study(stem: str, label: str = "") -> Condition:
+    return Condition(stem, f"study/{stem}.ini", label)
+
+
+def _algorithms(problem: str, version: str) -> tuple[Condition, ...]:
+    es = problem + "_" + version
+    return (
+        _study(es, "OpenAI-ES"),
+        _study(es + "_ppo", "PPO"),
+        _study(es + "_td3", "TD3"),
+        _study(es + "_sac", "SAC"),
+    )
+
+
+def _noise(problem: str, deterministic: str) -> tuple[Condition, ...]:
+    return (
+        _study(deterministic, "deterministic"),
+        _study(f"{problem}_noise1", "gaussian 0.01"),
+        _study(f"{problem}_noise2", "diagonal gaussian"),
+    )
 
 
 EXPERIMENTS: dict[str, Experiment] = {
     e.name: e
     for e in (
         Experiment(
+            "figure2",
+            "OpenAI-ES with deterministic, slightly noisy and diagonal-gaussian policies",
+            {
+                "hopper": _noise("hopper", "hopper_v5"),
+                "walker2d": _noise("walker2d", "walker2d_v5"),
+                "humanoid": _noise("humanoid", "humanoid_noise0"),
+            },
+            column="fitness",
+        ),
+        Experiment(
+            "figure3",
+            "distance travelled without the upright incentive, four algorithms",
+            {
+                "hopper": _algorithms("hopper", "v5"),
+                "walker2d": _algorithms("walker2d", "v5"),
+                "bipedal_hardcore": _algorithms("bipedal_hardcore", "v5"),
+            },
+            column="distance",
+        ),
+        Experiment(
+            "figure4",
+            "distance travelled with the upright incentive, four algorithms",
+            {
+                "hopper": _algorithms("hopper", "v0"),
+                "walker2d": _algorithms("walker2d", "v0"),
+                "bipedal_hardcore": _algorithms("bipedal_hardcore", "v3"),
+            },
+            column="distance",
+        ),
+        Experiment(
+            "figure5",
+            "PPO and OpenAI-ES on the standard and the symmetrical Slime Volley",
+            {
+                "standard": (
+                    _study("slimevolley_ppo", "PPO"),
+                    _study("slimevolley_standard_es", "OpenAI-ES"),
+                ),
+                "symmetrical": (
+                    _study("slimevolley_symmetric_ppo", "PPO"),
+                    _study("slimevolley_symmetric_standard_es", "OpenAI-ES"),
+                ),
+            },
+            column="fitness",
+        ),
+        Experiment(
             "figure6",
             "super-symmetric vs standard OpenAI-ES on the symmetrical Slime Volley",
             {
-                "slimevolley": (
-                    _es("standard", "slimevolley_symmetric_standard_es.ini"),
-                    _es("super-symmetric", "slimevolley_symmetric_supersymmetric_es.ini"),
+                "symmetrical": (
+                    _study("slimevolley_symmetric_standard_es", "standard"),
+                    _study("slimevolley_symmetric_supersymmetric_es", "super-symmetric"),
                 )
             },
             column="fitness",
         ),
         Experiment(
-            "figure2-hopper",
-            "action noise of OpenAI-ES policies on Hopper",
+            "figure6-gamepairs",
+            "figure 6 under the other reading: the second game mirrors the first",
             {
-                "hopper": (
-                    _es("deterministic", "hopper_noise0.ini"),
-                    _es("gaussian-0.01", "hopper_noise1.ini"),
-                    _es("diagonal-gaussian", "hopper_noise2.ini"),
+                "symmetrical": (
+                    _study("slimevolley_symmetric_standard_es_gamepairs", "standard"),
+                    _study("slimevolley_symmetric_supersymmetric_es_gamepairs", "super-symmetric"),
                 )
             },
             column="fitness",
-        ),
-        Experiment(
-            "figure3-hopper",
-            "OpenAI-ES on Hopper with and without the upright incentive",
-            {
-                "hopper": (
-                    _es("with-incentive", "hopper_v0.ini"),
-                    _es("without-incentive", "hopper_v5.ini"),
-                )
-            },
-            column="distance",
         ),
     )
 }
@@ -93,30 +169,64 @@ SMOKE = {
     "sampleSize": "4",
     "maxsteps": "200",
     "pepisodes": "2",
+    "episodes": "1",
     "evaleach": "1000",
     "n_steps": "256",
+    "batch_size": "64",
     "learning_starts": "200",
+    "buffer_size": "10000",
+    "train_freq": "1",
+    "gradient_steps": "1",
+}
+
+# Single-core throughput (environment steps per second, post-evaluation included) measured
+# on the development machine (docs/results.md: bench/bench_costs.py), for the estimates of
+# `reproduce.py list`; an environment not listed is estimated from the algorithm's default.
+STEPS_PER_SECOND = {
+    ("OpenAI-ES", "HopperBulletEnv"): 9350,
+    ("OpenAI-ES", "Walker2DBulletEnv"): 5470,
+    ("OpenAI-ES", "HumanoidBulletEnv"): 2540,
+    ("OpenAI-ES", "BipedalWalkerHardcore"): 6720,
+    ("OpenAI-ES", "SlimeVolley"): 34800,
+    ("OpenAI-ES", "SlimeVolleySymmetric"): 34800,
+    ("PPO", None): 550,
+    ("TD3", None): 250,
+    ("SAC", None): 120,
+    ("OpenAI-ES", None): 5000,
 }
 
 
+def steps_per_second(config: Config) -> float:
+    env = config.exp.environment.split("-v")[0].split("/")[-1]
+    algo = config.exp.algo
+    return STEPS_PER_SECOND.get((algo, env)) or STEPS_PER_SECOND[(algo, None)]
+
+
+# ---------------------------------------------------------------------- conditions
 def condition_config(
     condition: Condition,
     overrides: Mapping[str, str] | None = None,
     optional: Mapping[str, str] | None = None,
 ) -> Config:
-    """The condition's configuration: its ini, its own overrides, then ``overrides`` (each
-    must apply) and ``optional`` (applied where the condition has the key)."""
-    path = os.path.join(STUDY_INI, condition.ini)
-    return load_config(path, {**condition.overrides, **(overrides or {})}, optional=optional)
+    """The condition's configuration: its ini, ``optional`` overrides (applied where the
+    condition has the key), then ``overrides`` (each must apply)."""
+    path = os.path.join(INI_ROOT, condition.ini)
+    return load_config(path, overrides, optional=optional)
 
 
-def write_condition_ini(config: Config, folder: str) -> str:
-    """The condition's full ini in its run folder (what es.py and the analysis read)."""
-    from .results import save_text
-
+def prepare_folder(config: Config, folder: str, source: str) -> str:
+    """The condition's full ini in its run folder (what es.py and the analysis read);
+    refused when the folder holds runs of other settings."""
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, os.path.basename(config.path))
-    header = f"# {os.path.relpath(config.path, STUDY_INI)} with the experiment's overrides\n"
+    present = [os.path.join(folder, f) for f in sorted(os.listdir(folder)) if f.endswith(".ini")]
+    for other in present:
+        if settings(load_config(other)) != settings(config):
+            raise InputError(
+                f"{other} holds runs of other settings than {source} with these overrides: "
+                "use another -o DIR (or the same --set and --smoke as before)"
+            )
+    header = f"# {source}, as the experiment runs it (every key written out)\n"
     save_text(path, header + config.ini_text())
     return path
 
@@ -130,55 +240,343 @@ def finished(config: Config, folder: str, seed: int) -> bool:
     return bool(len(steps)) and steps[-1] >= config.maxsteps_budget
 
 
-def train_replication(ini: str, seed: int, folder: str) -> str:
-    """Train (or resume, or skip) one replication through the algorithm registry."""
-    config = load_config(ini)
-    if finished(config, folder, seed):
-        return "already trained"
-    resume = os.path.exists(config.run_paths(folder, seed).checkpoint)
-    result = config.algorithm.implementation().train(config, seed, folder, resume=resume)
-    return ("resumed; " if resume else "") + result.line()
+@dataclass
+class Job:
+    """One replication: its command and where it writes."""
+
+    condition: Condition
+    seed: int
+    ini: str
+    folder: str
+    config: Config
+    workers: int = 1
+    done: bool = False
+
+    @property
+    def name(self) -> str:
+        return f"{self.condition.name} seed {self.seed}"
+
+    @property
+    def log(self) -> str:
+        return os.path.join(self.folder, f"logS{self.seed}.txt")
+
+    def command(self) -> list[str]:
+        args = ["-f", self.ini, "-s", self.seed, "-o", self.folder, "-w", self.workers]
+        return launch.command("es", [*args, "--continue"])
+
+    def progress(self) -> float:
+        """Share of the budget done, from the last progress line of the job's log."""
+        if self.done:
+            return 1.0
+        try:
+            with open(self.log, "rb") as fh:
+                fh.seek(max(0, os.path.getsize(self.log) - 4096))
+                tail = fh.read().decode("utf-8", "replace")
+        except OSError:
+            return 0.0
+        found = re.findall(r"^Seed \d+ \((\d+(?:\.\d+)?)%\)", tail, re.M)
+        return min(float(found[-1]) / 100.0, 1.0) if found else 0.0
 
 
-def run_experiment(
-    experiment: Experiment,
+@dataclass
+class Plan:
+    """What a reproduction of some figures needs: the jobs and the panels to compare."""
+
+    outdir: str
+    experiments: list[Experiment]
+    jobs: list[Job]
+    folders: dict[str, str] = field(default_factory=dict)  # condition -> folder
+    only: frozenset[str] | None = None
+
+    def panels(self) -> list[tuple[Experiment, str, tuple[Condition, ...]]]:
+        out = []
+        for e in self.experiments:
+            for panel, conditions in e.panels.items():
+                kept = tuple(c for c in conditions if self.only is None or c.name in self.only)
+                if kept:
+                    out.append((e, panel, kept))
+        return out
+
+    def cpu_hours(self) -> float:
+        return sum(
+            j.config.maxsteps_budget / steps_per_second(j.config) / 3600.0 for j in self.jobs
+        )
+
+
+def plan(
+    experiments: Sequence[Experiment],
     outdir: str,
-    replications: int,
-    episodes: int = 5,
+    seeds: Sequence[int] | None = None,
     overrides: Mapping[str, str] | None = None,
     smoke: bool = False,
+    only: Sequence[str] | None = None,
     workers: int = 1,
+    write: bool = True,
+) -> Plan:
+    """The jobs of ``experiments`` (their conditions, or those named in ``only``), one per
+    seed; ``write`` prepares the condition folders (the full ini in each)."""
+    known = {c.name for e in experiments for c in e.conditions}
+    if only:
+        unknown = sorted(set(only) - known)
+        if unknown:
+            raise InputError(
+                f"--only {' '.join(unknown)}: not a condition of "
+                f"{', '.join(e.name for e in experiments)}; conditions: {', '.join(sorted(known))}"
+            )
+    jobs, folders, seen = [], {}, set()
+    for e in experiments:
+        for c in e.conditions:
+            if c.name in seen or (only and c.name not in only):
+                continue
+            seen.add(c.name)
+            config = condition_config(c, overrides, SMOKE if smoke else None)
+            folder = os.path.join(outdir, c.name)
+            ini = (
+                prepare_folder(config, folder, c.ini)
+                if write
+                else os.path.join(folder, os.path.basename(config.path))
+            )
+            folders[c.name] = folder
+            for seed in seeds or range(1, e.replications + 1):
+                job = Job(c, seed, ini, folder, config, workers)
+                job.done = write and finished(config, folder, seed)
+                jobs.append(job)
+    return Plan(outdir, list(experiments), jobs, folders, frozenset(only) if only else None)
+
+
+# ---------------------------------------------------------------------- running
+def run_jobs(
+    jobs: Sequence[Job],
+    parallel: int = 1,
     echo: Callable[[str], None] = print,
-) -> dict[str, analysis.ComparisonReport]:
-    """Train, post-evaluate and compare every panel of ``experiment`` in ``outdir``."""
-    if replications < 1:
-        raise InputError(f"-n {replications}: at least one replication")
-    folders = {}
-    for condition in experiment.conditions:
-        config = condition_config(condition, overrides, SMOKE if smoke else {})
-        folder = os.path.join(outdir, condition.name)
-        folders[condition.name] = (write_condition_ini(config, folder), folder)
-    total = len(folders) * replications
-    n = 0
-    for name, (ini, folder) in folders.items():
-        for seed in range(1, replications + 1):
-            n += 1
-            echo(f"[{n}/{total}] {name} seed {seed}: {train_replication(ini, seed, folder)}")
-    reports = {}
-    for panel, conditions in experiment.panels.items():
-        names = [c.name for c in conditions]
-        csv_path = os.path.join(outdir, f"{experiment.name}_{panel}_posteval.csv")
-        analysis.postevaluate(
-            [folders[c][1] for c in names], csv_path, episodes, names, echo, workers
+    poll: float = 1.0,
+    report_every: float = 60.0,
+) -> None:
+    """Run the jobs that are not done, ``parallel`` at a time, each as its own process
+    (its output in its log); one combined progress line whenever a job starts or ends, and
+    every ``report_every`` seconds. A job that fails does not stop the others; the failures
+    are reported at the end."""
+    if parallel < 1:
+        raise InputError(f"-j {parallel}: at least one replication at a time")
+    total = len(jobs)
+    for job in jobs:
+        if job.done:
+            echo(f"{job.name}: already trained")
+    pending = [j for j in jobs if not j.done]
+    running: dict[subprocess.Popen, tuple[Job, object]] = {}
+    failed: list[str] = []
+    start = time.monotonic()
+    # Steps left at the start (resumed replications count what they still have to do).
+    left_at_start = {id(j): j.config.maxsteps_budget * (1 - j.progress()) for j in pending}
+    last_report = -float("inf")
+
+    def status(event: str) -> None:
+        shares = {id(j): j.progress() for j, _ in running.values()}
+        done_here = sum(
+            left_at_start[id(j)]
+            if j.done
+            else max(
+                shares.get(id(j), 0.0) * j.config.maxsteps_budget
+                - (j.config.maxsteps_budget - left_at_start[id(j)]),
+                0.0,
+            )
+            for j in pending_at_start
         )
-        reports[panel] = analysis.compare(
-            [folders[c][1] for c in names],
-            os.path.join(outdir, f"{experiment.name}_{panel}"),
-            labels=names,
-            csv_path=csv_path,
-            column=experiment.column,
+        work = sum(left_at_start.values())
+        elapsed = time.monotonic() - start
+        rate = done_here / elapsed if elapsed > 0 else 0.0
+        left = (work - done_here) / rate if rate > 0 else float("inf")
+        now = ", ".join(f"{j.name} {shares[id(j)]:.0%}" for j, _ in running.values())
+        echo(
+            f"[{sum(j.done for j in jobs)}/{total} done, {len(running)} running, "
+            f"{len(pending)} waiting, time left {format_duration(left)}] {event}"
+            + (f" | {now}" if now else "")
+        )
+
+    pending_at_start = list(pending)
+    try:
+        while pending or running:
+            while pending and len(running) < parallel:
+                job = pending.pop(0)
+                os.makedirs(job.folder, exist_ok=True)
+                log = open(job.log, "ab")  # noqa: SIM115 - closed when the job ends
+                proc = subprocess.Popen(
+                    job.command(), stdout=log, stderr=subprocess.STDOUT, env=launch.environment()
+                )
+                running[proc] = (job, log)
+                status(f"started {job.name}")
+            time.sleep(poll)
+            for proc in [p for p in running if p.poll() is not None]:
+                job, log = running.pop(proc)
+                log.close()
+                if proc.returncode == 0:
+                    job.done = True
+                    status(f"finished {job.name}")
+                else:
+                    failed.append(f"{job.name} (exit {proc.returncode}, see {job.log})")
+                    status(f"FAILED {job.name}")
+            if time.monotonic() - last_report > report_every:
+                last_report = time.monotonic()
+                if running:
+                    status("running")
+    finally:
+        for proc, (_, log) in running.items():
+            proc.terminate()
+            proc.wait()
+            log.close()
+    if failed:
+        raise EvorobotError(
+            f"{len(failed)} replication(s) failed: {'; '.join(failed)}; re-run to resume them"
+        )
+
+
+def analyse(
+    the_plan: Plan,
+    episodes: int = 5,
+    parallel: int = 1,
+    echo: Callable[[str], None] = print,
+) -> dict[tuple[str, str], analysis.ComparisonReport]:
+    """Post-evaluate every condition (once, whatever the figures sharing it) and compare
+    every panel; returns the reports by (experiment, panel)."""
+    missing = [j.name for j in the_plan.jobs if not finished(j.config, j.folder, j.seed)]
+    if missing:
+        raise InputError(
+            f"{len(missing)} replication(s) are not trained yet ({', '.join(missing[:4])}"
+            f"{', ...' if len(missing) > 4 else ''}): run without --analysis-only first"
+        )
+    reports = {}
+    seeds = {j.seed for j in the_plan.jobs}
+    for e, panel, conditions in the_plan.panels():
+        rows = []
+        for c in conditions:
+            folder = the_plan.folders[c.name]
+            csv_path = os.path.join(folder, f"posteval_e{episodes}.csv")
+            got = analysis.postevaluate(
+                [folder], csv_path, episodes, [c.name], echo, workers=parallel
+            ).rows
+            rows.extend({**r, "condition": c.shown} for r in got if int(r["seed"]) in seeds)
+        out = os.path.join(the_plan.outdir, e.name)
+        os.makedirs(out, exist_ok=True)
+        panel_csv = os.path.join(out, f"{panel}_posteval.csv")
+        analysis.write_csv(panel_csv, rows, analysis.CSV_FIELDS)
+        reports[(e.name, panel)] = analysis.compare(
+            [the_plan.folders[c.name] for c in conditions],
+            os.path.join(out, panel),
+            labels=[c.shown for c in conditions],
+            csv_path=panel_csv,
+            column=e.column,
+            seeds=sorted(seeds),
         )
     return reports
+
+
+# ---------------------------------------------------------------------- schedulers
+def shell_command(argv: Sequence[str]) -> str:
+    return " ".join(shlex.quote(a) for a in argv)
+
+
+def analysis_command(
+    experiments: Sequence[Experiment],
+    outdir: str,
+    episodes: int,
+    parallel: int,
+    extra: Sequence[str] = (),
+) -> list[str]:
+    names = [e.name for e in experiments]
+    args = [*names, "-o", outdir, "-e", episodes, "-j", parallel, "--analysis-only", *extra]
+    return launch.command("reproduce", args)
+
+
+@dataclass(frozen=True)
+class SlurmOptions:
+    partition: str | None = None
+    time: str = "24:00:00"
+    cpus_per_task: int = 1
+    account: str | None = None
+    memory: str | None = None
+
+
+def slurm_scripts(
+    the_plan: Plan,
+    options: SlurmOptions,
+    episodes: int,
+    extra: Sequence[str] = (),
+) -> dict[str, str]:
+    """The text of the job-array script (one task per replication, each with
+    ``--continue`` so that a pre-empted task resumes), of the analysis script, and of the
+    submission script that makes the analysis depend on the whole array (``afterok``)."""
+    jobs = [j for j in the_plan.jobs if not j.done]
+    if not jobs:
+        raise InputError("every replication is trained already: nothing to submit")
+    name = "-".join(e.name for e in the_plan.experiments)
+    logs = os.path.join(the_plan.outdir, "slurm", "logs")
+
+    def header(job_name: str, cpus: int) -> list[str]:
+        lines = ["#!/bin/bash", f"#SBATCH --job-name={job_name}", f"#SBATCH --time={options.time}"]
+        lines.append(f"#SBATCH --cpus-per-task={cpus}")
+        if options.partition:
+            lines.append(f"#SBATCH --partition={options.partition}")
+        if options.account:
+            lines.append(f"#SBATCH --account={options.account}")
+        if options.memory:
+            lines.append(f"#SBATCH --mem={options.memory}")
+        return lines
+
+    train = header(f"{name}-train", options.cpus_per_task)
+    train += [
+        f"#SBATCH --array=0-{len(jobs) - 1}",
+        f"#SBATCH --output={logs}/train_%A_%a.out",
+        "# One task per replication; --continue resumes a pre-empted task from its checkpoint.",
+        "set -euo pipefail",
+        f"cd {shlex.quote(os.getcwd())}",
+        f"export PYTHONPATH={shlex.quote(launch.PACKAGE_PARENT)}${{PYTHONPATH:+:$PYTHONPATH}}",
+        'case "$SLURM_ARRAY_TASK_ID" in',
+    ]
+    for k, job in enumerate(jobs):
+        job.workers = options.cpus_per_task
+        train.append(f"  {k}) exec {shell_command(job.command())} ;;")
+    train += ['  *) echo "no task $SLURM_ARRAY_TASK_ID" >&2; exit 2 ;;', "esac", ""]
+    after = header(f"{name}-analysis", options.cpus_per_task)
+    after += [
+        f"#SBATCH --output={logs}/analysis_%j.out",
+        "set -euo pipefail",
+        f"cd {shlex.quote(os.getcwd())}",
+        f"export PYTHONPATH={shlex.quote(launch.PACKAGE_PARENT)}${{PYTHONPATH:+:$PYTHONPATH}}",
+        "exec "
+        + shell_command(
+            analysis_command(
+                the_plan.experiments, the_plan.outdir, episodes, options.cpus_per_task, extra
+            )
+        ),
+        "",
+    ]
+    folder = os.path.join(the_plan.outdir, "slurm")
+    train_path = os.path.join(folder, f"{name}_train.sbatch")
+    after_path = os.path.join(folder, f"{name}_analysis.sbatch")
+    submit = [
+        "#!/bin/bash",
+        "# Submit the replications as a job array, then the analysis once they all succeeded.",
+        "set -euo pipefail",
+        f"mkdir -p {shlex.quote(logs)}",
+        f"array=$(sbatch --parsable {shlex.quote(train_path)})",
+        "array=${array%%;*}",
+        f"analysis=$(sbatch --parsable --dependency=afterok:$array {shlex.quote(after_path)})",
+        'echo "submitted the replications as job $array and the analysis as job ${analysis%%;*}"',
+        "",
+    ]
+    return {
+        train_path: "\n".join(train),
+        after_path: "\n".join(after),
+        os.path.join(folder, f"{name}_submit.sh"): "\n".join(submit),
+    }
+
+
+def write_scripts(scripts: Mapping[str, str]) -> list[str]:
+    for path, text in scripts.items():
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        save_text(path, text)
+        os.chmod(path, 0o755)
+    return list(scripts)
 
 
 def parse_overrides(items: Sequence[str]) -> dict[str, str]:
@@ -189,3 +587,17 @@ def parse_overrides(items: Sequence[str]) -> dict[str, str]:
         k, v = item.split("=", 1)
         out[k.strip()] = v.strip()
     return out
+
+
+def parse_seeds(text: str) -> list[int]:
+    """'1-5' -> [1, 2, 3, 4, 5]; '1,3,8' -> [1, 3, 8]."""
+    seeds: list[int] = []
+    try:
+        for part in text.split(","):
+            low, _, high = part.strip().partition("-")
+            seeds.extend(range(int(low), int(high or low) + 1))
+    except ValueError:
+        raise InputError(f"--seeds {text}: expected seeds like 1-5 or 1,3,8") from None
+    if not seeds or min(seeds) < 0 or len(set(seeds)) != len(seeds):
+        raise InputError(f"--seeds {text}: expected distinct seeds >= 0, like 1-5 or 1,3,8")
+    return seeds

@@ -20,6 +20,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from . import launch
 from .errors import EvorobotError
 from .evaluation import Candidates, Result, Task, run_task
 from .policies import Policy
@@ -58,9 +59,9 @@ def find_mpiexec() -> str:
 
 
 def relaunch(nprocs: int, argv: Sequence[str]) -> int:
-    """Run this command again under ``mpiexec -n nprocs`` and return its exit status."""
-    env = dict(os.environ, **{RELAUNCHED: "1"})
-    cmd = [find_mpiexec(), "-n", str(nprocs), sys.executable, *argv]
+    """Run ``es.py ARGV`` again under ``mpiexec -n nprocs`` and return its exit status."""
+    env = launch.environment({RELAUNCHED: "1"})
+    cmd = [find_mpiexec(), "-n", str(nprocs), *launch.command("es", argv)]
     return subprocess.call(cmd, env=env)
 
 

@@ -3,12 +3,14 @@ plotting commands, and the study's pipeline end to end at a tiny budget."""
 
 import csv
 import os
+import subprocess
 
 import numpy as np
 import pytest
 from scipy.stats import mannwhitneyu
 
 from evorobotpy2 import analysis
+from evorobotpy2.errors import InputError
 
 
 def test_bootstrap_of_a_constant_is_the_constant():
@@ -96,6 +98,36 @@ def test_compare_draws_and_tests(two_conditions, run_bin, tmp_path):
     assert bad.returncode == 2 and "unknown statS column" in bad.stderr
 
 
+def test_compare_labels_curve_and_column_flags_reach_the_outputs(two_conditions, tmp_path):
+    folders = [two_conditions / "sym", two_conditions / "std"]
+    post = tmp_path / "post.csv"
+    analysis.postevaluate(folders, str(post), episodes=2, labels=["A", "B"])
+    rows = analysis.read_csv(str(post))
+    assert {r["condition"] for r in rows} == {"A", "B"}
+    report = analysis.compare(
+        folders,
+        str(tmp_path / "c"),
+        labels=["A", "B"],
+        csv_path=str(post),
+        column="steps",
+        curve="avgfit",
+    )
+    assert [r["condition"] for r in report.summary] == ["A", "B"]
+    steps = analysis.per_replication(rows, "steps")
+    assert report.summary[0]["median"] == pytest.approx(np.median(steps["A"]))
+    assert (tmp_path / "c_box_steps.png").exists() and (tmp_path / "c_summary_steps.csv").exists()
+    # The curve drawn is the column asked for: avgfit differs from bestgfit.
+    avg = analysis.load_curves(str(folders[0]), "avgfit")
+    best = analysis.load_curves(str(folders[0]), "bestgfit")
+    assert any(not np.array_equal(a[1], b[1]) for a, b in zip(avg, best, strict=True))
+    with pytest.raises(InputError, match="no rows for condition"):
+        analysis.compare(folders, str(tmp_path / "d"), labels=["A", "C"], csv_path=str(post))
+    with pytest.raises(InputError, match="unknown CSV column"):
+        analysis.compare(
+            folders, str(tmp_path / "d"), labels=["A", "B"], csv_path=str(post), column="speed"
+        )
+
+
 def test_plotstat_and_plotave_without_display(two_conditions, run_bin):
     folder = two_conditions / "sym"
     proc = run_bin("plotstat.py", cwd=folder)
@@ -105,6 +137,9 @@ def test_plotstat_and_plotave_without_display(two_conditions, run_bin):
     assert one.returncode == 0 and (folder / "one.png").exists()
     ave = run_bin("plotave.py", "--folder", folder, "-o", folder / "ave.png")
     assert ave.returncode == 0 and "3 runs" in ave.stdout and (folder / "ave.png").exists()
+    single = run_bin("plotave.py", folder / "statS3.npy", "-o", folder / "ave3.png")
+    final = analysis.read_stat(str(folder / "statS3.npy"))[-1, 2]
+    assert single.returncode == 0 and f"1 runs; final bestgfit mean {final:.2f}" in single.stdout
     fits = run_bin("plotstat.py", "S1.fit", cwd=folder)
     assert fits.returncode == 0 and "bestgfit" in fits.stdout
     missing = run_bin("plotstat.py", "--folder", folder / "nothing")
@@ -128,28 +163,138 @@ def test_output_prefixes_that_cannot_be_written_are_bad_input(two_conditions, ru
 
 
 @pytest.mark.slow
-def test_smoke_pipeline_of_figure6(run_bin, tmp_path):
-    out = tmp_path / "fig6"
-    args = ["figure6", "--smoke", "-n", "3", "-e", "2", "-o", out, "--set", "maxmsteps=0.002"]
+def test_smoke_pipeline_of_figure6_with_two_jobs(run_bin, tmp_path):
+    out = tmp_path / "repro"
+    args = ["figure6", "--smoke", "-n", "3", "-e", "2", "-o", out, "-j", "2"]
+    args += ["--set", "maxmsteps=0.002"]
     proc = run_bin("reproduce.py", *args)
     assert proc.returncode == 0, proc.stderr
-    rows = list(csv.DictReader((out / "figure6_slimevolley_posteval.csv").open()))
+    assert "[6/6 done, 0 running, 0 waiting" in proc.stdout
+    assert "2 running" in proc.stdout  # two replications at a time
+    rows = list(csv.DictReader((out / "figure6" / "symmetrical_posteval.csv").open()))
     assert len(rows) == 2 * 3 * 2
     assert {r["condition"] for r in rows} == {"standard", "super-symmetric"}
-    for name in ("figure6_slimevolley_curves.png", "figure6_slimevolley_box_fitness.png"):
-        assert (out / name).stat().st_size > 1000
-    tests = list(csv.DictReader((out / "figure6_slimevolley_tests_fitness.csv").open()))
+    for name in ("symmetrical_curves.png", "symmetrical_box_fitness.png"):
+        assert (out / "figure6" / name).stat().st_size > 1000
+    tests = list(csv.DictReader((out / "figure6" / "symmetrical_tests_fitness.csv").open()))
     groups = analysis.per_replication(rows, "fitness")
     ref = mannwhitneyu(groups["standard"], groups["super-symmetric"], alternative="two-sided")
     assert float(tests[0]["p_value"]) == pytest.approx(ref.pvalue)
-    summary = list(csv.DictReader((out / "figure6_slimevolley_summary_fitness.csv").open()))
-    assert [int(r["n"]) for r in summary] == [3, 3]
-    # Each condition trained 3 replications with its own symseed, at the overridden budget.
-    for cond, symseed in (("standard", "0"), ("super-symmetric", "1")):
-        ini = next((out / cond).glob("*.ini")).read_text()
-        assert f"symseed = {symseed}" in ini and "maxmsteps = 0.002" in ini
-        assert len(list((out / cond).glob("bestgS*.npy"))) == 3
+    # Each condition trained 3 replications with its own symseed, at the overridden budget,
+    # and each replication's files are those of a lone es.py run with its ini and seed.
+    folder = out / "slimevolley_symmetric_standard_es"
+    ini = next(folder.glob("*.ini"))
+    assert "symseed = 0" in ini.read_text() and "maxmsteps = 0.002" in ini.read_text()
+    assert len(list(folder.glob("bestgS*.npy"))) == 3
+    lone = run_bin("es.py", "-f", ini, "-s", 2, "-o", tmp_path / "lone")
+    assert lone.returncode == 0, lone.stderr
+    for name in ("bestgS2.npy", "statS2.npy"):
+        assert (tmp_path / "lone" / name).read_bytes() == (folder / name).read_bytes()
     # Re-running skips the work done.
     again = run_bin("reproduce.py", *args)
     assert again.returncode == 0 and again.stdout.count("already trained") == 6
     assert "post-evaluated" not in again.stdout
+
+
+def test_an_interrupted_reproduction_resumes_its_replications(run_bin, tmp_path):
+    from evorobotpy2 import experiments as ex
+
+    out = tmp_path / "repro"
+    the_plan = ex.plan(
+        [ex.EXPERIMENTS["figure6"]],
+        str(out),
+        seeds=[1],
+        smoke=True,
+        overrides={"maxmsteps": "0.003", "saveeach": "0.0001"},
+        only=["slimevolley_symmetric_standard_es"],
+    )
+    (job,) = the_plan.jobs
+    # A replication killed after its first checkpoint: the next run resumes it.
+    proc = subprocess.Popen(job.command(), stdout=subprocess.DEVNULL)
+    checkpoint = job.config.run_paths(job.folder, 1).checkpoint
+    while not os.path.exists(checkpoint):
+        assert proc.poll() is None
+    proc.kill()
+    proc.wait()
+    lines = []
+    ex.run_jobs(the_plan.jobs, 1, echo=lines.append, poll=0.05)
+    log = open(job.log).read()
+    assert "OpenAI-ES: seed 1" in log and job.done
+    assert ex.finished(job.config, job.folder, 1)
+    assert lines[-1].startswith("[1/1 done")
+
+
+def test_print_commands_and_slurm_scripts(run_bin, tmp_path):
+    out = tmp_path / "repro"
+    base = ["figure3", "--only", "hopper_v5", "hopper_v5_ppo", "--seeds", "1-3", "-o", out]
+    base += ["--smoke"]
+    proc = run_bin("reproduce.py", *base, "--print-commands")
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert len(lines) == 2 * 3 + 1
+    assert all(" -m evorobotpy2 es -f " in x and x.endswith("--continue") for x in lines[:-1])
+    assert " -m evorobotpy2 reproduce figure3 " in lines[-1] and "--analysis-only" in lines[-1]
+    # SLURM: a job array of conditions x replications, and an analysis that waits for it.
+    fake = tmp_path / "fakebin"
+    fake.mkdir()
+    calls = tmp_path / "sbatch_calls.txt"
+    (fake / "sbatch").write_text(
+        f'#!/bin/bash\necho "$@" >> {calls}\necho "$((RANDOM + 100));cluster"\n'
+    )
+    (fake / "sbatch").chmod(0o755)
+    proc = run_bin(
+        "reproduce.py",
+        *base,
+        "--slurm",
+        "--partition",
+        "short",
+        "--time",
+        "02:00:00",
+        "--cpus-per-task",
+        "4",
+        "--account",
+        "lab",
+    )
+    assert proc.returncode == 0, proc.stderr
+    folder = out / "slurm"
+    train = (folder / "figure3_train.sbatch").read_text()
+    after = (folder / "figure3_analysis.sbatch").read_text()
+    assert "#SBATCH --array=0-5" in train and "#SBATCH --partition=short" in train
+    assert "#SBATCH --cpus-per-task=4" in train and "#SBATCH --account=lab" in train
+    assert train.count(" --continue ;;") == 6 and train.count(" -w 4 ") == 6
+    assert "--analysis-only" in after and "--seeds 1-3" in after
+    for script in folder.glob("*"):
+        assert subprocess.run(["bash", "-n", str(script)]).returncode == 0, script
+    env = dict(os.environ, PATH=f"{fake}:{os.environ['PATH']}")
+    submitted = subprocess.run(
+        ["bash", str(folder / "figure3_submit.sh")], capture_output=True, text=True, env=env
+    )
+    assert submitted.returncode == 0, submitted.stderr
+    first, second = calls.read_text().splitlines()
+    assert first.endswith("figure3_train.sbatch") and "--parsable" in first
+    array_id = int(submitted.stdout.split("as job ")[1].split()[0])
+    assert f"--dependency=afterok:{array_id}" in second and second.endswith("analysis.sbatch")
+    # A SLURM task runs its replication as the plain command would.
+    task = subprocess.run(
+        ["bash", str(folder / "figure3_train.sbatch")],
+        capture_output=True,
+        text=True,
+        env=dict(env, SLURM_ARRAY_TASK_ID="99"),
+    )
+    assert task.returncode == 2 and "no task 99" in task.stderr
+
+
+def test_reproduce_list_and_bad_selections(run_bin, tmp_path):
+    listing = run_bin("reproduce.py", "list")
+    assert listing.returncode == 0
+    for name in ("figure2", "figure3", "figure4", "figure5", "figure6"):
+        assert f"{name}: " in listing.stdout
+    assert "CPU-hours" in listing.stdout and "hopper_v5_sac" in listing.stdout
+    bad = run_bin("reproduce.py", "figure3", "--only", "nope", "-o", tmp_path / "x")
+    assert bad.returncode == 2 and "--only nope: not a condition of figure3" in bad.stderr
+    bad = run_bin("reproduce.py", "figure9", "-o", tmp_path / "x")
+    assert bad.returncode == 2 and "unknown figure figure9" in bad.stderr
+    bad = run_bin("reproduce.py", "figure6", "--seeds", "3-x", "-o", tmp_path / "x")
+    assert bad.returncode == 2 and "--seeds 3-x" in bad.stderr
+    early = run_bin("reproduce.py", "figure6", "--analysis-only", "-n", "1", "-o", tmp_path / "y")
+    assert early.returncode == 2 and "not trained yet" in early.stderr
