@@ -114,6 +114,7 @@ def es_main(argv: Sequence[str] | None = None) -> int:
 
 def _es(args: argparse.Namespace, argv: list[str]) -> int:
     from .config import load_config
+    from .results import FolderLock
 
     if args.seed < 0:
         raise InputError(f"-s {args.seed}: the seed must be >= 0")
@@ -142,14 +143,15 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
             resume = args.resume or (
                 args.continue_ and os.path.exists(config.run_paths(args.outdir, seed).checkpoint)
             )
-            result = implementation.train(
-                config,
-                seed,
-                args.outdir,
-                workers=pool,
-                progress=lambda line: print(line, flush=True),
-                resume=resume,
-            )
+            with FolderLock(args.outdir, f"S{seed}", f"{args.outdir} seed {seed}"):
+                result = implementation.train(
+                    config,
+                    seed,
+                    args.outdir,
+                    workers=pool,
+                    progress=lambda line: print(line, flush=True),
+                    resume=resume,
+                )
             print(result.line(), flush=True)
     return EXIT_OK
 

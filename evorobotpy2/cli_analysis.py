@@ -324,6 +324,35 @@ def _reproduce(args) -> int:
         else None
     )
     output_folder(args.outdir)
+    if args.print_commands or args.slurm:
+        return _reproduce_elsewhere(args, experiments, seeds)
+    from .results import FolderLock
+
+    with FolderLock(args.outdir, "reproduce", f"the reproduction in {args.outdir}"):
+        the_plan = ex.plan(
+            experiments,
+            args.outdir,
+            seeds=seeds,
+            overrides=ex.parse_overrides(args.set),
+            smoke=args.smoke,
+            only=args.only,
+            workers=args.workers,
+        )
+        if not args.analysis_only:
+            ex.run_jobs(the_plan.jobs, args.jobs, echo=lambda line: print(line, flush=True))
+        reports = ex.analyse(
+            the_plan, args.episodes, args.jobs, echo=lambda line: print(line, flush=True)
+        )
+    for (experiment, panel), report in reports.items():
+        print(f"== {experiment} {panel}")
+        print_report(report)
+    return 0
+
+
+def _reproduce_elsewhere(args, experiments, seeds) -> int:
+    """--print-commands and --slurm: the commands for another scheduler to run."""
+    from . import experiments as ex
+
     workers = args.cpus_per_task if args.slurm else args.workers
     the_plan = ex.plan(
         experiments,
@@ -350,25 +379,15 @@ def _reproduce(args) -> int:
             )
         )
         return 0
-    if args.slurm:
-        options = ex.SlurmOptions(
-            partition=args.partition,
-            time=args.time,
-            cpus_per_task=args.cpus_per_task,
-            account=args.account,
-            memory=args.mem,
-        )
-        written = ex.write_scripts(ex.slurm_scripts(the_plan, options, args.episodes, same))
-        for path in written:
-            print(f"wrote {path}")
-        print(f"submit with: bash {written[-1]}")
-        return 0
-    if not args.analysis_only:
-        ex.run_jobs(the_plan.jobs, args.jobs, echo=lambda line: print(line, flush=True))
-    reports = ex.analyse(
-        the_plan, args.episodes, args.jobs, echo=lambda line: print(line, flush=True)
+    options = ex.SlurmOptions(
+        partition=args.partition,
+        time=args.time,
+        cpus_per_task=args.cpus_per_task,
+        account=args.account,
+        memory=args.mem,
     )
-    for (experiment, panel), report in reports.items():
-        print(f"== {experiment} {panel}")
-        print_report(report)
+    written = ex.write_scripts(ex.slurm_scripts(the_plan, options, args.episodes, same))
+    for path in written:
+        print(f"wrote {path}")
+    print(f"submit with: bash {written[-1]}")
     return 0

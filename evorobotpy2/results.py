@@ -53,6 +53,44 @@ def write_atomic(path: str, write: Callable[[IO[bytes]], None]) -> None:
         raise
 
 
+class FolderLock:
+    """An exclusive lock on a name in a folder (``.NAME.lock``), held while a run writes
+    there, so that two processes never write the same replication (or pipeline) at once.
+
+    Where the file system has no locks (some network mounts), nothing is locked.
+    """
+
+    def __init__(self, folder: str, name: str, what: str) -> None:
+        self.path = os.path.join(folder, f".{name}.lock")
+        self.what = what
+        self._fh: IO[bytes] | None = None
+
+    def __enter__(self) -> FolderLock:
+        import fcntl
+
+        from .errors import InputError
+
+        os.makedirs(os.path.dirname(self.path), exist_ok=True)
+        fh = open(self.path, "ab")  # noqa: SIM115 - held until __exit__
+        try:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            fh.close()
+            raise InputError(
+                f"{self.what} is being written by another process right now "
+                f"({self.path} is locked); wait for it, or use another -o DIR"
+            ) from None
+        except OSError:
+            pass  # no locks on this file system
+        self._fh = fh
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self._fh is not None:
+            self._fh.close()
+            self._fh = None
+
+
 def save_npy(path: str, array: np.ndarray) -> None:
     write_atomic(path, lambda fh: np.save(fh, np.asarray(array)))
 

@@ -79,6 +79,18 @@ def test_replications_use_consecutive_seeds(write_ini, cartpole_ini, es, tmp_pat
     assert (tmp_path / "runs" / "test.ini").read_text() == ini.read_text()  # the ini copy
 
 
+def test_two_runs_of_one_replication_never_write_at_once(write_ini, cartpole_ini, es, tmp_path):
+    from evorobotpy2.results import FolderLock
+
+    ini = write_ini(cartpole_ini(0.003))
+    with FolderLock(str(tmp_path / "runs"), "S1", "seed 1"):
+        busy = es("-f", ini, "-s", 1, "-o", tmp_path / "runs")
+        other_seed = es("-f", ini, "-s", 2, "-o", tmp_path / "runs")
+    assert busy.returncode == 2 and "being written by another process" in busy.stderr
+    assert other_seed.returncode == 0, other_seed.stderr
+    assert es("-f", ini, "-s", 1, "-o", tmp_path / "runs").returncode == 0  # released
+
+
 def test_genotype_files_hold_the_normalisation_vector(write_ini, cartpole_ini, tmp_path):
     ini = write_ini(cartpole_ini(0.01))
     run = EvolutionRun(load_config(ini), seed=2, outdir=str(tmp_path))
