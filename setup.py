@@ -43,6 +43,7 @@ setup(
         "bin/postevaluate.py",
         "bin/compare.py",
         "bin/reproduce.py",
+        "bin/video.py",
     ],
     install_requires=[
         "numpy>=1.23",
@@ -61,6 +62,8 @@ setup(
         "test": ["pytest>=7", "ruff"],
         # Install the CPU build of torch first (pip install torch==2.13.0 on these machines).
         "rl": ["stable-baselines3>=2.0", "torch"],
+        # Videos: imageio-ffmpeg's wheel carries the ffmpeg binary.
+        "video": ["imageio>=2.30", "imageio-ffmpeg>=0.5"],
     },
     zip_safe=False,
 )

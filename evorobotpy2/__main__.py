@@ -1,5 +1,5 @@
 """``python -m evorobotpy2 COMMAND ARGS``: the commands of bin/ (es, plotstat, plotave,
-postevaluate, compare, reproduce) without depending on where the scripts were installed;
+postevaluate, compare, reproduce, video) without depending on where the scripts were installed;
 the reproduction pipeline starts its replications this way."""
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ COMMANDS = {
     "postevaluate": "evorobotpy2.cli_analysis:postevaluate_main",
     "compare": "evorobotpy2.cli_analysis:compare_main",
     "reproduce": "evorobotpy2.cli_analysis:reproduce_main",
+    "video": "evorobotpy2.cli_analysis:video_main",
 }
 
 

@@ -24,9 +24,15 @@ class Agent(Protocol):
     def close(self) -> None: ...
 
 
-def load_agent(config: Any, path: str, render_mode: str | None = None) -> Agent:
-    """The agent saved at ``path``, trained with the ini ``config``."""
-    return config.algorithm.implementation().load_agent(config, path, render_mode)
+def load_agent(
+    config: Any,
+    path: str,
+    render_mode: str | None = None,
+    render_kwargs: dict[str, Any] | None = None,
+) -> Agent:
+    """The agent saved at ``path``, trained with the ini ``config`` (``render_kwargs``: the
+    environment's frame size, where it takes one)."""
+    return config.algorithm.implementation().load_agent(config, path, render_mode, render_kwargs)
 
 
 def ini_in_folder(folder: str, what: str | None = None) -> str:

@@ -106,10 +106,11 @@ def describe(values: Sequence[float]) -> dict[str, float]:
 
 # ---------------------------------------------------------------------- runs on disk
 def stat_files(folder: str) -> list[str]:
-    return sorted(glob.glob(os.path.join(folder, "statS*.npy")), key=_seed_of)
+    return sorted(glob.glob(os.path.join(folder, "statS*.npy")), key=seed_of)
 
 
-def _seed_of(path: str) -> int:
+def seed_of(path: str) -> int:
+    """The seed in a run file's name (``bestgS3.npy`` -> 3), -1 when there is none."""
     m = re.search(r"S(\d+)\.(npy|fit|zip)$", os.path.basename(path))
     return int(m.group(1)) if m else -1
 
@@ -128,7 +129,7 @@ def load_curves(
     col = column_index(column)
     curves = []
     for path in stat_files(folder):
-        if seeds is not None and _seed_of(path) not in seeds:
+        if seeds is not None and seed_of(path) not in seeds:
             continue
         stat = read_stat(path)
         if len(stat):
@@ -171,7 +172,7 @@ def agent_files(folder: str) -> list[str]:
     return sorted(
         glob.glob(os.path.join(folder, "bestgS*.npy"))
         + glob.glob(os.path.join(folder, "bestgS*.zip")),
-        key=_seed_of,
+        key=seed_of,
     )
 
 
@@ -204,7 +205,7 @@ def postevaluate(
         if not files:
             raise InputError(f"{folder}: no bestgS*.npy (or .zip) files")
         ini = ini_in_folder(folder)
-        jobs.extend((label, ini, path) for path in files if (label, _seed_of(path)) not in done)
+        jobs.extend((label, ini, path) for path in files if (label, seed_of(path)) not in done)
     total = len(jobs) + len(done)
     start = time.monotonic()
     processes: set[int] = set()
@@ -226,7 +227,7 @@ def postevaluate(
             if progress is not None:
                 left = (time.monotonic() - start) / (n - len(done)) * (total - n)
                 progress(
-                    f"post-evaluated {n}/{total}: {label} seed {_seed_of(path)}, "
+                    f"post-evaluated {n}/{total}: {label} seed {seed_of(path)}, "
                     f"time left {format_duration(left)}"
                 )
     finally:
@@ -240,7 +241,7 @@ def _evaluate_agent(job) -> tuple[int, list[dict]]:
 
     (label, ini, path), episodes = job
     config = load_config(ini)
-    seed = _seed_of(path)
+    seed = seed_of(path)
     agent = load_agent(config, path)
     try:
         out = []

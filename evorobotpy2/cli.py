@@ -92,6 +92,18 @@ def es_parser() -> argparse.ArgumentParser:
     p.add_argument("-g", "--genotype", metavar="FILE", help="agent file for -p")
     p.add_argument("--render", action="store_true", help="show the replay in a window")
     p.add_argument(
+        "--video",
+        metavar="FILE",
+        help="write the replay, headless, to FILE (.mp4: H.264, .gif); the video extra",
+    )
+    p.add_argument(
+        "--video-size",
+        default="640x480",
+        metavar="WxH",
+        help="frame size of --video (640x480; the locomotors' camera renders at it, "
+        "other environments are scaled to fit it)",
+    )
+    p.add_argument(
         "--resume",
         action="store_true",
         help="continue each replication from its checkpoint in -o DIR",
@@ -129,8 +141,8 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
         return _replay(args, testfile)
     if not args.fileini:
         raise InputError("-f INI is required to train (es.py -f hopper.ini -s 1)")
-    if args.render:
-        raise InputError("--render applies to a replay (-t FILE)")
+    if args.render or args.video:
+        raise InputError("--render and --video apply to a replay (-t FILE)")
     config = load_config(args.fileini)
     output_folder(args.outdir)
     implementation = config.algorithm.implementation()
@@ -163,11 +175,22 @@ def _replay(args: argparse.Namespace, path: str) -> int:
 
     if not _speaks():
         return EXIT_OK  # a replay runs on one process
+    if args.video:
+        from . import video
+
+        if args.render:
+            raise InputError("--render and --video: one or the other")
+        size = video.parse_size(args.video_size)
+        video.check_target(args.video)
     ini = args.fileini
     if ini is None:
         ini = ini_beside(path)
         print(f"using {ini}", flush=True)
-    replay(load_config(ini), args.seed, path, render=args.render)
+    config = load_config(ini)
+    if args.video:
+        video.record(config, args.seed, path, args.video, size=size)
+    else:
+        replay(config, args.seed, path, render=args.render)
     return EXIT_OK
 
 

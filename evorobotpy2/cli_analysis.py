@@ -223,6 +223,49 @@ def _compare(args) -> int:
     return 0
 
 
+# ---------------------------------------------------------------------- video.py
+def video_main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(
+        prog="video.py",
+        description="One video per run folder (a condition) of its typical agent: the "
+        "replication with the median post-evaluated metric (said in the file name); with "
+        "--montage, also all of them side by side in one file.",
+    )
+    p.add_argument("folders", nargs="+", metavar="RUNDIR", help="one folder per condition")
+    p.add_argument("-o", "--outdir", default="videos", help="folder of the videos (videos)")
+    p.add_argument("--metric", default="distance", help="post-evaluation column (distance)")
+    p.add_argument("--labels", nargs="+", help="condition names (default: folder names)")
+    p.add_argument("--montage", action="store_true", help="also the conditions side by side")
+    p.add_argument("--video-size", default="640x480", metavar="WxH", help="(640x480)")
+    p.add_argument("-e", "--episodes", type=int, default=1, help="episodes in a video (1)")
+    p.add_argument("-s", "--seed", type=int, default=1, help="replay seed, as es.py -s (1)")
+    args = p.parse_args(argv)
+    return guarded("video.py", lambda: _video(args))
+
+
+def _video(args) -> int:
+    from . import video
+
+    if args.episodes < 1:
+        raise InputError(f"-e {args.episodes}: at least one episode")
+    if args.metric not in analysis.CSV_FIELDS[3:]:
+        raise InputError(f"--metric {args.metric}: one of {', '.join(analysis.CSV_FIELDS[3:])}")
+    size = video.parse_size(args.video_size)
+    output_folder(args.outdir)
+    video.condition_videos(
+        args.folders,
+        args.outdir,
+        metric=args.metric,
+        labels=args.labels,
+        together=args.montage,
+        size=size,
+        episodes=args.episodes,
+        seed=args.seed,
+        echo=lambda line: print(line, flush=True),
+    )
+    return 0
+
+
 # ---------------------------------------------------------------------- reproduce.py
 def reproduce_main(argv: Sequence[str] | None = None) -> int:
     from .experiments import EXPERIMENTS
@@ -258,6 +301,13 @@ def reproduce_main(argv: Sequence[str] | None = None) -> int:
         help="override ini keys of every condition (e.g. maxmsteps=0.01, POLICY.episodes=2)",
     )
     p.add_argument("--analysis-only", action="store_true", help="post-evaluate and compare only")
+    p.add_argument(
+        "--videos",
+        action="store_true",
+        help="also a video of each condition's typical agent and of each panel side by side "
+        "(in OUTDIR/FIGURE/videos; the video extra)",
+    )
+    p.add_argument("--video-size", default="640x480", metavar="WxH", help="(640x480)")
     p.add_argument(
         "--print-commands",
         action="store_true",
@@ -324,6 +374,11 @@ def _reproduce(args) -> int:
         else None
     )
     output_folder(args.outdir)
+    if args.videos:
+        from . import video
+
+        video.parse_size(args.video_size)
+        video.import_imageio()  # a missing extra is an error before any training
     if args.print_commands or args.slurm:
         return _reproduce_elsewhere(args, experiments, seeds)
     from .results import FolderLock
@@ -346,6 +401,21 @@ def _reproduce(args) -> int:
     for (experiment, panel), report in reports.items():
         print(f"== {experiment} {panel}")
         print_report(report)
+    if args.videos:
+        from . import video
+
+        size = video.parse_size(args.video_size)
+        for e, panel, conditions in the_plan.panels():
+            video.condition_videos(
+                [the_plan.folders[c.name] for c in conditions],
+                os.path.join(args.outdir, e.name, "videos", panel),
+                metric=e.column,
+                labels=[c.shown for c in conditions],
+                together=True,
+                size=size,
+                post_episodes=args.episodes,
+                echo=lambda line: print(line, flush=True),
+            )
     return 0
 
 

@@ -75,14 +75,44 @@ def make_env(
         ) from None
 
 
-def make_config_env(config: Any, render_mode: str | None = None) -> gym.Env:
-    """The environment of a loaded ini."""
+def make_config_env(
+    config: Any, render_mode: str | None = None, render_kwargs: dict[str, Any] | None = None
+) -> gym.Env:
+    """The environment of a loaded ini (``render_kwargs``: the frame size, for
+    environments that take one)."""
     return make_env(
         config.exp.environment,
         render_mode=render_mode,
         ini=config.path,
-        kwargs=config.env_kwargs,
+        kwargs={**config.env_kwargs, **(render_kwargs or {})},
     )
+
+
+def entry_point(env_id: str) -> Any:
+    """The class (or function) gymnasium makes ``env_id`` with."""
+    from gymnasium.envs.registration import load_env_creator
+
+    load_project_envs()
+    spec = gym.spec(env_id)
+    return spec.entry_point if callable(spec.entry_point) else load_env_creator(spec.entry_point)
+
+
+def render_size_kwargs(env_id: str, width: int, height: int) -> dict[str, int]:
+    """``{"width": w, "height": h}`` for environments whose constructor takes a frame size
+    (the project's locomotors, gymnasium's MuJoCo environments), else nothing."""
+    import inspect
+
+    try:
+        parameters = inspect.signature(entry_point(env_id)).parameters
+    except (TypeError, ValueError):
+        return {}
+    return {"width": width, "height": height} if {"width", "height"} <= set(parameters) else {}
+
+
+def render_modes(env_id: str) -> list[str]:
+    """The render modes ``env_id`` declares (its class's ``metadata["render_modes"]``)."""
+    metadata = getattr(entry_point(env_id), "metadata", None) or {}
+    return list(metadata.get("render_modes", []))
 
 
 def space_sizes(env: gym.Env, ini: str | None = None) -> tuple[int, int, bool]:

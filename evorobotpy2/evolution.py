@@ -303,9 +303,15 @@ def train(
 class EvolvedAgent:
     """A genotype file on its ini's policy."""
 
-    def __init__(self, config, path: str, render_mode: str | None = None) -> None:
+    def __init__(
+        self,
+        config,
+        path: str,
+        render_mode: str | None = None,
+        render_kwargs: dict | None = None,
+    ) -> None:
         vector = load_genotype_file(path)
-        self.policy = make_policy(config, render_mode=render_mode)
+        self.policy = make_policy(config, render_mode=render_mode, render_kwargs=render_kwargs)
         self.env = self.policy.env
         try:
             self.policy.load_vector(vector, source=path)
@@ -332,5 +338,7 @@ def load_genotype_file(path: str) -> np.ndarray:
         raise GenotypeError(f"{path}: not a .npy genotype file ({exc})") from None
 
 
-def load_agent(config, path: str, render_mode: str | None = None) -> EvolvedAgent:
-    return EvolvedAgent(config, path, render_mode)
+def load_agent(
+    config, path: str, render_mode: str | None = None, render_kwargs: dict | None = None
+) -> EvolvedAgent:
+    return EvolvedAgent(config, path, render_mode, render_kwargs)

@@ -35,6 +35,7 @@ def replay(
     *,
     render: bool = False,
     render_mode: str | None = None,
+    render_kwargs: dict | None = None,
     episodes: int | None = None,
     echo: Callable[[str], None] | None = print,
     on_step: StepHook | None = None,
@@ -44,7 +45,7 @@ def replay(
     them otherwise (a video)."""
     if render and not has_display():
         raise DisplayError("--render needs a display (DISPLAY is not set); replay without it")
-    agent = load_agent(config, path, "human" if render else render_mode)
+    agent = load_agent(config, path, "human" if render else render_mode, render_kwargs)
     try:
         n = episodes if episodes is not None else config.post_episodes
         done = []

@@ -88,10 +88,10 @@ class ButtonActions(gym.ActionWrapper):
         return np.where(np.asarray(action) > 0, 1.0, -1.0).astype(np.float32)
 
 
-def rl_env(config, render_mode: str | None = None) -> gym.Env:
+def rl_env(config, render_mode: str | None = None, render_kwargs: dict | None = None) -> gym.Env:
     """The ini's environment as the RL side sees it (limited to ``maxsteps``, buttons as
     MultiBinary)."""
-    env = make_config_env(config, render_mode=render_mode)
+    env = make_config_env(config, render_mode=render_mode, render_kwargs=render_kwargs)
     if env.unwrapped.metadata.get("button_actions"):
         env = ButtonActions(env)
     return gym.wrappers.TimeLimit(env, config.policy.maxsteps)
@@ -126,7 +126,9 @@ def normalization_path(model_path: str) -> str:
     return model_path[: -len(".zip")] + "_vecnormalize.pkl"
 
 
-def load_agent(config, path: str, render_mode: str | None = None) -> RLAgent:
+def load_agent(
+    config, path: str, render_mode: str | None = None, render_kwargs: dict | None = None
+) -> RLAgent:
     """The model saved at ``path`` (and its ``_vecnormalize.pkl`` beside it, if any)."""
     if not os.path.isfile(path):
         raise InputError(f"{path}: model file not found")
@@ -142,7 +144,7 @@ def load_agent(config, path: str, render_mode: str | None = None) -> RLAgent:
         with open(norm_path, "rb") as fh:
             stats = pickle.load(fh)
         obs_rms = stats.obs_rms if stats.norm_obs else None
-    return RLAgent(config, model, obs_rms, rl_env(config, render_mode=render_mode))
+    return RLAgent(config, model, obs_rms, rl_env(config, render_mode, render_kwargs))
 
 
 # ---------------------------------------------------------------------- workers

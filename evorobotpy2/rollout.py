@@ -59,7 +59,7 @@ class NonFiniteObservation(Exception):
     """Raised by an ``act`` function that met a NaN or infinite observation."""
 
 
-StepHook = Callable[[Any, float, dict], None]
+StepHook = Callable[[Any, int, float, dict], None]  # (env, step, reward so far, info)
 
 
 def run_episode(
@@ -73,8 +73,8 @@ def run_episode(
     episode ends or ``maxsteps``.
 
     A NaN or infinite reward, or an ``act`` that raises :class:`NonFiniteObservation`, ends
-    the episode and marks it not finite. ``on_step(env, reward so far, info)``, when given,
-    is called after the reset (reward 0) and after every step (videos and position maps
+    the episode and marks it not finite. ``on_step(env, step, reward so far, info)``, when
+    given, is called after the reset (step 0) and after every step (videos and position maps
     watch episodes through it; the loop stays the same).
     """
     obs, info = env.reset(seed=seed)
@@ -83,7 +83,7 @@ def run_episode(
     steps = 0
     finite = True
     if on_step is not None:
-        on_step(env, total, info)
+        on_step(env, 0, total, info)
     try:
         for _ in range(maxsteps):
             obs, reward, terminated, truncated, info = step(act(obs))
@@ -93,7 +93,7 @@ def run_episode(
                 break
             total += reward
             if on_step is not None:
-                on_step(env, total, info)
+                on_step(env, steps, total, info)
             if terminated or truncated:
                 break
     except NonFiniteObservation:

@@ -190,10 +190,13 @@ def test_smoke_pipeline_of_figure6_with_two_jobs(run_bin, tmp_path):
     assert lone.returncode == 0, lone.stderr
     for name in ("bestgS2.npy", "statS2.npy"):
         assert (tmp_path / "lone" / name).read_bytes() == (folder / name).read_bytes()
-    # Re-running skips the work done.
-    again = run_bin("reproduce.py", *args)
+    # Re-running skips the work done; --videos adds the typical agents' videos.
+    again = run_bin("reproduce.py", *args, "--videos", "--video-size", "320x240")
     assert again.returncode == 0 and again.stdout.count("already trained") == 6
     assert "post-evaluated" not in again.stdout
+    videos = out / "figure6" / "videos" / "symmetrical"
+    assert len(list(videos.glob("standard_median-fitness-S*.mp4"))) == 1
+    assert (videos / "standard_vs_super-symmetric.mp4").exists()
 
 
 def test_an_interrupted_reproduction_resumes_its_replications(run_bin, tmp_path):

@@ -23,6 +23,10 @@ genotypes depend on them:
 - reset: joint positions drawn with ``np_random.uniform(-r, r)`` once per joint in joint
   order, speeds 0; from the second reset on, the simulation state saved at the end of the
   first reset is restored first (as the reference does, and much cheaper than a reload).
+
+Rendering: ``human`` opens pybullet's window; ``rgb_array`` returns ``height`` x ``width``
+frames (constructor arguments, default 320 x 240 as pybullet_envs) from a camera that
+follows the torso at pybullet_envs' distance and angle, drawn by :mod:`xenvs.camera`.
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ import pybullet as pb
 import pybullet_data
 
 from ._walker_math import WalkerMath
+from .camera import FollowCamera
 
 TIMESTEP = 0.0165 / 4
 FRAME_SKIP = 4
@@ -102,15 +107,25 @@ class WalkerBulletEnv(gym.Env):
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 60}
     robot: RobotSpec
 
-    def __init__(self, render_mode: str | None = None, version: str = "v0") -> None:
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        version: str = "v0",
+        width: int = 320,
+        height: int = 240,
+    ) -> None:
         if render_mode not in (None, "human", "rgb_array"):
             raise ValueError(
                 f"render_mode must be None, 'human' or 'rgb_array', got {render_mode!r}"
             )
         if version not in VERSIONS:
             raise ValueError(f"version must be one of {', '.join(VERSIONS)}, got {version!r}")
+        if int(width) < 2 or int(height) < 2:
+            raise ValueError(f"width and height must be >= 2, got {width}x{height}")
         self.render_mode = render_mode
         self.version = version
+        self.width, self.height = int(width), int(height)
+        self._camera = None
         self._client = -1
         self._connect()
         self._build_world()
@@ -389,31 +404,14 @@ class WalkerBulletEnv(gym.Env):
         )
 
     def render(self) -> np.ndarray | None:
+        """``rgb_array``: a ``height`` x ``width`` frame from a camera that follows the torso
+        (see :mod:`xenvs.camera`)."""
         if self.render_mode != "rgb_array":
             return None
+        if self._camera is None:
+            self._camera = FollowCamera(self._client, self._floor, self.width, self.height)
         target = list(self._torso_xyz) if self._reset_done else [0.0, 0.0, 0.0]
-        c = self._client
-        view = pb.computeViewMatrixFromYawPitchRoll(
-            cameraTargetPosition=target,
-            distance=3,
-            yaw=0,
-            pitch=-30,
-            roll=0,
-            upAxisIndex=2,
-            physicsClientId=c,
-        )
-        proj = pb.computeProjectionMatrixFOV(
-            fov=60, aspect=320 / 240, nearVal=0.1, farVal=100.0, physicsClientId=c
-        )
-        _, _, px, _, _ = pb.getCameraImage(
-            320,
-            240,
-            viewMatrix=view,
-            projectionMatrix=proj,
-            renderer=pb.ER_TINY_RENDERER,
-            physicsClientId=c,
-        )
-        return np.reshape(np.asarray(px, dtype=np.uint8), (240, 320, 4))[:, :, :3].copy()
+        return self._camera.frame(target)
 
     def close(self) -> None:
         if self._client >= 0:

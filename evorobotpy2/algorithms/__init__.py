@@ -10,7 +10,8 @@ functions for every algorithm:
   takes as ``workers``, or None in a process that has nothing more to do (an MPI worker
   rank once the root is done, or the parent of a relaunched command);
 - ``train(config, seed, outdir, *, workers, progress, resume) -> RunResult``;
-- ``load_agent(config, path, render_mode=None) -> Agent`` (see :mod:`evorobotpy2.agents`).
+- ``load_agent(config, path, render_mode=None, render_kwargs=None) -> Agent`` (see
+  :mod:`evorobotpy2.agents`).
 """
 
 from __future__ import annotations

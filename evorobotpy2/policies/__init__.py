@@ -33,12 +33,17 @@ POLICIES: dict[str, PolicyKind] = {
 }
 
 
-def make_policy(config: Any, env: Any | None = None, render_mode: str | None = None) -> Policy:
+def make_policy(
+    config: Any,
+    env: Any | None = None,
+    render_mode: str | None = None,
+    render_kwargs: dict[str, Any] | None = None,
+) -> Policy:
     """The evolved policy of ``config`` on ``env`` (made from the ini when not given)."""
     from ..envs import make_config_env
 
     if env is None:
-        env = make_config_env(config, render_mode=render_mode)
+        env = make_config_env(config, render_mode=render_mode, render_kwargs=render_kwargs)
     try:
         return POLICIES[config.policy.kind].build(config, env)
     except Exception:
