@@ -168,6 +168,8 @@ def _postevaluate(args) -> int:
     for column in ("fitness", "distance"):
         groups = analysis.per_replication(report.rows, column)
         for condition, values in groups.items():
+            if all(v != v for v in values):  # NaN: the environment reports no distance
+                continue
             d = analysis.describe(values)
             print(
                 f"{condition}: {column} median {d['median']:.2f} IQR {d['iqr']:.2f} "
