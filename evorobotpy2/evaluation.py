@@ -16,6 +16,7 @@ from typing import Protocol
 import numpy as np
 
 from .policies import Policy
+from .rollout import StepHook
 
 
 class Candidates(Protocol):
@@ -54,14 +55,19 @@ class Result:
     normalization_sums: np.ndarray | None  # collected sums, when the task collected them
 
 
-def run_task(policy: Policy, candidates: Candidates, task: Task) -> Result:
-    """One task on one policy: the body that every evaluator shares."""
+def run_task(
+    policy: Policy, candidates: Candidates, task: Task, on_step: StepHook | None = None
+) -> Result:
+    """One task on one policy: the body that every evaluator shares (``on_step``: a hook
+    of the rollout loop, e.g. the MPI dealer's look at its messages)."""
     policy.set_genotype(candidates.genotype(task.individual))
     sums = None
     if task.collect_normalization:
         policy.start_collecting()
     try:
-        episodes = [policy.episode(task.seed if k == 0 else None) for k in range(task.episodes)]
+        episodes = [
+            policy.episode(task.seed if k == 0 else None, on_step) for k in range(task.episodes)
+        ]
     finally:
         if task.collect_normalization:
             sums = policy.stop_collecting()

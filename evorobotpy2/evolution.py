@@ -252,13 +252,15 @@ def workers(config, n: int, argv: Sequence[str]) -> Iterator[Workers | None]:
         return
     comm = mpi.world() if mpi.launched_by_mpi() else None
     policy = make_policy(config)
+    # The static dealing, for comparisons (bench/bench_mpi.py): EVOROBOTPY2_DEALING=static.
+    dealing = os.environ.get("EVOROBOTPY2_DEALING", "dynamic")
     try:
         if comm is not None and comm.Get_size() > 1:
             if comm.Get_rank() != 0:
-                mpi.worker_loop(policy, comm)
+                mpi.worker_loop(policy, comm, dealing)
                 yield None
                 return
-            evaluator: Evaluator = mpi.MPIEvaluator(policy, comm)
+            evaluator: Evaluator = mpi.MPIEvaluator(policy, comm, dealing)
         else:
             evaluator = SerialEvaluator(policy)
         try:

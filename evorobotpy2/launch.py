@@ -16,10 +16,19 @@ def command(name: str, args: Sequence[str]) -> list[str]:
     return [sys.executable, "-m", "evorobotpy2", name, *map(str, args)]
 
 
+# Thread pools that would start one thread per core in every process (numpy's BLAS, torch):
+# a process per core is the project's parallelism, so each gets one thread unless the user
+# said otherwise.
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
 def environment(extra: dict[str, str] | None = None) -> dict[str, str]:
-    """This process's environment, with the package's folder first on PYTHONPATH (so that
-    a checkout that was not installed works too)."""
+    """This process's environment for a child: the package's folder first on PYTHONPATH
+    (so that a checkout that was not installed works too), one thread per math library
+    unless set already."""
     env = dict(os.environ)
+    for name in THREAD_VARIABLES:
+        env.setdefault(name, "1")
     path = env.get("PYTHONPATH", "")
     env["PYTHONPATH"] = PACKAGE_PARENT + (os.pathsep + path if path else "")
     env.update(extra or {})

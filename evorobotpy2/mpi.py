@@ -2,11 +2,29 @@
 
 Rank 0 runs the algorithm; every rank, rank 0 included, evaluates tasks. Per evaluation the
 root broadcasts the candidates' compact description (the center and the seeds: the workers
-regenerate the noise vectors themselves), the tasks and the normalisation vector; each rank
-runs the tasks ``i`` with ``i % size == rank``; the root gathers the results and puts them
-back in task order. Every random number of a task comes from its seeds, so results do not
-depend on the number of processes, and normalisation sums are merged in task order by the
-algorithm, as in a serial run.
+regenerate the noise vectors themselves), the tasks and the normalisation vector, then
+deals the tasks dynamically:
+
+- every worker gets two task indices at the start: one to run, one in hand;
+- a worker sends each result to rank 0 as soon as it has it, and rank 0 answers with the
+  next task index (or "none left"), which arrives while the worker runs the task in hand:
+  a worker never waits for rank 0, and a worker that drew short episodes simply runs more;
+- rank 0 takes the next task for itself whenever it finishes one, and looks at its
+  messages every few steps of its own episodes (the rollout loop's hook) and between its
+  tasks; once no task is left for it, it polls with short sleeps until the last result.
+
+Why this progresses with MPICH, which makes no asynchronous progress: every message is
+small (an index one way, a result the other) and is received by a process that calls MPI
+on its own schedule: workers in their blocking receive of the next index, rank 0 in its
+``Iprobe`` every few simulation steps. Nothing waits for a process that is busy computing
+(an earlier one-sided counter did: its fetch-and-add progressed only when rank 0 entered
+MPI). No process spins: rank 0 sleeps between looks once it has nothing to run, workers
+have a task in hand.
+
+Results are put back in task order, and every random number of a task comes from its
+seeds, so results do not depend on the number of processes nor on who ran what;
+normalisation sums are merged in task order by the algorithm, as in a serial run.
+``dealing = "static"`` (task ``i`` to rank ``i % size``) is kept for comparison.
 """
 
 from __future__ import annotations
@@ -15,7 +33,9 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 import traceback
+from collections import deque
 from collections.abc import Sequence
 
 import numpy as np
@@ -65,14 +85,28 @@ def relaunch(nprocs: int, argv: Sequence[str]) -> int:
     return subprocess.call(cmd, env=env)
 
 
-class MPIEvaluator:
-    """The root's side: evaluate tasks on every rank of ``comm``."""
+TAG_TASK, TAG_RESULT = 11, 12
+NO_TASK = -1
+POLL_EVERY = 8  # steps of rank 0's own episodes between two looks at the workers' messages
+IDLE_SLEEP = 0.0001  # seconds rank 0 sleeps between looks when it has no task of its own
 
-    def __init__(self, policy: Policy, comm) -> None:
+
+class MPIEvaluator:
+    """The root's side: evaluate tasks on every rank of ``comm``, rank 0 included.
+
+    ``dealing = "dynamic"`` (the default): tasks are handed out in task order as ranks ask
+    for them (see the module docstring); ``"static"``: task ``i`` goes to rank
+    ``i % size`` before anyone knows its length (the earlier dealing, kept for comparison).
+    """
+
+    def __init__(self, policy: Policy, comm, dealing: str = "dynamic") -> None:
         if comm.Get_rank() != 0:
             raise ValueError("MPIEvaluator runs on rank 0; other ranks run worker_loop()")
+        if dealing not in DEALINGS:
+            raise ValueError(f"dealing must be one of {', '.join(DEALINGS)}, got {dealing!r}")
         self.policy = policy
         self.comm = comm
+        self.dealing = dealing
         self.nworkers = comm.Get_size()
         self._closed = False
 
@@ -81,7 +115,17 @@ class MPIEvaluator:
     ) -> list[Result]:
         tasks = list(tasks)
         self.comm.bcast(("evaluate", candidates, tasks, normalization), root=0)
-        mine = evaluate_share(self.policy, candidates, tasks, normalization, 0, self.nworkers)
+        if normalization is not None:
+            self.policy.set_normalization(normalization)
+        if self.dealing == "static":
+            return self._static(candidates, tasks)
+        return _Dealer(self.comm, self.policy, candidates, tasks).run()
+
+    def _static(self, candidates: Candidates, tasks: list[Task]) -> list[Result]:
+        size = self.nworkers
+        mine = [
+            (i, run_task(self.policy, candidates, tasks[i])) for i in range(0, len(tasks), size)
+        ]
         gathered = self.comm.gather(mine, root=0)
         results: list[Result | None] = [None] * len(tasks)
         for rank, part in enumerate(gathered):
@@ -97,28 +141,103 @@ class MPIEvaluator:
             self._closed = True
 
 
-def evaluate_share(
-    policy: Policy,
-    candidates: Candidates,
-    tasks: Sequence[Task],
-    normalization: np.ndarray | None,
-    rank: int,
-    size: int,
-) -> list[tuple[int, Result]]:
-    if normalization is not None:
-        policy.set_normalization(normalization)
-    return [(i, run_task(policy, candidates, tasks[i])) for i in range(rank, len(tasks), size)]
+DEALINGS = ("dynamic", "static")
 
 
-def worker_loop(policy: Policy, comm) -> None:
-    """A worker's side: evaluate shares of tasks until the root says stop."""
+class _Dealer:
+    """One evaluation's dynamic dealing on rank 0 (see the module docstring)."""
+
+    def __init__(self, comm, policy: Policy, candidates: Candidates, tasks: list[Task]) -> None:
+        self.comm, self.policy, self.candidates, self.tasks = comm, policy, candidates, tasks
+        self.results: list[Result | None] = [None] * len(tasks)
+        self.missing = len(tasks)
+        self.next = 0
+        self.failure: str | None = None
+        self._steps = 0
+        from mpi4py import MPI
+
+        self._status = MPI.Status()
+        self._any = MPI.ANY_SOURCE
+
+    def deal(self) -> int:
+        if self.next >= len(self.tasks):
+            return NO_TASK
+        self.next += 1
+        return self.next - 1
+
+    def serve(self) -> None:
+        """Take every result that has arrived and answer each with the next task."""
+        comm, status = self.comm, self._status
+        while comm.Iprobe(source=self._any, tag=TAG_RESULT, status=status):
+            source = status.Get_source()
+            index, result = comm.recv(source=source, tag=TAG_RESULT)
+            comm.send(self.deal(), dest=source, tag=TAG_TASK)
+            if isinstance(result, str):
+                self.failure = (
+                    self.failure or f"MPI rank {source} failed while evaluating: {result}"
+                )
+                result = None
+            self.results[index] = result
+            self.missing -= 1
+
+    def _poll(self, env, step: int, total: float, info: dict) -> None:
+        self._steps += 1
+        if self._steps % POLL_EVERY == 0:
+            self.serve()
+
+    def run(self) -> list[Result]:
+        for worker in range(1, self.comm.Get_size()):
+            for _ in range(2):  # one to run, one in hand: a worker never waits for rank 0
+                self.comm.send(self.deal(), dest=worker, tag=TAG_TASK)
+        while self.missing:
+            mine = self.deal()
+            if mine == NO_TASK:
+                self.serve()
+                if self.missing:
+                    time.sleep(IDLE_SLEEP)
+                continue
+            self.results[mine] = run_task(
+                self.policy, self.candidates, self.tasks[mine], on_step=self._poll
+            )
+            self.missing -= 1
+            self.serve()
+        if self.failure:
+            raise EvorobotError(self.failure)
+        return self.results  # type: ignore[return-value]
+
+
+def worker_loop(policy: Policy, comm, dealing: str = "dynamic") -> None:
+    """A worker's side: evaluate tasks until the root says stop."""
     rank, size = comm.Get_rank(), comm.Get_size()
     while True:
         command, candidates, tasks, normalization = comm.bcast(None, root=0)
         if command == "stop":
             return
-        try:
-            part: object = evaluate_share(policy, candidates, tasks, normalization, rank, size)
-        except Exception as exc:  # sent to the root, which stops the run with the message
-            part = f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}"
-        comm.gather(part, root=0)
+        if normalization is not None:
+            policy.set_normalization(normalization)
+        if dealing == "static":
+            try:
+                part: object = [
+                    (i, run_task(policy, candidates, tasks[i]))
+                    for i in range(rank, len(tasks), size)
+                ]
+            except Exception as exc:  # sent to the root, which stops the run with the message
+                part = f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}"
+            comm.gather(part, root=0)
+            continue
+        held = deque([comm.recv(source=0, tag=TAG_TASK), comm.recv(source=0, tag=TAG_TASK)])
+        pending = None  # the answer to our last result
+        while True:
+            index = held.popleft()
+            if index == NO_TASK:
+                break
+            try:
+                result: object = run_task(policy, candidates, tasks[index])
+            except Exception as exc:  # sent to the root, which stops the run with the message
+                result = f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}"
+            comm.send((index, result), dest=0, tag=TAG_RESULT)
+            if pending is not None:
+                held.append(pending.wait())
+            pending = comm.irecv(source=0, tag=TAG_TASK)
+        if pending is not None:
+            pending.wait()
