@@ -44,6 +44,7 @@ setup(
         "bin/compare.py",
         "bin/reproduce.py",
         "bin/video.py",
+        "bin/heatmap.py",
     ],
     install_requires=[
         "numpy>=1.23",
@@ -64,6 +65,9 @@ setup(
         "rl": ["stable-baselines3>=2.0", "torch"],
         # Videos: imageio-ffmpeg's wheel carries the ffmpeg binary.
         "video": ["imageio>=2.30", "imageio-ffmpeg>=0.5"],
+        # Atari: ale-py ships the ROMs; the convolutional policy runs in torch (its CPU build
+        # first, as for the rl extra).
+        "atari": ["ale-py>=0.9", "torch"],
     },
     zip_safe=False,
 )

@@ -1,6 +1,6 @@
 """``python -m evorobotpy2 COMMAND ARGS``: the commands of bin/ (es, plotstat, plotave,
-postevaluate, compare, reproduce, video) without depending on where the scripts were installed;
-the reproduction pipeline starts its replications this way."""
+postevaluate, compare, reproduce, video, heatmap) without depending on where the scripts
+were installed; the reproduction pipeline starts its replications this way."""
 
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ COMMANDS = {
     "compare": "evorobotpy2.cli_analysis:compare_main",
     "reproduce": "evorobotpy2.cli_analysis:reproduce_main",
     "video": "evorobotpy2.cli_analysis:video_main",
+    "heatmap": "evorobotpy2.cli_analysis:heatmap_main",
 }
 
 

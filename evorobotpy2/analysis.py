@@ -168,12 +168,11 @@ class PostEvaluation:
 
 
 def agent_files(folder: str) -> list[str]:
-    """The best post-evaluated agent of each replication in ``folder``, by seed."""
-    return sorted(
-        glob.glob(os.path.join(folder, "bestgS*.npy"))
-        + glob.glob(os.path.join(folder, "bestgS*.zip")),
-        key=seed_of,
-    )
+    """The best post-evaluated agent of each replication in ``folder``, by seed (not the
+    files that sit beside an agent, ``bestgS1_reference.npy`` say)."""
+    names = (os.path.basename(p) for p in glob.glob(os.path.join(folder, "bestgS*")))
+    agents = [os.path.join(folder, n) for n in names if re.fullmatch(r"bestgS\d+\.(npy|zip)", n)]
+    return sorted(agents, key=seed_of)
 
 
 def postevaluate(

@@ -40,6 +40,16 @@ def settings(config: Any) -> dict[str, dict[str, Any]]:
     }
 
 
+def defaults(config: Any) -> dict[str, dict[str, Any]]:
+    """The default of every setting of ``config``'s sections."""
+    import dataclasses
+
+    return {
+        name: {f.name: f.default for f in dataclasses.fields(section)}
+        for name, section in config.sections().items()
+    }
+
+
 def metadata(config: Any, seed: int) -> dict[str, Any]:
     return {"format": FORMAT, "seed": seed, "settings": settings(config)}
 
@@ -51,10 +61,12 @@ def check_metadata(path: str, meta: dict[str, Any], config: Any, seed: int) -> N
     if meta.get("seed") != seed:
         raise CheckpointError(f"{path}: written for seed {meta.get('seed')}, not {seed}")
     differences = []
-    now, then = settings(config), meta["settings"]
+    now, then, default = settings(config), meta["settings"], defaults(config)
     for section in sorted(set(now) | set(then)):
         old, new = then.get(section, {}), now.get(section, {})
         for key in sorted(set(old) | set(new)):
+            if key not in old and new.get(key) == default.get(section, {}).get(key):
+                continue  # a key added since the checkpoint, at its default: the same run
             if old.get(key) != new.get(key):
                 differences.append(
                     f"[{section}] {key}: {old.get(key)!r} in the checkpoint, "

@@ -268,6 +268,34 @@ def _video(args) -> int:
     return 0
 
 
+# ---------------------------------------------------------------------- heatmap.py
+def heatmap_main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(
+        prog="heatmap.py",
+        description="Where the player stands during the game (the study's figure 1): the "
+        "position maps of each run folder's replications (one folder per condition, Atari "
+        "games), a screenshot per game, the histograms as CSV and how concentrated each "
+        "condition's positions are.",
+    )
+    p.add_argument("folders", nargs="+", metavar="RUNDIR", help="one folder per condition")
+    p.add_argument("--labels", nargs="+", help="condition names (default: folder names)")
+    p.add_argument("-e", "--episodes", type=int, default=1, help="games per agent (1)")
+    p.add_argument("-o", "--output", default="figure1", help="prefix of the output files")
+    args = p.parse_args(argv)
+    return guarded("heatmap.py", lambda: _heatmap(args))
+
+
+def _heatmap(args) -> int:
+    from . import heatmap
+
+    if args.episodes < 1:
+        raise InputError(f"-e {args.episodes}: at least one episode")
+    output_folder(os.path.dirname(os.path.abspath(args.output)), "-o")
+    labels = args.labels or [os.path.basename(os.path.normpath(f)) for f in args.folders]
+    heatmap.figure(args.folders, labels, args.output, args.episodes)
+    return 0
+
+
 # ---------------------------------------------------------------------- reproduce.py
 def reproduce_main(argv: Sequence[str] | None = None) -> int:
     from .experiments import EXPERIMENTS
@@ -403,6 +431,18 @@ def _reproduce(args) -> int:
     for (experiment, panel), report in reports.items():
         print(f"== {experiment} {panel}")
         print_report(report)
+    for e in the_plan.experiments:
+        if e.positions:
+            from . import heatmap
+
+            conditions = [c for _, _, cs in the_plan.panels() for c in cs if c in e.conditions]
+            heatmap.figure(
+                [the_plan.folders[c.name] for c in conditions],
+                [c.shown for c in conditions],
+                os.path.join(args.outdir, e.name, "figure"),
+                episodes=1,
+                echo=lambda line: print(line, flush=True),
+            )
     if args.videos:
         from . import video
 

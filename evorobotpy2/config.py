@@ -87,6 +87,13 @@ class ExpConfig:
         "(e.g. pairing=episodes); numbers and true/false are converted",
         check=_check_env_kwargs,
     )
+    preprocessing: str = key(
+        "none",
+        "none, or atari: Mnih et al.'s preprocessing of ALE games (no-op starts, 4 frames "
+        "per action max-pooled, 84x84 grayscale, 4 frames stacked; the game with "
+        "frameskip=1 and no sticky actions unless env_kwargs says otherwise)",
+        choices=("none", "atari"),
+    )
 
 
 @dataclass

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import difflib
 import importlib
+import importlib.util
 import os
 import warnings
 from typing import Any
@@ -18,7 +19,8 @@ _xenvs_loaded = False
 
 
 def load_project_envs() -> None:
-    """Register the project's environments (``xenvs``) with gymnasium, once."""
+    """Register the project's environments (``xenvs``) and, when ale-py is installed, the
+    Atari games (``ALE/...``) with gymnasium, once."""
     global _xenvs_loaded
     if _xenvs_loaded:
         return
@@ -27,6 +29,12 @@ def load_project_envs() -> None:
     except ModuleNotFoundError as exc:
         if exc.name != "xenvs":
             raise
+    try:
+        import ale_py
+    except ImportError:
+        pass  # the atari extra is not installed: ALE ids stay unknown (see make_env)
+    else:
+        gym.register_envs(ale_py)
     _xenvs_loaded = True
 
 
@@ -65,6 +73,13 @@ def make_env(
             value=given,
         ) from None
     except gym.error.Error as exc:
+        namespace = gym.envs.registration.parse_env_id(env_id)[0] if "/" in env_id else None
+        if namespace == "ALE" and importlib.util.find_spec("ale_py") is None:
+            raise ConfigError(
+                "Atari games need ale-py (it ships the ROMs), in the atari extra: "
+                "pip install -e '.[atari]'",
+                **where,
+            ) from None
         ids = list(gym.registry)
         close = difflib.get_close_matches(env_id, ids, n=3)
         hint = f"; close registered ids: {', '.join(close)}" if close else ""
@@ -78,14 +93,35 @@ def make_env(
 def make_config_env(
     config: Any, render_mode: str | None = None, render_kwargs: dict[str, Any] | None = None
 ) -> gym.Env:
-    """The environment of a loaded ini (``render_kwargs``: the frame size, for
-    environments that take one)."""
-    return make_env(
+    """The environment of a loaded ini, preprocessed as ``[EXP] preprocessing`` says
+    (``render_kwargs``: the frame size, for environments that take one)."""
+    atari = config.exp.preprocessing == "atari"
+    base = {}
+    if atari:
+        from xenvs.atari import BASE_KWARGS
+
+        base = dict(BASE_KWARGS)
+    env = make_env(
         config.exp.environment,
         render_mode=render_mode,
         ini=config.path,
-        kwargs={**config.env_kwargs, **(render_kwargs or {})},
+        kwargs={**base, **config.env_kwargs, **(render_kwargs or {})},
     )
+    if not atari:
+        return env
+    from xenvs.atari import preprocess
+
+    try:
+        return preprocess(env)
+    except (ValueError, AttributeError, gym.error.Error) as exc:
+        env.close()
+        raise ConfigError(
+            f"the atari preprocessing cannot wrap {config.exp.environment} ({exc})",
+            file=config.path,
+            section="EXP",
+            key="preprocessing",
+            value="atari",
+        ) from None
 
 
 def entry_point(env_id: str) -> Any:

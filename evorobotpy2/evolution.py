@@ -26,10 +26,10 @@ import numpy as np
 
 from . import checkpoint, mpi
 from .algorithms.openaies import OpenAIES
-from .errors import EvorobotError, GenotypeError, InputError
+from .errors import EvorobotError, InputError
 from .evaluation import Evaluator, FixedGenotypes, Result, SerialEvaluator, Task
 from .policies import Policy, make_policy
-from .results import Recorder, RunResult, load_npy, save_npy
+from .results import Recorder, RunResult
 from .rollout import Episode, StepHook, postevaluation_seed, training_seeds
 
 
@@ -120,9 +120,9 @@ class EvolutionRun:
             weightsize=float(np.mean(np.abs(self.es.center))),
         )
         if improved.best:
-            st.best_vector = self.policy.file_vector(bestsol)
+            st.best_vector = self.policy.agent_vector(bestsol)
         if improved.bestg:
-            st.bestg_vector = self.policy.file_vector(bestsol)
+            st.bestg_vector = self.policy.agent_vector(bestsol)
         if collected:
             self.policy.apply_normalization_sums(st.norm_sums)
             self.normalization = self.policy.normalization
@@ -165,9 +165,9 @@ class EvolutionRun:
         """Write bestS, bestgS, statS and S.fit (each atomically)."""
         os.makedirs(self.outdir, exist_ok=True)
         if self.state.best_vector is not None:
-            save_npy(self.paths.best, self.state.best_vector)
+            self.policy.save_agent(self.paths.best, self.state.best_vector)
         if self.state.bestg_vector is not None:
-            save_npy(self.paths.bestg, self.state.bestg_vector)
+            self.policy.save_agent(self.paths.bestg, self.state.bestg_vector)
         self.recorder.save()
 
     # ------------------------------------------------------------------ checkpoints
@@ -303,7 +303,7 @@ def train(
 
 
 class EvolvedAgent:
-    """A genotype file on its ini's policy."""
+    """An agent file on its ini's policy."""
 
     def __init__(
         self,
@@ -312,11 +312,12 @@ class EvolvedAgent:
         render_mode: str | None = None,
         render_kwargs: dict | None = None,
     ) -> None:
-        vector = load_genotype_file(path)
+        if not os.path.isfile(path):
+            raise InputError(f"{path}: genotype file not found")
         self.policy = make_policy(config, render_mode=render_mode, render_kwargs=render_kwargs)
         self.env = self.policy.env
         try:
-            self.policy.load_vector(vector, source=path)
+            self.policy.load_agent(path)
         except Exception:
             self.policy.close()
             raise
@@ -326,18 +327,6 @@ class EvolvedAgent:
 
     def close(self) -> None:
         self.policy.close()
-
-
-def load_genotype_file(path: str) -> np.ndarray:
-    if not os.path.isfile(path):
-        raise InputError(f"{path}: genotype file not found")
-    try:
-        data = load_npy(path)
-        if not isinstance(data, np.ndarray):
-            raise ValueError("it holds an archive, not one array")
-        return np.asarray(data, dtype=np.float64)
-    except (ValueError, TypeError, OSError, EOFError) as exc:
-        raise GenotypeError(f"{path}: not a .npy genotype file ({exc})") from None
 
 
 def load_agent(

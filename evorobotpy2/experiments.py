@@ -61,6 +61,7 @@ class Experiment:
     panels: Mapping[str, tuple[Condition, ...]]  # one comparison per panel
     column: str  # the post-evaluation column compared (distance, fitness)
     replications: int = 10  # the study's
+    positions: bool = False  # also the player-position maps (figure 1)
 
     @property
     def conditions(self) -> list[Condition]:
@@ -92,6 +93,20 @@ def _noise(problem: str, deterministic: str) -> tuple[Condition, ...]:
 EXPERIMENTS: dict[str, Experiment] = {
     e.name: e
     for e in (
+        Experiment(
+            "figure1",
+            "OpenAI-ES and PPO on Breakout and Centipede: scores and where the player stands",
+            {
+                "breakout": (_study("breakout_es", "OpenAI-ES"), _study("breakout_ppo", "PPO")),
+                "centipede": (
+                    _study("centipede_es", "OpenAI-ES"),
+                    _study("centipede_ppo", "PPO"),
+                ),
+            },
+            column="fitness",
+            replications=5,
+            positions=True,
+        ),
         Experiment(
             "figure2",
             "OpenAI-ES with deterministic, slightly noisy and diagonal-gaussian policies",
@@ -177,6 +192,9 @@ SMOKE = {
     "buffer_size": "10000",
     "train_freq": "1",
     "gradient_steps": "1",
+    "n_envs": "2",
+    "noise_table": "2",
+    "vbn": "16",
 }
 
 # Single-core throughput (environment steps per second, post-evaluation included) measured
@@ -189,6 +207,10 @@ STEPS_PER_SECOND = {
     ("OpenAI-ES", "BipedalWalkerHardcore"): 6720,
     ("OpenAI-ES", "SlimeVolley"): 34800,
     ("OpenAI-ES", "SlimeVolleySymmetric"): 34800,
+    ("OpenAI-ES", "Breakout"): 800,
+    ("OpenAI-ES", "Centipede"): 800,
+    ("PPO", "Breakout"): 300,
+    ("PPO", "Centipede"): 300,
     ("PPO", None): 550,
     ("TD3", None): 250,
     ("SAC", None): 120,

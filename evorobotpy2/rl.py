@@ -88,12 +88,22 @@ class ButtonActions(gym.ActionWrapper):
         return np.where(np.asarray(action) > 0, 1.0, -1.0).astype(np.float32)
 
 
-def rl_env(config, render_mode: str | None = None, render_kwargs: dict | None = None) -> gym.Env:
+def rl_env(
+    config,
+    render_mode: str | None = None,
+    render_kwargs: dict | None = None,
+    training: bool = False,
+) -> gym.Env:
     """The ini's environment as the RL side sees it (limited to ``maxsteps``, buttons as
-    MultiBinary)."""
+    MultiBinary); ``training`` adds the signals Atari agents learn from and are not measured
+    with: a lost life ends an episode, rewards are clipped to their sign."""
     env = make_config_env(config, render_mode=render_mode, render_kwargs=render_kwargs)
     if env.unwrapped.metadata.get("button_actions"):
         env = ButtonActions(env)
+    if training and config.exp.preprocessing == "atari":
+        from stable_baselines3.common.atari_wrappers import ClipRewardEnv, EpisodicLifeEnv
+
+        env = ClipRewardEnv(EpisodicLifeEnv(env))
     return gym.wrappers.TimeLimit(env, config.policy.maxsteps)
 
 
@@ -241,7 +251,7 @@ class RLRun:
 
     def _make_venv(self, processes: EnvProcesses):
         config, vec_env = self.config, self.vec_env
-        fns = [lambda: rl_env(config) for _ in range(self.a.n_envs)]
+        fns = [lambda: rl_env(config, training=True) for _ in range(self.a.n_envs)]
         venv = vec_env.SubprocVecEnv(fns) if processes.subprocesses else vec_env.DummyVecEnv(fns)
         venv = vec_env.VecMonitor(venv)
         if self.a.normalize or self.a.normalize_reward:
@@ -259,9 +269,12 @@ class RLRun:
         noise = _action_noise(self.venv, self.a)
         if noise is not None:
             kwargs["action_noise"] = noise
+        from stable_baselines3.common.preprocessing import is_image_space
+
+        policy = "CnnPolicy" if is_image_space(self.venv.observation_space) else "MlpPolicy"
         try:
             return model_class(self.name)(
-                "MlpPolicy", self.venv, seed=self.seed, device="cpu", verbose=0, **kwargs
+                policy, self.venv, seed=self.seed, device="cpu", verbose=0, **kwargs
             )
         except (ValueError, AssertionError, TypeError) as exc:
             self.venv.close()

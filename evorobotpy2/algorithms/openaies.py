@@ -1,8 +1,10 @@
 """OpenAI-ES (Salimans et al. 2017) as evorobotpy2's ``openaies.py`` runs it, with ask/tell.
 
 Each generation draws ``samplesize`` gaussian vectors ε, one per mirrored pair, each from a
-generator seeded with (run seed, generation, pair): any process can regenerate any sample
-from three integers, so evaluators never need the noise matrix sent to them. The population
+generator seeded with (run seed, generation, pair), or (``noise_table = N``) as slices of a
+table of N million values that every process builds alike, at offsets drawn from (run seed,
+generation): any process can regenerate any sample from a few integers, so evaluators
+never need the noise matrix sent to them, and the population is never held in memory. The population
 is ``center + σ·ε_b`` (even index ``2b``) and ``center - σ·ε_b`` (odd index ``2b+1``).
 Fitnesses are turned into centered ranks in [-0.5, 0.5] (equal fitnesses share their mean
 rank unless ``ties = index``); the gradient is
@@ -12,6 +14,7 @@ rank unless ``ties = index``); the gradient is
 
 from __future__ import annotations
 
+import functools
 import typing
 from dataclasses import dataclass, field
 
@@ -65,6 +68,33 @@ class OpenAIESConfig:
         low=0,
         low_open=True,
     )
+    noise_table: float = key(
+        0.0,
+        "0: each pair's perturbation drawn from its own generator; N: slices of one table "
+        "of N million gaussian float32 values that every process builds alike (Salimans et "
+        "al.'s scheme, for large networks: 4N MB per process)",
+        low=0,
+    )
+
+
+TABLE_SEED = 20170310  # the noise table is the same in every run and every process
+
+
+@functools.lru_cache(maxsize=2)
+def noise_table(millions: float) -> np.ndarray:
+    """The shared table of ``millions`` million float32 gaussian values."""
+    return np.random.default_rng(TABLE_SEED).standard_normal(
+        int(round(millions * 1_000_000)), dtype=np.float32
+    )
+
+
+def table_offsets(run_seed: int, generation: int, npairs: int, size: int, n: int) -> np.ndarray:
+    """Where each pair's perturbation starts in the table."""
+    if size < n:
+        raise ValueError(f"a noise table of {size} values is smaller than the {n} parameters")
+    return np.random.default_rng([run_seed, generation, 2**31 - 1]).integers(
+        0, size - n + 1, npairs
+    )
 
 
 def noise_vector(run_seed: int, generation: int, pair: int, nparams: int) -> np.ndarray:
@@ -84,6 +114,7 @@ class MirroredSamples:
     run_seed: int
     generation: int
     npairs: int
+    table_millions: float = 0.0  # 0: per-pair generators; else the shared table's size
     # Vectors already regenerated in this process (never sent to other processes).
     _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
@@ -91,9 +122,18 @@ class MirroredSamples:
         return 2 * self.npairs
 
     def noise(self, pair: int) -> np.ndarray:
+        """Pair ``pair``'s perturbation ε (a view of the table, or a cached vector)."""
+        n = self.center.size
+        if self.table_millions:
+            table = noise_table(self.table_millions)
+            offsets = self._cache.get("offsets")
+            if offsets is None:
+                offsets = table_offsets(self.run_seed, self.generation, self.npairs, table.size, n)
+                self._cache["offsets"] = offsets
+            return table[offsets[pair] : offsets[pair] + n]
         eps = self._cache.get(pair)
         if eps is None:
-            eps = noise_vector(self.run_seed, self.generation, pair, self.center.size)
+            eps = noise_vector(self.run_seed, self.generation, pair, n)
             self._cache[pair] = eps
         return eps
 
@@ -161,6 +201,7 @@ class OpenAIES:
             run_seed=self.run_seed,
             generation=self.generation,
             npairs=self.config.samplesize,
+            table_millions=self.config.noise_table,
         )
         return self._asked
 
@@ -170,7 +211,7 @@ class OpenAIES:
         g = np.zeros_like(self.center)
         for pair in range(samples.npairs):
             if weights[pair] != 0.0:
-                g += weights[pair] * samples.noise(pair)
+                g += weights[pair] * samples.noise(pair)  # one vector at a time, never all
         return g / len(samples)
 
     def tell(self, fitness: np.ndarray) -> None:

@@ -40,6 +40,9 @@ def _check_schedule(value: str) -> str | None:
 
 
 def parse_net_arch(text: str) -> list[int]:
+    """'256,256' -> [256, 256]; 'none' -> [] (no layer after a convolutional extractor)."""
+    if text.strip().lower() == "none":
+        return []
     return [int(x) for x in text.replace(" ", "").split(",") if x]
 
 
@@ -47,9 +50,9 @@ def _check_net_arch(value: str) -> str | None:
     try:
         sizes = parse_net_arch(value)
     except ValueError:
-        sizes = []
-    if not sizes or min(sizes) < 1:
-        return "expected layer sizes separated by commas, e.g. 256,256"
+        sizes = [0]
+    if (not sizes and value.strip().lower() != "none") or (sizes and min(sizes) < 1):
+        return "expected layer sizes separated by commas, e.g. 256,256, or none"
     return None
 
 
@@ -98,7 +101,10 @@ class RLCommonConfig:
     gamma: float = key(0.99, "discount factor", low=0, high=1)
     batch_size: int = key(64, "minibatch size", low=1)
     net_arch: str = key(
-        "64,64", "hidden layer sizes of the policy (and value) networks", check=_check_net_arch
+        "64,64",
+        "hidden layer sizes of the policy (and value) networks (after the convolutional "
+        "features extractor on images, which is Mnih et al.'s; none: no more layers)",
+        check=_check_net_arch,
     )
     activation_fn: str = key("tanh", "hidden activation", choices=("tanh", "relu"))
     weight_decay: float = key(0.0, "weight decay of the Adam optimiser", low=0)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .base import Policy, PolicyConfig
+from .cnn import CNNConfig
 from .evonet import EvonetConfig
 
 
@@ -29,6 +30,7 @@ class PolicyKind:
 
 POLICIES: dict[str, PolicyKind] = {
     "evonet": PolicyKind("evonet", EvonetConfig, "evorobotpy2.policies.evonet:EvonetPolicy"),
+    "cnn": PolicyKind("cnn", CNNConfig, "evorobotpy2.policies.cnn:CNNPolicy"),
     "sb3": PolicyKind("sb3", PolicyConfig, None),
 }
 

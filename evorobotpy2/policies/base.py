@@ -22,7 +22,8 @@ class PolicyConfig:
     kind: str = key(
         "",
         "policy kind (default: the algorithm's first): evonet (evorobotpy2's feedforward "
-        "network, for OpenAI-ES) or sb3 (stable-baselines3's own networks, for PPO, TD3, SAC)",
+        "network) or cnn (a convolutional network on images) for OpenAI-ES; sb3 "
+        "(stable-baselines3's own networks) for PPO, TD3, SAC",
     )
     episodes: int = key(1, "episodes per evaluation of an individual; fitness is their mean", low=1)
     pepisodes: int = key(
@@ -41,8 +42,10 @@ class Policy(Protocol):
     ships to other processes; None for a kind without one). When ``adapts_normalization``,
     the run collects sums in some episodes (``start_collecting`` / ``stop_collecting``),
     adds them to its own (starting from ``initial_normalization_sums()``) and installs the
-    result with ``apply_normalization_sums``. Genotype files hold ``file_vector(genotype)``:
-    the genotype, then whatever the policy needs to act as it did (its normalisation).
+    result with ``apply_normalization_sums``. Agent files: ``agent_vector(genotype)`` is what
+    a ``bestS``/``bestgS`` file holds (the genotype, then whatever the policy needs to act as
+    it did now, e.g. its normalisation), ``save_agent(path, vector)`` writes it (and any
+    file beside it), ``load_agent(path)`` installs it.
     """
 
     env: Any
@@ -68,8 +71,10 @@ class Policy(Protocol):
 
     def apply_normalization_sums(self, sums: np.ndarray) -> None: ...
 
-    def file_vector(self, genotype: np.ndarray) -> np.ndarray: ...
+    def agent_vector(self, genotype: np.ndarray) -> np.ndarray: ...
 
-    def load_vector(self, vector: np.ndarray, source: str = "genotype") -> None: ...
+    def save_agent(self, path: str, vector: np.ndarray) -> None: ...
+
+    def load_agent(self, path: str) -> None: ...
 
     def close(self) -> None: ...

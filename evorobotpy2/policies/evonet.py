@@ -7,6 +7,7 @@ normalisation vector (means, then standard deviations) when ``normalize = 1``.
 
 from __future__ import annotations
 
+import os
 import typing
 from dataclasses import dataclass
 from typing import Any
@@ -14,7 +15,8 @@ from typing import Any
 import numpy as np
 
 from ..envs import space_sizes
-from ..errors import GenotypeError
+from ..errors import GenotypeError, InputError
+from ..results import load_npy, save_npy
 from ..rollout import Episode, NonFiniteObservation, StepHook, run_episode
 from ..schema import key
 from .base import PolicyConfig
@@ -161,12 +163,18 @@ class EvonetPolicy:
         self.net.set_normalization_data(sums)
         self.net.update_normalization()
 
-    # ------------------------------------------------------------ genotype files
-    def file_vector(self, genotype: np.ndarray) -> np.ndarray:
+    # ------------------------------------------------------------ agent files
+    def agent_vector(self, genotype: np.ndarray) -> np.ndarray:
         genotype = np.asarray(genotype, dtype=np.float64)
         if self.adapts_normalization:
             return np.concatenate([genotype, self.net.normalization])
         return genotype.copy()
+
+    def save_agent(self, path: str, vector: np.ndarray) -> None:
+        save_npy(path, vector)
+
+    def load_agent(self, path: str) -> None:
+        self.load_vector(load_genotype_file(path), source=path)
 
     def load_vector(self, vector: np.ndarray, source: str = "genotype") -> None:
         """Install a genotype file's contents (checked against the ini's network).
@@ -212,3 +220,16 @@ class EvonetPolicy:
 
     def close(self) -> None:
         self.env.close()
+
+
+def load_genotype_file(path: str) -> np.ndarray:
+    """The float64 vector of a ``.npy`` genotype file (clear errors for anything else)."""
+    if not os.path.isfile(path):
+        raise InputError(f"{path}: genotype file not found")
+    try:
+        data = load_npy(path)
+        if not isinstance(data, np.ndarray):
+            raise ValueError("it holds an archive, not one array")
+        return np.asarray(data, dtype=np.float64)
+    except (ValueError, TypeError, OSError, EOFError) as exc:
+        raise GenotypeError(f"{path}: not a .npy genotype file ({exc})") from None
