@@ -23,8 +23,8 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from evorobotpy2.config import load_config  # noqa: E402
+from evorobotpy2.evolution import EvolutionRun  # noqa: E402
 from evorobotpy2.net import Evonet  # noqa: E402
-from evorobotpy2.training import EvolutionRun  # noqa: E402
 
 
 def numpy_forward(params, x, mean, std, rng):
@@ -58,13 +58,12 @@ def bench_generation(ini: str, generations: int) -> None:
     config = load_config(ini)
     run = EvolutionRun(config, seed=1, outdir=os.devnull)
     run.generation()  # warm-up: first resets, imports
-    total = evaluation = 0.0
+    run.state.timing = [0.0, 0.0]
     for _ in range(generations):
-        report = run.generation()
-        total += report.total_seconds
-        evaluation += report.eval_seconds
+        run.generation()
+    total, outside = run.state.timing
     run.policy.close()
-    share = (total - evaluation) / total
+    share = outside / total
     print(
         f"generation on {config.exp.environment} (popsize {run.popsize}, nparams "
         f"{run.policy.nparams}): {total / generations * 1e3:.1f} ms, of which outside "
