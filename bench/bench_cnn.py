@@ -21,7 +21,11 @@ import sys
 import tempfile
 import time
 
-import numpy as np
+# One thread for numpy's BLAS too, as in every process the project starts: a fair match.
+for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
+
+import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, HERE)

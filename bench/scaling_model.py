@@ -14,7 +14,12 @@ and prints the efficiency (work / (R x the phases' duration)) of each at 2, 8, 6
 1,000 ranks. A population of P individuals keeps at most P ranks busy in a phase: beyond
 that, the population, not the dealer, caps the speed-up.
 
-    python bench/scaling_model.py [GENERATIONS]     (default 20 per problem)
+    python bench/scaling_model.py [GENERATIONS] [HOPPER_RUN_FOLDER]
+
+(default 20 generations per problem). With a folder of a Hopper run (``ini/hopper.ini``'s
+settings, seed 1, e.g. ``runs/study/hopper_v5``), the Hopper generations are recorded from
+its checkpoint on, with trained agents whose episodes are long and varied, instead of
+from scratch.
 """
 
 from __future__ import annotations
@@ -72,12 +77,14 @@ def dynamic(lengths: list[int], ranks: int) -> float:
     return end
 
 
-def record(ini: str, generations: int) -> list[list[int]]:
-    config = load_config(os.path.join(HERE, ini))
+def record(ini: str, generations: int, trained: str | None = None) -> list[list[int]]:
+    config = load_config(os.path.join(HERE, ini) if trained is None else ini)
     policy = make_policy(config)
     evaluator = Lengths(policy)
     with tempfile.TemporaryDirectory() as tmp:
-        run = EvolutionRun(config, 1, tmp, evaluator=evaluator, policy=policy)
+        run = EvolutionRun(config, 1, trained or tmp, evaluator=evaluator, policy=policy)
+        if trained is not None:
+            run.resume()
         for _ in range(generations):
             run.generation()
     policy.close()
@@ -86,8 +93,15 @@ def record(ini: str, generations: int) -> list[list[int]]:
 
 def main() -> None:
     generations = int(sys.argv[1]) if len(sys.argv) > 1 else 20
+    trained = sys.argv[2] if len(sys.argv) > 2 else None
     for name, (ini, _) in PROBLEMS.items():
-        phases = record(ini, generations)
+        if trained is not None and name.startswith("Hopper"):
+            from evorobotpy2.agents import ini_in_folder
+
+            phases = record(ini_in_folder(trained), generations, trained)
+            name += f", trained ({trained})"
+        else:
+            phases = record(ini, generations)
         work = sum(sum(p) for p in phases)
         lengths = np.concatenate([np.array(p) for p in phases])
         print(

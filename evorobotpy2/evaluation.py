@@ -5,6 +5,15 @@ a compact description of the candidates (anything with ``genotype(i)``), to an e
 :class:`SerialEvaluator` runs them here; :class:`~evorobotpy2.mpi.MPIEvaluator` spreads them
 over processes. Every random number a task needs comes from its seeds, never from where it
 runs, so both give the same results.
+
+An environment's history must not matter either, or a task's result would depend on which
+tasks the process ran before it (so on the number of processes, on the dealing, on a
+resume). pybullet_envs' locomotors, which xenvs reproduces, have two such effects: their
+first reset is computed differently from the later ones (the floor joins the robot's
+parts after it), and pybullet keeps part of the solver's state across resets. So every
+evaluator resets its environment once (seed :data:`~evorobotpy2.rollout.WARM_UP_SEED`)
+before its first task, and every task's first episode starts with a ``fresh`` reset (see
+:mod:`xenvs.walker_base`).
 """
 
 from __future__ import annotations
@@ -16,7 +25,7 @@ from typing import Protocol
 import numpy as np
 
 from .policies import Policy
-from .rollout import StepHook
+from .rollout import WARM_UP_SEED, StepHook
 
 
 class Candidates(Protocol):
@@ -65,8 +74,10 @@ def run_task(
     if task.collect_normalization:
         policy.start_collecting()
     try:
+        # The first episode is fresh: it does not depend on the tasks run before here.
         episodes = [
-            policy.episode(task.seed if k == 0 else None, on_step) for k in range(task.episodes)
+            policy.episode(task.seed if k == 0 else None, on_step, fresh=k == 0)
+            for k in range(task.episodes)
         ]
     finally:
         if task.collect_normalization:
@@ -90,12 +101,18 @@ class Evaluator(Protocol):
     def close(self) -> None: ...
 
 
+def warm_up(policy: Policy) -> None:
+    """Reset the policy's environment once, so that no task meets it fresh."""
+    policy.env.reset(seed=WARM_UP_SEED)
+
+
 class SerialEvaluator:
     """Runs every task in this process, on one policy (one environment)."""
 
     def __init__(self, policy: Policy) -> None:
         self.policy = policy
         self.nworkers = 1
+        warm_up(policy)
 
     def evaluate(
         self, candidates: Candidates, tasks: Sequence[Task], normalization: np.ndarray | None

@@ -16,6 +16,7 @@ This module is the registry's implementation of ``algo = OpenAI-ES``: :func:`wor
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 import os
 import time
@@ -40,6 +41,31 @@ def training_tasks(
     units = popsize // 2 if symseed == 1 else popsize
     seeds = training_seeds(run_seed, generation, units)
     return [Task(i, seeds[i // 2 if symseed == 1 else i], episodes) for i in range(popsize)]
+
+
+@dataclass
+class PendingPost:
+    """A generation whose best sample is still to be post-evaluated."""
+
+    bestsol: np.ndarray
+    tasks: list[Task]
+    bestsam: float
+    avgfit: float
+    weightsize: float
+    vector: np.ndarray  # what bestS/bestgS would hold (the normalisation in use now)
+
+
+@dataclass(frozen=True)
+class Together:
+    """Two sets of candidates evaluated in one phase: ``first``'s individuals, then
+    ``rest``'s (whose index 0 is the phase's ``len(first)``)."""
+
+    first: FixedGenotypes
+    rest: object
+
+    def genotype(self, index: int) -> np.ndarray:
+        n = len(self.first.genotypes)
+        return self.first.genotype(index) if index < n else self.rest.genotype(index - n)
 
 
 @dataclass
@@ -77,6 +103,7 @@ class EvolutionRun:
         center = self.policy.init_genotype(seed)
         self.es = OpenAIES(config.algo, center, seed)
         self.state = EvolutionState(norm_sums=self.policy.initial_normalization_sums())
+        self._pending: PendingPost | None = None  # a post-evaluation left for the next phase
         self.normalization = self.policy.normalization
         self.recorder.last = (math.nan, math.nan, float(np.mean(np.abs(center))))
 
@@ -89,46 +116,116 @@ class EvolutionRun:
         return self.recorder.finished
 
     def generation(self) -> None:
-        """Evaluate one population, post-evaluate its best, update the center."""
+        """Evaluate one population and update the center; post-evaluate its best sample
+        now if that post-evaluation collects normalisation data, else together with the
+        next population (:meth:`flush` when there is none).
+
+        A deferred post-evaluation changes nothing the next population meets (the
+        normalisation only changes after a collecting one), so the files are those of
+        evaluating everything in order; it lets the post-evaluation's few episodes run
+        beside the population's on other processes. If the post-evaluation spends the
+        budget, the population evaluated beside it is dropped, as if never asked.
+        """
         t0 = time.perf_counter()
-        cfg, st, rec = self.config, self.state, self.recorder
+        cfg, rec = self.config, self.recorder
         samples = self.es.ask()
         tasks = training_tasks(
             self.seed, self.es.generation, self.popsize, cfg.policy.episodes, cfg.algo.symseed
         )
+        pending, self._pending = self._pending, None
         t_eval = time.perf_counter()
-        results = self.evaluator.evaluate(samples, tasks, self.normalization)
+        if pending is None:
+            results = self.evaluator.evaluate(samples, tasks, self.normalization)
+        else:
+            both = Together(FixedGenotypes((pending.bestsol,)), samples)
+            shifted = [dataclasses.replace(t, individual=t.individual + 1) for t in tasks]
+            results = self.evaluator.evaluate(both, pending.tasks + shifted, self.normalization)
+            k = len(pending.tasks)
+            self._finish(pending, results[:k])
+            results = results[k:]
         eval_seconds = time.perf_counter() - t_eval
+        if pending is not None and self.finished:
+            self.es.forget()  # the budget is spent: this population never was
+            self._account(t0, eval_seconds)
+            return
         fitness = self._fitness(results)
         rec.add_steps(sum(r.steps for r in results))
 
         # Ties go to the highest index, as evorobotpy2's ascending sort leaves them.
         best = int(np.argsort(fitness, kind="stable")[-1])
-        bestsam = float(fitness[best])
         bestsol = samples.genotype(best)
-
-        t_eval = time.perf_counter()
-        gfit, collected = self._post_evaluate(bestsol)
-        eval_seconds += time.perf_counter() - t_eval
-
         self.es.tell(fitness)
-        improved = rec.record(
-            sample_fitness=bestsam,
-            postevaluation=gfit,
-            bestsam=bestsam,
+        post = PendingPost(
+            bestsol=bestsol,
+            tasks=self._post_tasks(),
+            bestsam=float(fitness[best]),
             avgfit=float(np.mean(fitness)),
             weightsize=float(np.mean(np.abs(self.es.center))),
+            vector=self.policy.agent_vector(bestsol),
+        )
+        if any(t.collect_normalization for t in post.tasks):
+            t_eval = time.perf_counter()
+            self._finish(post, self._evaluate_post(post))
+            eval_seconds += time.perf_counter() - t_eval
+        else:
+            self._pending = post
+        self._account(t0, eval_seconds)
+
+    def _account(self, t0: float, eval_seconds: float) -> None:
+        total = time.perf_counter() - t0
+        self.state.timing[0] += total
+        self.state.timing[1] += total - eval_seconds
+
+    def flush(self) -> None:
+        """Post-evaluate the last generation's best sample, if still to do."""
+        pending, self._pending = self._pending, None
+        if pending is not None:
+            t0 = time.perf_counter()
+            self._finish(pending, self._evaluate_post(pending))
+            self._account(t0, time.perf_counter() - t0)
+
+    def _evaluate_post(self, post: PendingPost) -> list[Result]:
+        return self.evaluator.evaluate(
+            FixedGenotypes((post.bestsol,)), post.tasks, self.normalization
+        )
+
+    def _post_tasks(self) -> list[Task]:
+        """The post-evaluation's episodes; about 1% of the generation's episodes collect
+        normalisation data."""
+        cfg, st = self.config, self.state
+        st.norm_due += self.popsize * cfg.policy.episodes / 100.0
+        tasks = []
+        for t in range(cfg.post_episodes):
+            collect = self.policy.adapts_normalization and st.norm_done < st.norm_due
+            if collect:
+                st.norm_done += 1
+            tasks.append(Task(0, postevaluation_seed(self.seed, t), 1, collect))
+        return tasks
+
+    def _finish(self, post: PendingPost, results: list[Result]) -> None:
+        """Record a generation once its best sample is post-evaluated."""
+        st, rec = self.state, self.recorder
+        rec.add_steps(sum(r.steps for r in results))
+        collected = False
+        for r in results:
+            if r.normalization_sums is not None:
+                st.norm_sums = st.norm_sums + r.normalization_sums
+                collected = True
+        gfit = float(np.mean([r.fitness if r.finite else -math.inf for r in results]))
+        improved = rec.record(
+            sample_fitness=post.bestsam,
+            postevaluation=gfit,
+            bestsam=post.bestsam,
+            avgfit=post.avgfit,
+            weightsize=post.weightsize,
         )
         if improved.best:
-            st.best_vector = self.policy.agent_vector(bestsol)
+            st.best_vector = post.vector
         if improved.bestg:
-            st.bestg_vector = self.policy.agent_vector(bestsol)
+            st.bestg_vector = post.vector
         if collected:
             self.policy.apply_normalization_sums(st.norm_sums)
             self.normalization = self.policy.normalization
-        total = time.perf_counter() - t0
-        st.timing[0] += total
-        st.timing[1] += total - eval_seconds
 
     def _fitness(self, results: list[Result]) -> np.ndarray:
         fitness = np.array([r.fitness for r in results], dtype=np.float64)
@@ -140,26 +237,6 @@ class EvolutionRun:
             good = fitness[~bad]
             fitness[bad] = good.min() if good.size else 0.0
         return fitness
-
-    def _post_evaluate(self, bestsol: np.ndarray) -> tuple[float, bool]:
-        """Post-evaluate ``bestsol``; collect normalisation data in ~1% of the episodes."""
-        cfg, st = self.config, self.state
-        st.norm_due += self.popsize * cfg.policy.episodes / 100.0
-        tasks = []
-        for t in range(cfg.post_episodes):
-            collect = self.policy.adapts_normalization and st.norm_done < st.norm_due
-            if collect:
-                st.norm_done += 1
-            tasks.append(Task(0, postevaluation_seed(self.seed, t), 1, collect))
-        results = self.evaluator.evaluate(FixedGenotypes((bestsol,)), tasks, self.normalization)
-        self.recorder.add_steps(sum(r.steps for r in results))
-        collected = False
-        for r in results:
-            if r.normalization_sums is not None:
-                st.norm_sums = st.norm_sums + r.normalization_sums
-                collected = True
-        fits = [r.fitness if r.finite else -math.inf for r in results]
-        return float(np.mean(fits)), collected
 
     def save(self) -> None:
         """Write bestS, bestgS, statS and S.fit (each atomically)."""
@@ -213,9 +290,11 @@ class EvolutionRun:
         while not self.finished:
             self.generation()
             if time.monotonic() - last_save > save_every:
+                self.flush()  # a checkpoint is taken between two whole generations
                 self.save()
                 self.save_checkpoint()
                 last_save = time.monotonic()
+        self.flush()
         self.save()
         self.save_checkpoint()
         total, outside = self.state.timing

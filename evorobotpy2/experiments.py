@@ -201,7 +201,7 @@ SMOKE = {
 # on the development machine (docs/results.md: bench/bench_costs.py), for the estimates of
 # `reproduce.py list`; an environment not listed is estimated from the algorithm's default.
 STEPS_PER_SECOND = {
-    ("OpenAI-ES", "HopperBulletEnv"): 9350,
+    ("OpenAI-ES", "HopperBulletEnv"): 9170,
     ("OpenAI-ES", "Walker2DBulletEnv"): 5470,
     ("OpenAI-ES", "HumanoidBulletEnv"): 2540,
     ("OpenAI-ES", "BipedalWalkerHardcore"): 6720,
@@ -211,9 +211,9 @@ STEPS_PER_SECOND = {
     ("OpenAI-ES", "Centipede"): 800,
     ("PPO", "Breakout"): 300,
     ("PPO", "Centipede"): 300,
-    ("PPO", None): 550,
-    ("TD3", None): 250,
-    ("SAC", None): 120,
+    ("PPO", None): 715,
+    ("TD3", None): 93,
+    ("SAC", None): 61,
     ("OpenAI-ES", None): 5000,
 }
 

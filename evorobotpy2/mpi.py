@@ -42,7 +42,7 @@ import numpy as np
 
 from . import launch
 from .errors import EvorobotError
-from .evaluation import Candidates, Result, Task, run_task
+from .evaluation import Candidates, Result, Task, run_task, warm_up
 from .policies import Policy
 
 # Variables that MPI launchers (MPICH/Hydra, Open MPI, Intel MPI, PMIx, SLURM) set.
@@ -109,6 +109,7 @@ class MPIEvaluator:
         self.dealing = dealing
         self.nworkers = comm.Get_size()
         self._closed = False
+        warm_up(policy)
 
     def evaluate(
         self, candidates: Candidates, tasks: Sequence[Task], normalization: np.ndarray | None
@@ -209,6 +210,7 @@ class _Dealer:
 def worker_loop(policy: Policy, comm, dealing: str = "dynamic") -> None:
     """A worker's side: evaluate tasks until the root says stop."""
     rank, size = comm.Get_rank(), comm.Get_size()
+    warm_up(policy)
     while True:
         command, candidates, tasks, normalization = comm.bcast(None, root=0)
         if command == "stop":

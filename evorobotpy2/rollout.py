@@ -12,7 +12,8 @@ Seeds (``seed`` is the replication's seed, ``-s``):
 - replay (``es.py -t``): ``seed + 100000`` at the first reset, the following episodes
   continue (evorobotpy2's);
 - analysis (``postevaluate.py``): episode ``k`` of replication ``s`` resets with
-  ``200000 + 1000·s + k``, seeds that neither training nor its post-evaluation use.
+  ``200000 + 1000·s + k``, seeds that neither training nor its post-evaluation use;
+- the warm-up reset of every training evaluator's environment: ``2**31 - 1``.
 
 Invariant: nothing random in an episode depends on where or when it runs, only on these
 seeds; so serial and MPI runs, and interrupted and resumed ones, meet the same conditions.
@@ -28,6 +29,7 @@ from typing import Any
 import numpy as np
 
 POSTEVAL_SEED_OFFSET = 100000
+WARM_UP_SEED = 2**31 - 1  # the reset every evaluator does before its first task
 ANALYSIS_SEED_BASE = 200000
 ANALYSIS_SEEDS_PER_REPLICATION = 1000
 
@@ -68,16 +70,19 @@ def run_episode(
     maxsteps: int,
     seed: int | None,
     on_step: StepHook | None = None,
+    fresh: bool = False,
 ) -> Episode:
     """Reset ``env`` with ``seed`` (None: continue its generator), step ``act(obs)`` until the
-    episode ends or ``maxsteps``.
+    episode ends or ``maxsteps``. ``fresh`` asks the environment for an episode that does
+    not depend on its earlier ones (the reset option ``fresh``; environments that always
+    are ignore it).
 
     A NaN or infinite reward, or an ``act`` that raises :class:`NonFiniteObservation`, ends
     the episode and marks it not finite. ``on_step(env, step, reward so far, info)``, when
     given, is called after the reset (step 0) and after every step (videos and position maps
     watch episodes through it; the loop stays the same).
     """
-    obs, info = env.reset(seed=seed)
+    obs, info = env.reset(seed=seed, options={"fresh": True} if fresh else None)
     step = env.step
     total = 0.0
     steps = 0

@@ -76,6 +76,31 @@ def test_slime_volley_pairs_do_not_depend_on_the_worker_count(
     same_files(tmp_path / "w1", tmp_path / "w3", 3)
 
 
+@pytest.mark.slow
+def test_locomotor_runs_do_not_depend_on_the_processes_nor_on_a_resume(es, tmp_path, root):
+    """pybullet keeps some solver state across resets: tasks start with fresh resets, so
+    that which process ran what before does not matter (docs/parallel.md)."""
+    config = load_config(root / "ini" / "hopper.ini", {"maxmsteps": "0.03", "saveeach": "60"})
+    ini = tmp_path / "hopper.ini"
+    ini.write_text(config.ini_text())
+    for w in (1, 2):
+        proc = es("-f", ini, "-s", 3, "-w", w, "-o", tmp_path / f"w{w}")
+        assert proc.returncode == 0, proc.stderr
+    same_files(tmp_path / "w1", tmp_path / "w2", 3)
+    # The same run stopped after 8 generations and resumed in a new process (a new
+    # environment) writes the same files.
+    part = EvolutionRun(load_config(ini), 3, str(tmp_path / "resumed"))
+    for _ in range(8):
+        part.generation()
+    part.flush()
+    part.save()
+    part.save_checkpoint()
+    part.policy.close()
+    proc = es("-f", ini, "-s", 3, "-o", tmp_path / "resumed", "--resume")
+    assert proc.returncode == 0, proc.stderr
+    same_files(tmp_path / "w1", tmp_path / "resumed", 3)
+
+
 def test_mpiexec_started_by_hand_uses_all_ranks(write_ini, cartpole_ini, tmp_path):
     ini = write_ini(cartpole_ini(0.005, symseed=0))
     mpiexec = find_mpiexec()  # beside the interpreter, as es.py -w finds it
@@ -222,6 +247,7 @@ def test_non_finite_observations_get_the_lowest_fitness(write_ini):
     policy = make_policy(config, env=SometimesNaN())
     run = EvolutionRun(config, seed=1, outdir=str(ini.parent), policy=policy, progress=lines.append)
     run.generation()
+    run.flush()  # the generation's post-evaluation, left for the next phase otherwise
     nonfinite = run.recorder.nonfinite
     assert nonfinite > 0
     assert lines[-1].endswith(f"nonfinite {nonfinite}")

@@ -57,10 +57,16 @@ ROBOT_V0 = RobotSpec(
 class HumanoidBulletEnv(WalkerBulletEnv):
     robot = ROBOT_V0
 
-    def __init__(self, render_mode: str | None = None, version: str = "v0") -> None:
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        version: str = "v0",
+        width: int = 320,
+        height: int = 240,
+    ) -> None:
         if version == "v5":
             self.robot = dataclasses.replace(ROBOT_V0, init_range=0.03)
-        super().__init__(render_mode=render_mode, version=version)
+        super().__init__(render_mode=render_mode, version=version, width=width, height=height)
 
     def alive_bonus(self, z: float, pitch: float) -> float:
         return 2.0 if z > 0.78 else -1.0

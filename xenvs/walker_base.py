@@ -24,6 +24,15 @@ genotypes depend on them:
   order, speeds 0; from the second reset on, the simulation state saved at the end of the
   first reset is restored first (as the reference does, and much cheaper than a reload).
 
+Reset option ``fresh`` (``reset(seed=s, options={"fresh": True})``): an episode that does
+not depend on the episodes this environment ran before. pybullet's ``restoreState`` keeps
+part of the solver's state from the last steps before it, so that, as in pybullet_envs,
+an episode depends slightly on the one before it on the same environment (rewards differ
+around the third decimal); a fresh reset replaces that state by one step of the restored
+world (then restored again). Training evaluations reset this way, so that a task gives
+the same result on any process; the default reset is pybullet_envs' (the conformance
+recordings, evorobotpy2's replays).
+
 Rendering: ``human`` opens pybullet's window; ``rgb_array`` returns ``height`` x ``width``
 frames (constructor arguments, default 320 x 240 as pybullet_envs) from a camera that
 follows the torso at pybullet_envs' distance and angle, drawn by :mod:`xenvs.camera`.
@@ -294,6 +303,11 @@ class WalkerBulletEnv(gym.Env):
         c, body = self._client, self._body
         if self._saved_state >= 0:
             pb.restoreState(self._saved_state, physicsClientId=c)
+            if options and options.get("fresh"):
+                # restoreState keeps some of the solver's state from the last steps; one
+                # step of the restored world replaces it, then the world is restored again.
+                pb.stepSimulation(physicsClientId=c)
+                pb.restoreState(self._saved_state, physicsClientId=c)
             self._configure_world()
         r = self.robot.init_range
         rng = self.np_random

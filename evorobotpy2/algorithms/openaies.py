@@ -205,6 +205,10 @@ class OpenAIES:
         )
         return self._asked
 
+    def forget(self) -> None:
+        """Drop the population asked last (a run that stops before telling it)."""
+        self._asked = None
+
     def gradient(self, samples: MirroredSamples, fitness: np.ndarray) -> np.ndarray:
         utilities = centered_ranks(fitness, self.config.ties)
         weights = utilities[0::2] - utilities[1::2]

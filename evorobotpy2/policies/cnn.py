@@ -224,7 +224,9 @@ class CNNPolicy:
             out = F.linear(x.flatten(1), w, b).numpy()
         return out[0] if single else out
 
-    def episode(self, env_seed: int | None, on_step: StepHook | None = None) -> Episode:
+    def episode(
+        self, env_seed: int | None, on_step: StepHook | None = None, fresh: bool = False
+    ) -> Episode:
         if self._fused is None:
             self._fuse()
 
@@ -234,7 +236,7 @@ class CNNPolicy:
                 raise NonFiniteObservation
             return int(out.argmax())
 
-        return run_episode(self.env, act, self.maxsteps, env_seed, on_step)
+        return run_episode(self.env, act, self.maxsteps, env_seed, on_step, fresh)
 
     # ------------------------------------------------------------ normalisation
     @property

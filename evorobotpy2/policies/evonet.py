@@ -119,7 +119,9 @@ class EvonetPolicy:
     def set_genotype(self, genotype: np.ndarray) -> None:
         self.net.set_genotype(genotype)
 
-    def episode(self, env_seed: int | None, on_step: StepHook | None = None) -> Episode:
+    def episode(
+        self, env_seed: int | None, on_step: StepHook | None = None, fresh: bool = False
+    ) -> Episode:
         """Run one episode with the current genotype.
 
         ``env_seed`` seeds the environment's reset and the network's action noise; None
@@ -137,7 +139,7 @@ class EvonetPolicy:
                 raise NonFiniteObservation
             return int(out.argmax()) if discrete else out
 
-        return run_episode(self.env, act, self.maxsteps, env_seed, on_step)
+        return run_episode(self.env, act, self.maxsteps, env_seed, on_step, fresh)
 
     # ------------------------------------------------------------ normalisation
     @property
