@@ -47,6 +47,24 @@ def run(ini: str, workers: int, dealing: str, outdir: str) -> tuple[float, float
     return float(m.group(1)), float(m.group(2)), first
 
 
+def two_at_once(ini: str, outdir: str) -> float:
+    """Total steps/s of two independent -w 1 runs side by side: what two processes can do
+    on this machine at all (the ceiling of any dealing)."""
+    procs = [
+        subprocess.Popen(
+            [sys.executable, ES, "-f", ini, "-s", str(s), "-o", os.path.join(outdir, str(s))],
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        for s in (1, 2)
+    ]
+    total = 0.0
+    for p in procs:
+        out, _ = p.communicate()
+        total += float(re.search(r"Simulation time: \S+, (\d+) steps/s", out).group(1))
+    return total
+
+
 def main() -> None:
     msteps = sys.argv[1] if len(sys.argv) > 1 else "0.15"
     rounds = int(sys.argv[2]) if len(sys.argv) > 2 else 2
@@ -58,11 +76,13 @@ def main() -> None:
         ini = os.path.join(tmp, "hopper.ini")
         with open(ini, "w") as fh:
             fh.write(text)
+        ceiling = 0.0
         for r in range(rounds):  # interleaved: the machine is noisy
             for name, (workers, dealing) in SETUPS.items():
                 got = run(ini, workers, dealing, os.path.join(tmp, f"{r}{workers}{dealing}"))
                 if name not in best or got[0] > best[name][0]:
                     best[name] = got
+            ceiling = max(ceiling, two_at_once(ini, os.path.join(tmp, f"two{r}")))
     for name, (rate, outside, first) in best.items():
         print(
             f"HopperBulletEnv-v5, {msteps} M steps, {name}: {rate:.0f} steps/s, "
@@ -70,6 +90,10 @@ def main() -> None:
             f"{first:.2f} s"
         )
     base = best["-w 1"][0]
+    print(
+        f"two independent -w 1 runs at once: {ceiling:.0f} steps/s in all, "
+        f"{ceiling / base:.2f}x one (what two processes can do here)"
+    )
     print(
         f"speed-up with 2 processes, dynamic dealing: {best['-w 2 dynamic'][0] / base:.2f}x "
         f"(target >= 1.85x); static dealing: {best['-w 2 static'][0] / base:.2f}x"

@@ -407,7 +407,9 @@ def run_jobs(
         work = sum(left_at_start.values())
         elapsed = time.monotonic() - start
         rate = done_here / elapsed if elapsed > 0 else 0.0
-        left = (work - done_here) / rate if rate > 0 else float("inf")
+        # A rate from the first few steps after a resume is noise: say "?" until there is one.
+        measured = elapsed >= 30 and done_here >= 0.002 * work
+        left = (work - done_here) / rate if measured and rate > 0 else float("inf")
         now = ", ".join(f"{j.name} {shares[id(j)]:.0%}" for j, _ in running.values())
         echo(
             f"[{sum(j.done for j in jobs)}/{total} done, {len(running)} running, "

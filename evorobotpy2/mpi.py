@@ -86,7 +86,8 @@ def relaunch(nprocs: int, argv: Sequence[str]) -> int:
 
 
 TAG_TASK, TAG_RESULT = 11, 12
-NO_TASK = -1
+NO_TASK = -1  # nothing left in this phase: stop
+NOT_NOW = -2  # nothing in hand for now: ask again when idle
 POLL_EVERY = 8  # steps of rank 0's own episodes between two looks at the workers' messages
 IDLE_SLEEP = 0.0001  # seconds rank 0 sleeps between looks when it has no task of its own
 
@@ -146,7 +147,13 @@ DEALINGS = ("dynamic", "static")
 
 
 class _Dealer:
-    """One evaluation's dynamic dealing on rank 0 (see the module docstring)."""
+    """One evaluation's dynamic dealing on rank 0 (see the module docstring).
+
+    Every result a worker sends gets one answer: a task, :data:`NOT_NOW` or
+    :data:`NO_TASK`. A worker holds up to two tasks (the one it runs, one in hand) while
+    plenty are left; once no more are left than there are ranks, it gets the next only when
+    it has nothing left, so that the last tasks go to whoever is idle.
+    """
 
     def __init__(self, comm, policy: Policy, candidates: Candidates, tasks: list[Task]) -> None:
         self.comm, self.policy, self.candidates, self.tasks = comm, policy, candidates, tasks
@@ -154,32 +161,45 @@ class _Dealer:
         self.missing = len(tasks)
         self.next = 0
         self.failure: str | None = None
+        self.size = comm.Get_size()
+        self.holding = [0] * self.size  # tasks given to each worker and not returned
         self._steps = 0
         from mpi4py import MPI
 
         self._status = MPI.Status()
         self._any = MPI.ANY_SOURCE
 
-    def deal(self) -> int:
-        if self.next >= len(self.tasks):
-            return NO_TASK
+    @property
+    def left(self) -> int:
+        return len(self.tasks) - self.next
+
+    def _take(self) -> int:
         self.next += 1
         return self.next - 1
 
+    def answer(self, worker: int) -> int:
+        """What worker ``worker`` gets now."""
+        if self.left == 0:
+            return NO_TASK
+        if self.holding[worker] == 0 or self.left > self.size:
+            self.holding[worker] += 1
+            return self._take()
+        return NOT_NOW
+
     def serve(self) -> None:
-        """Take every result that has arrived and answer each with the next task."""
+        """Take every message that has arrived and answer each."""
         comm, status = self.comm, self._status
         while comm.Iprobe(source=self._any, tag=TAG_RESULT, status=status):
             source = status.Get_source()
             index, result = comm.recv(source=source, tag=TAG_RESULT)
-            comm.send(self.deal(), dest=source, tag=TAG_TASK)
-            if isinstance(result, str):
-                self.failure = (
-                    self.failure or f"MPI rank {source} failed while evaluating: {result}"
-                )
-                result = None
-            self.results[index] = result
-            self.missing -= 1
+            if index is not None:  # a result (else: an idle worker asking)
+                self.holding[source] -= 1
+                if isinstance(result, str):
+                    self.failure = self.failure or f"MPI rank {source} failed: {result}"
+                    result = None
+                self.results[index] = result
+                self.missing -= 1
+            comm.send(self.answer(source), dest=source, tag=TAG_TASK)
 
     def _poll(self, env, step: int, total: float, info: dict) -> None:
         self._steps += 1
@@ -187,11 +207,12 @@ class _Dealer:
             self.serve()
 
     def run(self) -> list[Result]:
-        for worker in range(1, self.comm.Get_size()):
-            for _ in range(2):  # one to run, one in hand: a worker never waits for rank 0
-                self.comm.send(self.deal(), dest=worker, tag=TAG_TASK)
+        for worker in range(1, self.size):
+            self.comm.send(self.answer(worker), dest=worker, tag=TAG_TASK)
+        for worker in range(1, self.size):
+            self.comm.send(self.answer(worker), dest=worker, tag=TAG_TASK)
         while self.missing:
-            mine = self.deal()
+            mine = self._take() if self.left else NO_TASK
             if mine == NO_TASK:
                 self.serve()
                 if self.missing:
@@ -228,9 +249,17 @@ def worker_loop(policy: Policy, comm, dealing: str = "dynamic") -> None:
             comm.gather(part, root=0)
             continue
         held = deque([comm.recv(source=0, tag=TAG_TASK), comm.recv(source=0, tag=TAG_TASK)])
-        pending = None  # the answer to our last result
+        pending = None  # the answer to our last message
         while True:
+            if not held:  # nothing in hand: the answer to our last result, or ask
+                if pending is None:
+                    comm.send((None, None), dest=0, tag=TAG_RESULT)
+                    pending = comm.irecv(source=0, tag=TAG_TASK)
+                held.append(pending.wait())
+                pending = None
             index = held.popleft()
+            if index == NOT_NOW:
+                continue
             if index == NO_TASK:
                 break
             try:
