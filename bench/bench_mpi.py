@@ -77,8 +77,11 @@ def main() -> None:
         with open(ini, "w") as fh:
             fh.write(text)
         ceiling = 0.0
-        for r in range(rounds):  # interleaved: the machine is noisy
-            for name, (workers, dealing) in SETUPS.items():
+        for r in range(
+            rounds
+        ):  # interleaved, the order reversed every other round: the machine is noisy
+            order = list(SETUPS.items())
+            for name, (workers, dealing) in order if r % 2 == 0 else order[::-1]:
                 got = run(ini, workers, dealing, os.path.join(tmp, f"{r}{workers}{dealing}"))
                 if name not in best or got[0] > best[name][0]:
                     best[name] = got
