@@ -183,7 +183,7 @@ def _postevaluate(args) -> int:
 def compare_main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(
         prog="compare.py",
-        description="Training curves (mean and 90%% bootstrap CI over replications), boxplots "
+        description="Training curves (mean and 90% bootstrap CI over replications), boxplots "
         "of a post-evaluation column, and pairwise rank-sum tests between conditions.",
     )
     p.add_argument("folders", nargs="+", metavar="RUNDIR", help="one folder per condition")
