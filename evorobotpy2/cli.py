@@ -61,8 +61,12 @@ def es_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="es.py",
         description="Train an agent from an evorobotpy2 ini file, or replay a saved one.",
-        epilog="Train: es.py -f hopper.ini -s 1   Replay: es.py -t bestgS1.npy (the ini "
-        "beside the file is used when -f is not given)",
+        epilog="examples:\n"
+        "  es.py -f hopper.ini -s 1          train, seed 1\n"
+        "  es.py -f hopper.ini -s 1 -w 2     on 2 processes\n"
+        "  es.py -t bestgS1.npy              replay (the ini beside the file when no -f)\n"
+        "  es.py -t bestgS1.npy --video h.mp4",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("-f", "--fileini", metavar="INI", help="the ini file")
     p.add_argument("-s", "--seed", type=int, default=1, help="random seed (default 1)")
