@@ -14,6 +14,7 @@ imageio-ffmpeg (whose wheel carries the ffmpeg binary) come with the ``video`` e
 from __future__ import annotations
 
 import os
+import re
 import tempfile
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -331,7 +332,8 @@ def condition_videos(
         config = load_config(ini_in_folder(folder))
         check_renders(config)
         replication, agent, value = typical_agent(folder, metric, post_episodes, echo=echo)
-        safe = "".join(ch if ch.isalnum() or ch in "-_." else "_" for ch in label)
+        # One "_" for each run of other characters: "ES, v0 (bonus)" -> "ES_v0_bonus".
+        safe = re.sub(r"[^A-Za-z0-9.-]+", "_", label).strip("_") or "condition"
         out = os.path.join(outdir, f"{safe}_median-{metric}-S{replication}.mp4")
         if echo is not None:
             echo(f"{label}: replication {replication} has the median {metric} ({value:.2f})")
