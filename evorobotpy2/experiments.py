@@ -205,10 +205,10 @@ STEPS_PER_SECOND = {
     ("OpenAI-ES", "Walker2DBulletEnv"): 5470,
     ("OpenAI-ES", "HumanoidBulletEnv"): 2540,
     ("OpenAI-ES", "BipedalWalkerHardcore"): 6720,
-    # Slime Volley: whole 10 M-step runs of the study's setting (the games grow longer as
-    # the agents learn to return the ball; the baseline opponent's network runs every step).
-    ("OpenAI-ES", "SlimeVolley"): 11000,
-    ("OpenAI-ES", "SlimeVolleySymmetric"): 11000,
+    # Slime Volley: a whole 10 M-step run of the study's setting (the baseline opponent's
+    # network runs every step): 42,134 steps/s.
+    ("OpenAI-ES", "SlimeVolley"): 42000,
+    ("OpenAI-ES", "SlimeVolleySymmetric"): 42000,
     ("OpenAI-ES", "Breakout"): 800,
     ("OpenAI-ES", "Centipede"): 800,
     ("PPO", "Breakout"): 300,
