@@ -134,6 +134,11 @@ def _plotave(args) -> int:
     return 0
 
 
+def _check_episodes(episodes: int) -> None:
+    if episodes < 1:
+        raise InputError(f"-e {episodes}: at least one episode")
+
+
 # ---------------------------------------------------------------------- postevaluate.py
 def postevaluate_main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(
@@ -152,8 +157,7 @@ def postevaluate_main(argv: Sequence[str] | None = None) -> int:
 
 
 def _postevaluate(args) -> int:
-    if args.episodes < 1:
-        raise InputError(f"-e {args.episodes}: at least one episode")
+    _check_episodes(args.episodes)
     output_folder(os.path.dirname(os.path.abspath(args.output)), "-o")
     report = analysis.postevaluate(
         args.folders,
@@ -248,8 +252,7 @@ def video_main(argv: Sequence[str] | None = None) -> int:
 def _video(args) -> int:
     from . import video
 
-    if args.episodes < 1:
-        raise InputError(f"-e {args.episodes}: at least one episode")
+    _check_episodes(args.episodes)
     if args.metric not in analysis.CSV_FIELDS[3:]:
         raise InputError(f"--metric {args.metric}: one of {', '.join(analysis.CSV_FIELDS[3:])}")
     size = video.parse_size(args.video_size)
@@ -288,8 +291,7 @@ def heatmap_main(argv: Sequence[str] | None = None) -> int:
 def _heatmap(args) -> int:
     from . import heatmap
 
-    if args.episodes < 1:
-        raise InputError(f"-e {args.episodes}: at least one episode")
+    _check_episodes(args.episodes)
     output_folder(os.path.dirname(os.path.abspath(args.output)), "-o")
     labels = args.labels or [os.path.basename(os.path.normpath(f)) for f in args.folders]
     heatmap.figure(args.folders, labels, args.output, args.episodes)
