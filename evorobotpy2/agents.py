@@ -1,7 +1,8 @@
 """Saved agents, whatever trained them: one loader for replay, post-evaluation and videos.
 
 An agent has ``env`` (the environment it acts in), ``episode(env_seed, on_step=None) ->
-Episode`` (through the one rollout loop of :mod:`evorobotpy2.rollout`) and ``close()``.
+Episode`` (through the one rollout loop of :mod:`evorobotpy2.rollout`; always an evaluation
+episode: the environment's standard problem) and ``close()``.
 The algorithm that trained it (``[EXP] algo`` of its ini) knows how to load it: an evolved
 genotype (``.npy``) on its policy, or a stable-baselines3 model (``.zip``).
 """

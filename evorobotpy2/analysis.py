@@ -357,16 +357,23 @@ def compare(
     curve: str = "bestgfit",
     svg: bool = False,
     seeds: Sequence[int] | None = None,
+    more_curves: Sequence[str] = (),
 ) -> ComparisonReport:
-    """Training curves of ``curve`` for each folder (one condition each); with a
-    post-evaluation CSV, boxplots of ``column`` (one value per replication) and the
-    pairwise rank-sum tests, saved as ``{prefix}_summary_{column}.csv`` and
+    """Training curves of ``curve`` for each folder (one condition each), in
+    ``{prefix}_curves.png``, and of each of ``more_curves`` in ``{prefix}_curves_{column}
+    .png``; with a post-evaluation CSV, boxplots of ``column`` (one value per replication)
+    and the pairwise rank-sum tests, saved as ``{prefix}_summary_{column}.csv`` and
     ``{prefix}_tests_{column}.csv``. ``seeds`` keeps those replications only."""
     labels = list(labels) if labels else [os.path.basename(os.path.normpath(f)) for f in folders]
     if len(labels) != len(folders):
         raise InputError("give one label per run folder")
-    column_index(curve)
-    curves = {lab: load_curves(f, curve, seeds) for lab, f in zip(labels, folders, strict=True)}
+    drawn = [curve, *(c for c in more_curves if c != curve)]
+    for name in drawn:
+        column_index(name)
+    curves = {
+        name: {lab: load_curves(f, name, seeds) for lab, f in zip(labels, folders, strict=True)}
+        for name in drawn
+    }
     groups = None
     if csv_path:
         rows = read_csv(csv_path)
@@ -379,9 +386,10 @@ def compare(
         groups = {lab: groups[lab] for lab in labels}
     written = []
     for ext in ["png", "svg"] if svg else ["png"]:
-        out = f"{prefix}_curves.{ext}"
-        plot_curves(curves, out, ylabel=curve)
-        written.append(out)
+        for name in drawn:
+            out = f"{prefix}_curves.{ext}" if name == curve else f"{prefix}_curves_{name}.{ext}"
+            plot_curves(curves[name], out, ylabel=name)
+            written.append(out)
         if groups is not None:
             out = f"{prefix}_box_{column}.{ext}"
             plot_boxes(groups, out, ylabel=f"post-evaluated {column} (mean over episodes)")

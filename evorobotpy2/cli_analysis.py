@@ -323,7 +323,13 @@ def reproduce_main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--only", nargs="+", metavar="CONDITION", help="only these conditions")
     p.add_argument("-j", "--jobs", type=int, default=1, help="replications at a time (1)")
     p.add_argument("-w", "--workers", type=int, default=1, help="processes per replication (1)")
-    p.add_argument("-e", "--episodes", type=int, default=5, help="post-evaluation episodes (5)")
+    p.add_argument(
+        "-e",
+        "--episodes",
+        type=int,
+        help="post-evaluation episodes per agent (default: the figure's, 5; 50 games for "
+        "Slime Volley)",
+    )
     p.add_argument("--smoke", action="store_true", help="a tiny budget, to check the pipeline")
     p.add_argument(
         "--set",
@@ -370,8 +376,9 @@ def _reproduce_list(names: Sequence[str]) -> int:
             items = []
             for c in conditions:
                 config = ex.condition_config(c)
+                own = "".join(f", {k} = {v}" for k, v in c.settings)
                 items.append(
-                    f"{c.name} ({c.shown}, {config.exp.algo}, {config.exp.environment}, "
+                    f"{c.name} ({c.shown}, {config.exp.algo}, {config.exp.environment}{own}, "
                     f"{config.algo.maxmsteps:g} M steps)"
                 )
             print(f"  {panel}: " + "; ".join(items))
@@ -391,7 +398,7 @@ def _reproduce(args) -> int:
     if unknown:
         raise InputError(f"unknown figure {unknown[0]}; known: list, {', '.join(ex.EXPERIMENTS)}")
     for flag, value in (("-e", args.episodes), ("-j", args.jobs), ("-w", args.workers)):
-        if value < 1:
+        if value is not None and value < 1:
             raise InputError(f"{flag} {value}: must be >= 1")
     if args.nreplications is not None and args.seeds:
         raise InputError("give -n or --seeds, not both")
@@ -457,7 +464,7 @@ def _reproduce(args) -> int:
                 labels=[c.shown for c in conditions],
                 together=True,
                 size=size,
-                post_episodes=args.episodes,
+                post_episodes=args.episodes or e.episodes,
                 echo=lambda line: print(line, flush=True),
             )
     return 0

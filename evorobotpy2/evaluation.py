@@ -53,6 +53,7 @@ class Task:
     seed: int
     episodes: int = 1
     collect_normalization: bool = False
+    evaluation: bool = False  # a post-evaluation: the environment's standard problem
 
 
 @dataclass(frozen=True)
@@ -76,7 +77,9 @@ def run_task(
     try:
         # The first episode is fresh: it does not depend on the tasks run before here.
         episodes = [
-            policy.episode(task.seed if k == 0 else None, on_step, fresh=k == 0)
+            policy.episode(
+                task.seed if k == 0 else None, on_step, fresh=k == 0, evaluation=task.evaluation
+            )
             for k in range(task.episodes)
         ]
     finally:

@@ -199,7 +199,7 @@ class EvolutionRun:
             collect = self.policy.adapts_normalization and st.norm_done < st.norm_due
             if collect:
                 st.norm_done += 1
-            tasks.append(Task(0, postevaluation_seed(self.seed, t), 1, collect))
+            tasks.append(Task(0, postevaluation_seed(self.seed, t), 1, collect, evaluation=True))
         return tasks
 
     def _finish(self, post: PendingPost, results: list[Result]) -> None:
@@ -402,7 +402,7 @@ class EvolvedAgent:
             raise
 
     def episode(self, env_seed: int | None, on_step: StepHook | None = None) -> Episode:
-        return self.policy.episode(env_seed, on_step)
+        return self.policy.episode(env_seed, on_step, evaluation=True)
 
     def close(self) -> None:
         self.policy.close()

@@ -48,6 +48,7 @@ class Condition:
     name: str  # its folder under OUTDIR (unique across the figures)
     ini: str  # relative to the project's ini/ folder
     label: str = ""  # in figures and tables (default: the name)
+    settings: tuple[tuple[str, str], ...] = ()  # ini keys that make it differ from its ini
 
     @property
     def shown(self) -> str:
@@ -62,14 +63,76 @@ class Experiment:
     column: str  # the post-evaluation column compared (distance, fitness)
     replications: int = 10  # the study's
     positions: bool = False  # also the player-position maps (figure 1)
+    episodes: int = 5  # post-evaluation episodes per agent (reproduce.py -e)
+    curves: tuple[str, ...] = ("bestgfit",)  # statS columns drawn as training curves
+    learning: bool = False  # also the learning table (first/last generations, initial net)
 
     @property
     def conditions(self) -> list[Condition]:
         return [c for panel in self.panels.values() for c in panel]
 
 
-def _study(stem: str, label: str = "") -> Condition:
-    return Condition(stem, f"study/{stem}.ini", label)
+def _study(stem: str, label: str = "", reading: str = "game-lives") -> Condition:
+    """The study's ini ``stem``, trained under a Slime Volley ``reading`` (the default one
+    is the ini as it is)."""
+    suffix, kwargs = SLIME_READINGS[reading]
+    settings = (("env_kwargs", kwargs),) if kwargs else ()
+    return Condition(stem + suffix, f"study/{stem}.ini", label, settings)
+
+
+# The readings of the Slime Volley game the study trained on (it does not say): name ->
+# (folder suffix, [EXP] env_kwargs), in the order of how little they change the package's
+# game (docs/reproduce.md, "Slime Volley: the training game"). Post-evaluations always play
+# the standard game.
+SLIME_READINGS: dict[str, tuple[str, str]] = {
+    "game-lives": ("", ""),  # the package's game: ±1 per point, 5 lives
+    "survival-lives": ("_survival", "reward=survival"),  # + 0.01 per step survived
+    "game-time": ("_time", "ending=time"),  # the whole 3000 steps, lives restored
+}
+SLIME_EPISODES = 50  # post-evaluation games per agent (scores in steps of 0.02)
+SLIME_CURVES = ("bestgfit", "avgfit")
+
+
+def _slime_figures(reading: str) -> list[Experiment]:
+    """Figures 5 and 6 with every condition trained under ``reading``."""
+    suffix = SLIME_READINGS[reading][0].replace("_", "-")
+    under = "" if reading == "game-lives" else f" (trained under the {reading} reading)"
+    return [
+        Experiment(
+            "figure5" + suffix,
+            "PPO and OpenAI-ES on the standard and the symmetrical Slime Volley" + under,
+            {
+                "standard": (
+                    _study("slimevolley_ppo", "PPO", reading),
+                    _study("slimevolley_standard_es", "OpenAI-ES", reading),
+                ),
+                "symmetrical": (
+                    _study("slimevolley_symmetric_ppo", "PPO", reading),
+                    _study("slimevolley_symmetric_standard_es", "OpenAI-ES", reading),
+                ),
+            },
+            column="fitness",
+            episodes=SLIME_EPISODES,
+            curves=SLIME_CURVES,
+            learning=True,
+        ),
+        Experiment(
+            "figure6" + suffix,
+            "super-symmetric vs standard OpenAI-ES on the symmetrical Slime Volley" + under,
+            {
+                "symmetrical": (
+                    _study("slimevolley_symmetric_standard_es", "standard", reading),
+                    _study(
+                        "slimevolley_symmetric_supersymmetric_es", "super-symmetric", reading
+                    ),
+                )
+            },
+            column="fitness",
+            episodes=SLIME_EPISODES,
+            curves=SLIME_CURVES,
+            learning=True,
+        ),
+    ]
 
 
 def _algorithms(problem: str, version: str) -> tuple[Condition, ...]:
@@ -137,32 +200,7 @@ EXPERIMENTS: dict[str, Experiment] = {
             },
             column="distance",
         ),
-        Experiment(
-            "figure5",
-            "PPO and OpenAI-ES on the standard and the symmetrical Slime Volley",
-            {
-                "standard": (
-                    _study("slimevolley_ppo", "PPO"),
-                    _study("slimevolley_standard_es", "OpenAI-ES"),
-                ),
-                "symmetrical": (
-                    _study("slimevolley_symmetric_ppo", "PPO"),
-                    _study("slimevolley_symmetric_standard_es", "OpenAI-ES"),
-                ),
-            },
-            column="fitness",
-        ),
-        Experiment(
-            "figure6",
-            "super-symmetric vs standard OpenAI-ES on the symmetrical Slime Volley",
-            {
-                "symmetrical": (
-                    _study("slimevolley_symmetric_standard_es", "standard"),
-                    _study("slimevolley_symmetric_supersymmetric_es", "super-symmetric"),
-                )
-            },
-            column="fitness",
-        ),
+        *_slime_figures("game-lives"),
         Experiment(
             "figure6-gamepairs",
             "figure 6 under the other reading: the second game mirrors the first",
@@ -173,7 +211,31 @@ EXPERIMENTS: dict[str, Experiment] = {
                 )
             },
             column="fitness",
+            episodes=SLIME_EPISODES,
+            curves=SLIME_CURVES,
+            learning=True,
         ),
+        Experiment(
+            "slime-readings",
+            "which training game lets standard OpenAI-ES learn the symmetrical Slime Volley: "
+            "standard and super-symmetric OpenAI-ES under each reading (the protocol of "
+            "docs/reproduce.md)",
+            {
+                reading.replace("-", "_"): (
+                    _study("slimevolley_symmetric_standard_es", "standard", reading),
+                    _study(
+                        "slimevolley_symmetric_supersymmetric_es", "super-symmetric", reading
+                    ),
+                )
+                for reading in SLIME_READINGS
+            },
+            column="fitness",
+            replications=3,
+            episodes=SLIME_EPISODES,
+            curves=SLIME_CURVES,
+            learning=True,
+        ),
+        *(e for r in list(SLIME_READINGS)[1:] for e in _slime_figures(r)),
     )
 }
 
@@ -235,7 +297,16 @@ def condition_config(
     """The condition's configuration: its ini, ``optional`` overrides (applied where the
     condition has the key), then ``overrides`` (each must apply)."""
     path = os.path.join(INI_ROOT, condition.ini)
-    return load_config(path, overrides, optional=optional)
+    own = dict(condition.settings)
+    mine = {k.lower(): k for k in own}
+    for given in overrides or {}:
+        k = given.rpartition(".")[2].lower()
+        if k in mine:
+            raise InputError(
+                f"--set {given}: condition {condition.name} sets this key itself "
+                f"({mine[k]} = {own[mine[k]]})"
+            )
+    return load_config(path, {**own, **(overrides or {})}, optional=optional)
 
 
 def prepare_folder(config: Config, folder: str, source: str) -> str:
@@ -458,12 +529,13 @@ def run_jobs(
 
 def analyse(
     the_plan: Plan,
-    episodes: int = 5,
+    episodes: int | None = None,
     parallel: int = 1,
     echo: Callable[[str], None] = print,
 ) -> dict[tuple[str, str], analysis.ComparisonReport]:
-    """Post-evaluate every condition (once, whatever the figures sharing it) and compare
-    every panel; returns the reports by (experiment, panel)."""
+    """Post-evaluate every condition (once per number of episodes, whatever the figures
+    sharing it) and compare every panel; ``episodes`` per agent, default each figure's own;
+    returns the reports by (experiment, panel)."""
     missing = [j.name for j in the_plan.jobs if not finished(j.config, j.folder, j.seed)]
     if missing:
         raise InputError(
@@ -474,12 +546,11 @@ def analyse(
     seeds = {j.seed for j in the_plan.jobs}
     for e, panel, conditions in the_plan.panels():
         rows = []
+        k = episodes or e.episodes
         for c in conditions:
             folder = the_plan.folders[c.name]
-            csv_path = os.path.join(folder, f"posteval_e{episodes}.csv")
-            got = analysis.postevaluate(
-                [folder], csv_path, episodes, [c.name], echo, workers=parallel
-            ).rows
+            csv_path = os.path.join(folder, f"posteval_e{k}.csv")
+            got = analysis.postevaluate([folder], csv_path, k, [c.name], echo, workers=parallel).rows
             rows.extend({**r, "condition": c.shown} for r in got if int(r["seed"]) in seeds)
         out = os.path.join(the_plan.outdir, e.name)
         os.makedirs(out, exist_ok=True)
@@ -491,6 +562,8 @@ def analyse(
             labels=[c.shown for c in conditions],
             csv_path=panel_csv,
             column=e.column,
+            curve=e.curves[0],
+            more_curves=e.curves[1:],
             seeds=sorted(seeds),
         )
     return reports
@@ -504,12 +577,13 @@ def shell_command(argv: Sequence[str]) -> str:
 def analysis_command(
     experiments: Sequence[Experiment],
     outdir: str,
-    episodes: int,
+    episodes: int | None,
     parallel: int,
     extra: Sequence[str] = (),
 ) -> list[str]:
     names = [e.name for e in experiments]
-    args = [*names, "-o", outdir, "-e", episodes, "-j", parallel, "--analysis-only", *extra]
+    given = ["-e", episodes] if episodes else []
+    args = [*names, "-o", outdir, *given, "-j", parallel, "--analysis-only", *extra]
     return launch.command("reproduce", args)
 
 
@@ -525,7 +599,7 @@ class SlurmOptions:
 def slurm_scripts(
     the_plan: Plan,
     options: SlurmOptions,
-    episodes: int,
+    episodes: int | None,
     extra: Sequence[str] = (),
 ) -> dict[str, str]:
     """The text of the job-array script (one task per replication, each with

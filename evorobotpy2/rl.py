@@ -126,7 +126,9 @@ class RLAgent:
         return action
 
     def episode(self, env_seed: int | None, on_step: StepHook | None = None) -> Episode:
-        return run_episode(self.env, self.act, self.config.policy.maxsteps, env_seed, on_step)
+        return run_episode(
+            self.env, self.act, self.config.policy.maxsteps, env_seed, on_step, evaluation=True
+        )
 
     def close(self) -> None:
         self.env.close()

@@ -15,6 +15,10 @@ Seeds (``seed`` is the replication's seed, ``-s``):
   ``200000 + 1000·s + k``, seeds that neither training nor its post-evaluation use;
 - the warm-up reset of every training evaluator's environment: ``2**31 - 1``.
 
+Episodes that measure an agent (post-evaluation during training, replay, analysis) are
+*evaluation* episodes (:func:`run_episode`'s ``evaluation``): they play the environment's
+standard problem even where training plays a variant of it.
+
 Invariant: nothing random in an episode depends on where or when it runs, only on these
 seeds; so serial and MPI runs, and interrupted and resumed ones, meet the same conditions.
 """
@@ -71,18 +75,25 @@ def run_episode(
     seed: int | None,
     on_step: StepHook | None = None,
     fresh: bool = False,
+    evaluation: bool = False,
 ) -> Episode:
     """Reset ``env`` with ``seed`` (None: continue its generator), step ``act(obs)`` until the
     episode ends or ``maxsteps``. ``fresh`` asks the environment for an episode that does
     not depend on its earlier ones (the reset option ``fresh``; environments that always
-    are ignore it).
+    are ignore it). ``evaluation`` says that the episode measures the agent: the reset
+    option ``evaluation`` asks environments that train on something other than their
+    standard problem (Slime Volley's ``reward``/``ending`` readings) for the standard one;
+    the others ignore it.
 
     A NaN or infinite reward, or an ``act`` that raises :class:`NonFiniteObservation`, ends
     the episode and marks it not finite. ``on_step(env, step, reward so far, info)``, when
     given, is called after the reset (step 0) and after every step (videos and position maps
     watch episodes through it; the loop stays the same).
     """
-    obs, info = env.reset(seed=seed, options={"fresh": True} if fresh else None)
+    options = {"fresh": True} if fresh else {}
+    if evaluation:
+        options["evaluation"] = True
+    obs, info = env.reset(seed=seed, options=options or None)
     step = env.step
     total = 0.0
     steps = 0

@@ -11,8 +11,19 @@ are given from each agent's own point of view), so nothing depends on the side.
   ``MultiBinary(3)`` space (three coin flips) through a wrapper.
 - Observation space: ``Box(..., (12,))`` float32: the package's 12 state values (agent,
   ball and opponent positions and speeds, from the agent's point of view, divided by 10).
-- Reward: +1 when the opponent misses the ball, −1 when the agent does.
-- Episode end: terminated when a side has lost its 5 lives; truncated after 3000 steps.
+- Reward: +1 when the opponent misses the ball, −1 when the agent does (``reward =
+  "game"``, the default). ``reward = "survival"`` adds 0.01 at every step (the package's
+  ``survival_bonus``, which it describes as easier to train).
+- Episode end: terminated when a side has lost its 5 lives, truncated after 3000 steps
+  (``ending = "lives"``, the default). ``ending = "time"`` plays the whole 3000 steps: when
+  a side loses its last life, both sides get their 5 lives back and play on (the next
+  serve is played, the serve pairing continues), so the episode's score is every point
+  won minus every point lost in 3000 steps (EvoJAX's version of the game).
+- Training and evaluation: ``reward`` and ``ending`` choose what *training* sees (readings
+  of a study that does not say which game it trained on). An episode reset with
+  ``options={"evaluation": True}`` is the standard game whatever they say (±1 per point,
+  5 lives), the one that post-evaluations, replays and figures report; the project's
+  rollout loop asks for it in every episode that measures an agent.
 - Serves: every point starts with the ball launched from above the net with a horizontal
   speed drawn from uniform(−20, 20) (its sign says to which side) and a vertical one from
   uniform(10, 25), as in the package. The launch drawn after a game's last point is never
@@ -34,11 +45,15 @@ are given from each agent's own point of view), so nothing depends on the side.
     however that one ended (lost lives, the time limit, or a reset before its end);
     launches beyond those are random. Needs two episodes per evaluation.
 - ``info``: ``launches`` (the (vx, vy) launches of this episode so far, the one in play
-  last), ``episode`` (index since the last seeded reset), ``lives`` and ``opponent_lives``.
+  last), ``episode`` (index since the last seeded reset), ``lives`` and ``opponent_lives``,
+  ``points_won`` and ``points_lost`` (this episode's, over all its games), ``games`` (the
+  games finished in this episode: 0 or 1, more with ``ending = "time"``).
 - Rendering: ``rgb_array`` (drawn with the package's pixel renderer, no display needed) and
   ``human`` (the same frames in a pygame window).
 - Versions: v0. (Before the serve pairing existed, ``SlimeVolleySymmetric-v0`` paired
-  episodes only, and an episode cut by the time limit was not recorded for its pair.)
+  episodes only, and an episode cut by the time limit was not recorded for its pair. The
+  ``reward`` and ``ending`` options and the ``evaluation`` reset option came later; their
+  defaults are the game as it was.)
 
 The package needs the old ``gym`` at import time: it is imported when an environment is
 first made, with gym's import-time notices kept out of the user's output.
@@ -55,6 +70,9 @@ import gymnasium as gym
 import numpy as np
 
 PAIRINGS = ("serves", "episodes")
+REWARDS = ("game", "survival")
+ENDINGS = ("lives", "time")
+SURVIVAL_BONUS = 0.01  # per step, slimevolleygym's survival_bonus
 Launch = tuple[float, float]
 
 _module = None
@@ -125,19 +143,33 @@ class SlimeVolleyEnv(gym.Env):
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50, "button_actions": True}
 
     def __init__(
-        self, render_mode: str | None = None, symmetric: bool = False, pairing: str = "serves"
+        self,
+        render_mode: str | None = None,
+        symmetric: bool = False,
+        pairing: str = "serves",
+        reward: str = "game",
+        ending: str = "lives",
     ) -> None:
         if render_mode not in (None, "human", "rgb_array"):
             raise ValueError(
                 f"render_mode must be None, 'human' or 'rgb_array', got {render_mode!r}"
             )
-        if pairing not in PAIRINGS:
-            raise ValueError(f"pairing must be one of {', '.join(PAIRINGS)}, got {pairing!r}")
+        for name, value, valid in (
+            ("pairing", pairing, PAIRINGS),
+            ("reward", reward, REWARDS),
+            ("ending", ending, ENDINGS),
+        ):
+            if value not in valid:
+                raise ValueError(f"{name} must be one of {', '.join(valid)}, got {value!r}")
         sv = load_slimevolley()
         self._sv = sv
         self.render_mode = render_mode
         self.symmetric = symmetric
         self.pairing = pairing
+        self.reward_mode, self.ending = reward, ending
+        # What the episode in play counts (the standard game when it is an evaluation).
+        self._bonus, self._play_on = 0.0, False
+        self._won = self._lost = self._games = 0
         self._game_env = sv.SlimeVolleyEnv()
         self._game_env.t_limit = 1 << 62  # gymnasium's TimeLimit truncates (3000 steps)
         self._launcher = _Launcher()
@@ -161,6 +193,10 @@ class SlimeVolleyEnv(gym.Env):
             pair_serves=self.symmetric and self.pairing == "serves",
             template=list(previous) if mirror_previous else [],
         )
+        standard = bool(options and options.get("evaluation"))
+        self._bonus = SURVIVAL_BONUS if self.reward_mode == "survival" and not standard else 0.0
+        self._play_on = self.ending == "time" and not standard
+        self._won = self._lost = self._games = 0
         self._game_env.policy.reset()
         obs = self._game_env.reset()
         if self.render_mode == "human":
@@ -173,12 +209,19 @@ class SlimeVolleyEnv(gym.Env):
             raise ValueError(f"action must be 3 finite values, got {action!r}")
         obs, reward, _, _ = self._game_env.step(a)
         game = self._game_env.game
+        self._won += reward > 0
+        self._lost += reward < 0
         terminated = game.agent_left.life <= 0 or game.agent_right.life <= 0
+        if terminated:
+            self._games += 1
+            if self._play_on:  # a new game in the same episode; observations hold no lives
+                game.agent_left.life = game.agent_right.life = self._sv.MAXLIVES
+                terminated = False
         if self.render_mode == "human":
             self._show()
         return (
             np.asarray(obs, dtype=np.float32),
-            float(reward),
+            float(reward) + self._bonus,
             bool(terminated),
             False,
             self._info(),
@@ -191,6 +234,9 @@ class SlimeVolleyEnv(gym.Env):
             "episode": self._episode,
             "lives": game.agent_right.life,
             "opponent_lives": game.agent_left.life,
+            "points_won": self._won,
+            "points_lost": self._lost,
+            "games": self._games,
         }
 
     def _frame(self) -> np.ndarray:

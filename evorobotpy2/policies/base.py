@@ -57,7 +57,11 @@ class Policy(Protocol):
     def set_genotype(self, genotype: np.ndarray) -> None: ...
 
     def episode(
-        self, env_seed: int | None, on_step: StepHook | None = None, fresh: bool = False
+        self,
+        env_seed: int | None,
+        on_step: StepHook | None = None,
+        fresh: bool = False,
+        evaluation: bool = False,
     ) -> Episode: ...
 
     @property

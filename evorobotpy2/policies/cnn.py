@@ -225,7 +225,11 @@ class CNNPolicy:
         return out[0] if single else out
 
     def episode(
-        self, env_seed: int | None, on_step: StepHook | None = None, fresh: bool = False
+        self,
+        env_seed: int | None,
+        on_step: StepHook | None = None,
+        fresh: bool = False,
+        evaluation: bool = False,
     ) -> Episode:
         if self._fused is None:
             self._fuse()
@@ -236,7 +240,7 @@ class CNNPolicy:
                 raise NonFiniteObservation
             return int(out.argmax())
 
-        return run_episode(self.env, act, self.maxsteps, env_seed, on_step, fresh)
+        return run_episode(self.env, act, self.maxsteps, env_seed, on_step, fresh, evaluation)
 
     # ------------------------------------------------------------ normalisation
     @property

@@ -120,7 +120,11 @@ class EvonetPolicy:
         self.net.set_genotype(genotype)
 
     def episode(
-        self, env_seed: int | None, on_step: StepHook | None = None, fresh: bool = False
+        self,
+        env_seed: int | None,
+        on_step: StepHook | None = None,
+        fresh: bool = False,
+        evaluation: bool = False,
     ) -> Episode:
         """Run one episode with the current genotype.
 
@@ -139,7 +143,7 @@ class EvonetPolicy:
                 raise NonFiniteObservation
             return int(out.argmax()) if discrete else out
 
-        return run_episode(self.env, act, self.maxsteps, env_seed, on_step, fresh)
+        return run_episode(self.env, act, self.maxsteps, env_seed, on_step, fresh, evaluation)
 
     # ------------------------------------------------------------ normalisation
     @property
