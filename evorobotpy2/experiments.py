@@ -122,9 +122,7 @@ def _slime_figures(reading: str) -> list[Experiment]:
             {
                 "symmetrical": (
                     _study("slimevolley_symmetric_standard_es", "standard", reading),
-                    _study(
-                        "slimevolley_symmetric_supersymmetric_es", "super-symmetric", reading
-                    ),
+                    _study("slimevolley_symmetric_supersymmetric_es", "super-symmetric", reading),
                 )
             },
             column="fitness",
@@ -223,9 +221,7 @@ EXPERIMENTS: dict[str, Experiment] = {
             {
                 reading.replace("-", "_"): (
                     _study("slimevolley_symmetric_standard_es", "standard", reading),
-                    _study(
-                        "slimevolley_symmetric_supersymmetric_es", "super-symmetric", reading
-                    ),
+                    _study("slimevolley_symmetric_supersymmetric_es", "super-symmetric", reading),
                 )
                 for reading in SLIME_READINGS
             },
@@ -550,7 +546,9 @@ def analyse(
         for c in conditions:
             folder = the_plan.folders[c.name]
             csv_path = os.path.join(folder, f"posteval_e{k}.csv")
-            got = analysis.postevaluate([folder], csv_path, k, [c.name], echo, workers=parallel).rows
+            got = analysis.postevaluate(
+                [folder], csv_path, k, [c.name], echo, workers=parallel
+            ).rows
             rows.extend({**r, "condition": c.shown} for r in got if int(r["seed"]) in seeds)
         out = os.path.join(the_plan.outdir, e.name)
         os.makedirs(out, exist_ok=True)
