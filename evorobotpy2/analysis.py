@@ -11,6 +11,7 @@ from __future__ import annotations
 import csv
 import glob
 import itertools
+import math
 import os
 import re
 import time
@@ -167,12 +168,30 @@ class PostEvaluation:
     processes: frozenset[int]  # ids of the processes that evaluated them
 
 
-def agent_files(folder: str) -> list[str]:
-    """The best post-evaluated agent of each replication in ``folder``, by seed (not the
-    files that sit beside an agent, ``bestgS1_reference.npy`` say)."""
-    names = (os.path.basename(p) for p in glob.glob(os.path.join(folder, "bestgS*")))
-    agents = [os.path.join(folder, n) for n in names if re.fullmatch(r"bestgS\d+\.(npy|zip)", n)]
+def agent_files(folder: str, prefix: str = "bestgS") -> list[str]:
+    """The best post-evaluated agent of each replication in ``folder`` (``prefix``
+    ``initS``: the initial networks, :func:`save_initial_agents`), by seed (not the files
+    that sit beside an agent, ``bestgS1_reference.npy`` say)."""
+    names = (os.path.basename(p) for p in glob.glob(os.path.join(folder, prefix + "*")))
+    agents = [os.path.join(folder, n) for n in names if re.fullmatch(prefix + r"\d+\.(npy|zip)", n)]
     return sorted(agents, key=seed_of)
+
+
+def save_initial_agents(folder: str, seeds: Sequence[int]) -> list[str]:
+    """``initS{seed}.npy`` in ``folder``: replication ``seed``'s network before training
+    (generation 0's center, the initial normalisation), rebuilt from the folder's ini, for
+    the algorithms that have one (OpenAI-ES); files already there are kept."""
+    config = load_config(ini_in_folder(folder))
+    implementation = config.algorithm.implementation()
+    if not hasattr(implementation, "save_initial_agent"):
+        return []
+    paths = []
+    for seed in seeds:
+        path = os.path.join(folder, f"initS{seed}.npy")
+        if not os.path.exists(path):
+            implementation.save_initial_agent(config, seed, path)
+        paths.append(path)
+    return paths
 
 
 def postevaluate(
@@ -182,8 +201,11 @@ def postevaluate(
     labels: Sequence[str] | None = None,
     progress: Callable[[str], None] | None = None,
     workers: int = 1,
+    prefix: str = "bestgS",
 ) -> PostEvaluation:
-    """Evaluate each replication's ``bestgS*.npy`` (or ``.zip``) for ``episodes`` episodes.
+    """Evaluate each replication's ``bestgS*.npy`` (or ``.zip``; ``prefix`` names other
+    agents, ``initS``) for ``episodes`` episodes (evaluation episodes: the environment's
+    standard problem).
 
     Episode k of seed s resets with ``200000 + 1000·s + k`` (seeds no training or
     post-evaluation used). Rows already in ``out_csv`` are kept and not redone, so an
@@ -200,9 +222,9 @@ def postevaluate(
     done = {(r["condition"], int(r["seed"])) for r in rows}
     jobs = []
     for folder, label in zip(folders, labels, strict=True):
-        files = agent_files(folder)
+        files = agent_files(folder, prefix)
         if not files:
-            raise InputError(f"{folder}: no bestgS*.npy (or .zip) files")
+            raise InputError(f"{folder}: no {prefix}*.npy (or .zip) files")
         ini = ini_in_folder(folder)
         jobs.extend((label, ini, path) for path in files if (label, seed_of(path)) not in done)
     total = len(jobs) + len(done)
@@ -271,6 +293,115 @@ def per_replication(rows: Sequence[dict], column: str) -> dict[str, list[float]]
             float(r[column])
         )
     return {c: [float(np.mean(v)) for _, v in sorted(seeds.items())] for c, seeds in groups.items()}
+
+
+# ---------------------------------------------------------------------- learning
+LEARNING_WINDOW = 20  # generations at each end of a run
+LEARNING_FIELDS = (
+    "condition",
+    "seed",
+    "generations",
+    "first",
+    "last",
+    "p_generations",
+    "best_score",
+    "initial_score",
+    "p_games",
+)
+
+
+def one_sided_greater(a: Sequence[float], b: Sequence[float]) -> float:
+    """p of the one-sided Mann-Whitney U test that ``a`` tends to be above ``b``."""
+    from scipy.stats import mannwhitneyu
+
+    if len(a) == 0 or len(b) == 0:
+        return math.nan
+    return float(mannwhitneyu(a, b, alternative="greater").pvalue)
+
+
+def episodes_by_seed(rows: Sequence[dict], condition: str, column: str) -> dict[int, list[float]]:
+    out: dict[int, list[float]] = {}
+    for r in rows:
+        if r["condition"] == condition:
+            out.setdefault(int(r["seed"]), []).append(float(r[column]))
+    return out
+
+
+def learning_rows(
+    folder: str,
+    label: str,
+    seeds: Sequence[int],
+    best: Sequence[dict],
+    initial: Sequence[dict],
+    column: str = "fitness",
+    window: int = LEARNING_WINDOW,
+) -> list[dict]:
+    """Did each replication learn? Per seed: the population mean (``avgfit``) of the first
+    and of the last ``window`` generations and the one-sided rank-sum p that the last are
+    above the first; the mean post-evaluated ``column`` of its best agent (``best`` rows)
+    and of its initial network (``initial`` rows, empty for algorithms without one), and
+    the one-sided p that the best agent's episodes are above the initial network's."""
+    avg = column_index("avgfit")
+    best_by, init_by = (
+        episodes_by_seed(best, label, column),
+        episodes_by_seed(initial, label, column),
+    )
+    out = []
+    for seed in seeds:
+        stat = read_stat(os.path.join(folder, f"statS{seed}.npy"))
+        means = stat[:, avg] if len(stat) else np.zeros(0)
+        first, last = means[:window], means[-window:]
+        enough = len(means) >= 2 * window
+        b, i = best_by.get(seed, []), init_by.get(seed, [])
+        out.append(
+            {
+                "condition": label,
+                "seed": seed,
+                "generations": len(means),
+                "first": float(np.mean(first)) if enough else math.nan,
+                "last": float(np.mean(last)) if enough else math.nan,
+                "p_generations": one_sided_greater(last, first) if enough else math.nan,
+                "best_score": float(np.mean(b)) if b else math.nan,
+                "initial_score": float(np.mean(i)) if i else math.nan,
+                "p_games": one_sided_greater(b, i),
+            }
+        )
+    return out
+
+
+@dataclass(frozen=True)
+class LearningVerdict:
+    """The readings protocol's criterion (docs/reproduce.md) on one condition's rows."""
+
+    condition: str
+    seeds: int
+    improved: int  # seeds whose last generations are above their first (p < alpha)
+    improved_bare: int  # seeds whose last mean is above the first mean, untested
+    best_minus_initial: float  # mean over seeds of best_score - initial_score
+    p_games: float  # pooled: every best agent's episodes against every initial network's
+    learns: bool
+
+
+def learning_verdict(
+    rows: Sequence[dict],
+    best: Sequence[dict],
+    initial: Sequence[dict],
+    column: str = "fitness",
+    alpha: float = 0.05,
+) -> LearningVerdict:
+    """A condition learns when (a) in at least 2 of 3 seeds (two thirds of them) its last
+    generations are above its first (one-sided p < ``alpha``) and (b) its best agents'
+    pooled episodes are above its initial networks' (one-sided p < ``alpha``)."""
+    label = rows[0]["condition"]
+    seeds = [int(r["seed"]) for r in rows]
+    improved = sum(float(r["p_generations"]) < alpha for r in rows)
+    bare = sum(float(r["last"]) > float(r["first"]) for r in rows)
+    b = [v for s, vs in episodes_by_seed(best, label, column).items() if s in seeds for v in vs]
+    i = [v for s, vs in episodes_by_seed(initial, label, column).items() if s in seeds for v in vs]
+    p = one_sided_greater(b, i)
+    diff = float(np.mean([float(r["best_score"]) - float(r["initial_score"]) for r in rows]))
+    learns = 3 * improved >= 2 * len(rows) and p < alpha
+    return LearningVerdict(label, len(rows), improved, bare, diff, p, bool(learns))
 
 
 # ---------------------------------------------------------------------- figures

@@ -439,7 +439,14 @@ def _reproduce(args) -> int:
         )
     for (experiment, panel), report in reports.items():
         print(f"== {experiment} {panel}")
-        print_report(report)
+        print_report(report.comparison)
+        for v in report.verdicts:
+            print(
+                f"learning, {v.condition}: last generations above the first in {v.improved} of "
+                f"{v.seeds} seeds (p < 0.05; untested: {v.improved_bare}); best agents minus "
+                f"initial networks {v.best_minus_initial:+.3f}, one-sided p = {v.p_games:.3g}: "
+                + ("learns" if v.learns else "does not learn")
+            )
     for e in the_plan.experiments:
         if e.positions:
             from . import heatmap

@@ -381,6 +381,16 @@ def train(
     return run.run()
 
 
+def save_initial_agent(config, seed: int, path: str) -> None:
+    """Write the agent replication ``seed`` starts from (generation 0's center with the
+    policy's initial normalisation), as a bestgS file would hold it."""
+    policy = make_policy(config)
+    try:
+        policy.save_agent(path, policy.agent_vector(policy.init_genotype(seed)))
+    finally:
+        policy.close()
+
+
 class EvolvedAgent:
     """An agent file on its ini's policy."""
 

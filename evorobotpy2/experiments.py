@@ -66,6 +66,7 @@ class Experiment:
     episodes: int = 5  # post-evaluation episodes per agent (reproduce.py -e)
     curves: tuple[str, ...] = ("bestgfit",)  # statS columns drawn as training curves
     learning: bool = False  # also the learning table (first/last generations, initial net)
+    judged: str = ""  # a label: the first panel in which it learns is the experiment's choice
 
     @property
     def conditions(self) -> list[Condition]:
@@ -230,6 +231,7 @@ EXPERIMENTS: dict[str, Experiment] = {
             episodes=SLIME_EPISODES,
             curves=SLIME_CURVES,
             learning=True,
+            judged="standard",
         ),
         *(e for r in list(SLIME_READINGS)[1:] for e in _slime_figures(r)),
     )
@@ -523,15 +525,26 @@ def run_jobs(
         )
 
 
+@dataclass
+class PanelReport:
+    """What the analysis of one panel found."""
+
+    comparison: analysis.ComparisonReport
+    learning: list[dict] = field(default_factory=list)  # analysis.learning_rows, per condition
+    verdicts: list[analysis.LearningVerdict] = field(default_factory=list)
+
+
 def analyse(
     the_plan: Plan,
     episodes: int | None = None,
     parallel: int = 1,
     echo: Callable[[str], None] = print,
-) -> dict[tuple[str, str], analysis.ComparisonReport]:
+) -> dict[tuple[str, str], PanelReport]:
     """Post-evaluate every condition (once per number of episodes, whatever the figures
-    sharing it) and compare every panel; ``episodes`` per agent, default each figure's own;
-    returns the reports by (experiment, panel)."""
+    sharing it) and compare every panel; ``episodes`` per agent, default each figure's own.
+    For a figure with ``learning``, also the initial networks' post-evaluation and the
+    learning table (``PANEL_learning.csv``); with ``judged``, the choice among its panels
+    (``choice.csv``). Returns the reports by (experiment, panel)."""
     missing = [j.name for j in the_plan.jobs if not finished(j.config, j.folder, j.seed)]
     if missing:
         raise InputError(
@@ -554,7 +567,7 @@ def analyse(
         os.makedirs(out, exist_ok=True)
         panel_csv = os.path.join(out, f"{panel}_posteval.csv")
         analysis.write_csv(panel_csv, rows, analysis.CSV_FIELDS)
-        reports[(e.name, panel)] = analysis.compare(
+        comparison = analysis.compare(
             [the_plan.folders[c.name] for c in conditions],
             os.path.join(out, panel),
             labels=[c.shown for c in conditions],
@@ -564,7 +577,84 @@ def analyse(
             more_curves=e.curves[1:],
             seeds=sorted(seeds),
         )
+        report = PanelReport(comparison)
+        if e.learning:
+            _learning(the_plan, e, panel, conditions, sorted(seeds), k, rows, report, echo)
+        reports[(e.name, panel)] = report
+    for e in the_plan.experiments:
+        if e.judged:
+            _choose(e, the_plan.outdir, reports)
     return reports
+
+
+def _learning(
+    the_plan: Plan,
+    e: Experiment,
+    panel: str,
+    conditions: Sequence[Condition],
+    seeds: list[int],
+    episodes: int,
+    best_rows: list[dict],
+    report: PanelReport,
+    echo: Callable[[str], None],
+) -> None:
+    """The panel's learning table: each condition's first and last generations, its best
+    agents against its initial networks (post-evaluated on the same episodes)."""
+    initial_rows: list[dict] = []
+    for c in conditions:
+        folder = the_plan.folders[c.name]
+        if analysis.save_initial_agents(folder, seeds):
+            got = analysis.postevaluate(
+                [folder],
+                os.path.join(folder, f"posteval_init_e{episodes}.csv"),
+                episodes,
+                [c.name],
+                echo,
+                prefix="initS",
+            ).rows
+            initial_rows.extend({**r, "condition": c.shown} for r in got if int(r["seed"]) in seeds)
+        rows = analysis.learning_rows(folder, c.shown, seeds, best_rows, initial_rows, e.column)
+        report.learning.extend(rows)
+        report.verdicts.append(analysis.learning_verdict(rows, best_rows, initial_rows, e.column))
+    out = os.path.join(the_plan.outdir, e.name, f"{panel}_learning.csv")
+    analysis.write_csv(out, report.learning, analysis.LEARNING_FIELDS)
+
+
+CHOICE_FIELDS = (
+    "panel",
+    "condition",
+    "seeds",
+    "improved",
+    "improved_bare",
+    "best_minus_initial",
+    "p_games",
+    "learns",
+    "chosen",
+)
+
+
+def _choose(e: Experiment, outdir: str, reports: Mapping[tuple[str, str], PanelReport]) -> None:
+    """``choice.csv``: per panel, whether its ``judged`` condition learns; the first panel
+    where it does is chosen."""
+    rows, chosen = [], False
+    for panel in e.panels:
+        report = reports.get((e.name, panel))
+        verdict = (
+            next((v for v in report.verdicts if v.condition == e.judged), None) if report else None
+        )
+        if verdict is None:
+            continue
+        pick = verdict.learns and not chosen
+        chosen = chosen or pick
+        rows.append(
+            {
+                "panel": panel,
+                **{k: getattr(verdict, k) for k in CHOICE_FIELDS[1:-2]},
+                "learns": verdict.learns,
+                "chosen": pick,
+            }
+        )
+    analysis.write_csv(os.path.join(outdir, e.name, "choice.csv"), rows, CHOICE_FIELDS)
 
 
 # ---------------------------------------------------------------------- schedulers
