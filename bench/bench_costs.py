@@ -5,7 +5,10 @@ not only samples).
 
 Each algorithm trains HopperBulletEnv-v5 from its study ini (OpenAI-ES, PPO, TD3, SAC),
 for a short budget (TD3 and SAC learning from step 1,000 so that the measured steps
-include their updates), and the cost is scaled to a million steps.
+include their updates), and the cost is scaled to a million steps. PPO and SAC run twice,
+before and after the speedups that keep their numbers (``[ALGO] speedups = 0`` and ``1``:
+torch's foreach Adam, no argument validation in torch's distributions), one after the
+other in the same run, and the script checks that both give the same statS.
 
     python bench/bench_costs.py [SCALE]     (default 1: 100k steps for ES, 30k for RL)
 """
@@ -26,18 +29,21 @@ from bench_core import machine_line  # noqa: E402
 from evorobotpy2.config import load_config  # noqa: E402
 from evorobotpy2.results import read_stat  # noqa: E402
 
+OFF_POLICY = {"evaleach": "1000000", "learning_starts": "1000"}
 RUNS = {
     "OpenAI-ES": ("hopper_v5.ini", 0.1, {}),
-    "PPO": ("hopper_v5_ppo.ini", 0.03, {"evaleach": "1000000"}),
-    "TD3": ("hopper_v5_td3.ini", 0.03, {"evaleach": "1000000", "learning_starts": "1000"}),
-    "SAC": ("hopper_v5_sac.ini", 0.02, {"evaleach": "1000000", "learning_starts": "1000"}),
+    "PPO before": ("hopper_v5_ppo.ini", 0.03, {"evaleach": "1000000", "speedups": "0"}),
+    "PPO": ("hopper_v5_ppo.ini", 0.03, {"evaleach": "1000000", "speedups": "1"}),
+    "TD3": ("hopper_v5_td3.ini", 0.03, OFF_POLICY),
+    "SAC before": ("hopper_v5_sac.ini", 0.02, {**OFF_POLICY, "speedups": "0"}),
+    "SAC": ("hopper_v5_sac.ini", 0.02, {**OFF_POLICY, "speedups": "1"}),
 }
 
 
 def main():
     scale = float(sys.argv[1]) if len(sys.argv) > 1 else 1.0
     print(machine_line())
-    rows = []
+    rows, stats = [], {}
     with tempfile.TemporaryDirectory() as tmp:
         for name, (ini, budget, extra) in RUNS.items():
             config = load_config(
@@ -64,13 +70,21 @@ def main():
             wall = time.perf_counter() - t
             after = resource.getrusage(resource.RUSAGE_CHILDREN)
             cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-            steps = int(read_stat(os.path.join(tmp, name, "statS1.npy"))[-1, 0])
-            rows.append((name, steps, wall, cpu))
+            stat = read_stat(os.path.join(tmp, name, "statS1.npy"))
+            stats[name] = stat
+            rows.append((name, int(stat[-1, 0]), wall, cpu))
     base = rows[0][2] / rows[0][1]
-    print("algorithm   seconds per million steps (wall, CPU)   x OpenAI-ES (wall)")
+    print("algorithm    seconds per million steps (wall, CPU)   x OpenAI-ES (wall)")
     for name, steps, wall, cpu in rows:
         per = 1e6 / steps
-        print(f"{name:10s} {wall * per:10.0f} {cpu * per:10.0f}   {wall / steps / base:8.1f}x")
+        print(f"{name:11s} {wall * per:10.0f} {cpu * per:10.0f}   {wall / steps / base:8.1f}x")
+    timing = {name: wall / steps for name, steps, wall, _ in rows}
+    for algo in ("PPO", "SAC"):
+        same = (stats[algo] == stats[f"{algo} before"]).all()
+        print(
+            f"{algo}: after/before {timing[algo] / timing[f'{algo} before']:.2f}x the time, "
+            f"statS {'identical' if same else 'DIFFERENT'}"
+        )
 
 
 if __name__ == "__main__":

@@ -238,6 +238,8 @@ class RLRun:
         # torch would start a thread per core in every process: oversubscribed, a PPO update
         # runs ten times slower on a busy machine (docs/parallel.md).
         torch.set_num_threads(config.algo.threads)
+        # Argument checks of every Normal/Bernoulli built per step: a fifth of PPO's forward.
+        torch.distributions.Distribution.set_default_validate_args(not config.algo.speedups)
         self.config, self.seed, self.outdir = config, seed, outdir
         self.name, self.a = config.exp.algo, config.algo
         self.paths = config.run_paths(outdir, seed)

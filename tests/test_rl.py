@@ -180,6 +180,45 @@ def test_same_seed_same_files(write_ini, ppo_ini, es, tmp_path):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
 
 
+@pytest.mark.parametrize("extra", ["", "weight_decay = 0.0001", "speedups = 0"])
+def test_ppo_keeps_stable_baselines3s_adam_eps_whatever_optimizer_kwargs_we_pass(
+    write_ini, ppo_ini, tmp_path, extra
+):
+    ini = write_ini(ppo_ini(0.01).replace("[ALGO]", f"[ALGO]\n{extra}"))
+    run = rl_run(load_config(str(ini)), tmp_path)
+    try:
+        defaults = run.model.policy.optimizer.defaults
+        assert defaults["eps"] == 1e-5
+        assert defaults["foreach"] is (None if extra == "speedups = 0" else True)
+        assert defaults["weight_decay"] == (0.0001 if "weight" in extra else 0)
+    finally:
+        run.close()
+
+
+def policy_parameters(model_zip):
+    with zipfile.ZipFile(model_zip) as z:
+        return z.read("policy.pth")
+
+
+@pytest.mark.parametrize("algo", ["PPO", "SAC"])
+def test_speedups_keep_the_numbers(write_ini, ppo_ini, es, tmp_path, algo):
+    text = (
+        ppo_ini(0.004).replace("evaleach = 5000", "evaleach = 1000")
+        if algo == "PPO"
+        else OFF_POLICY_INI.format(algo=algo, budget=0.0012, saveeach=60)
+    )
+    for speedups in (0, 1):
+        ini = write_ini(
+            text.replace("[ALGO]", f"[ALGO]\nspeedups = {speedups}"), f"s{speedups}.ini"
+        )
+        proc = es("-f", ini, "-s", 2, "-o", tmp_path / f"s{speedups}")
+        assert proc.returncode == 0, proc.stderr
+    a, b = tmp_path / "s0", tmp_path / "s1"
+    assert (a / "statS2.npy").read_bytes() == (b / "statS2.npy").read_bytes()
+    assert len(read_stat(str(a / "statS2.npy"))) >= 2
+    assert policy_parameters(a / "bestS2.zip") == policy_parameters(b / "bestS2.zip")
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("algo", ["TD3", "SAC"])
 def test_off_policy_algorithms_train_and_replay(write_ini, es, tmp_path, algo):

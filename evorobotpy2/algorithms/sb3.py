@@ -114,6 +114,13 @@ class RLCommonConfig:
         "share the cores do not oversubscribe them)",
         low=1,
     )
+    speedups: int = key(
+        1,
+        "1: torch's foreach Adam and no argument validation in torch's distributions (the "
+        "same numbers as without them, faster; a NaN in the policy then shows as NaN actions "
+        "instead of an error); 0: torch's and stable-baselines3's defaults",
+        choices=(0, 1),
+    )
 
     def sb3_kwargs(self, activations: dict[str, Any]) -> dict[str, Any]:
         """stable-baselines3's keyword arguments (``activations`` maps activation names to
@@ -122,8 +129,14 @@ class RLCommonConfig:
             "net_arch": parse_net_arch(self.net_arch),
             "activation_fn": activations[self.activation_fn],
         }
+        optimizer: dict[str, Any] = {}
         if self.weight_decay > 0:
-            policy_kwargs["optimizer_kwargs"] = {"weight_decay": self.weight_decay}
+            optimizer["weight_decay"] = self.weight_decay
+        if self.speedups:
+            # The multi-tensor Adam: the for-loop one's numbers, bit for bit, in fewer calls.
+            optimizer["foreach"] = True
+        if optimizer:
+            policy_kwargs["optimizer_kwargs"] = optimizer
         return {
             "learning_rate": schedule(self.learning_rate),
             "gamma": self.gamma,
@@ -153,7 +166,12 @@ class PPOConfig(RLCommonConfig):
 
     def sb3_kwargs(self, activations: dict[str, Any]) -> dict[str, Any]:
         kw = super().sb3_kwargs(activations)
-        kw["policy_kwargs"].update(log_std_init=self.log_std_init, ortho_init=bool(self.ortho_init))
+        policy_kwargs = kw["policy_kwargs"]
+        policy_kwargs.update(log_std_init=self.log_std_init, ortho_init=bool(self.ortho_init))
+        if "optimizer_kwargs" in policy_kwargs:
+            # stable-baselines3 gives on-policy Adam eps = 1e-5 only when it is given no
+            # optimizer_kwargs at all; keep it when we pass some (weight decay, foreach).
+            policy_kwargs["optimizer_kwargs"].setdefault("eps", 1e-5)
         kw.update(
             n_steps=self.n_steps,
             n_epochs=self.n_epochs,
