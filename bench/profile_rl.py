@@ -51,7 +51,7 @@ def profile(algo: str, steps: int, speedups: int) -> dict[str, float]:
     prof = cProfile.Profile()
     with tempfile.TemporaryDirectory() as tmp:
         prof.enable()
-        rl.train(config, 1, tmp)
+        rl.StableBaselinesAlgorithm().train(config, 1, tmp)
         prof.disable()
     stats = pstats.Stats(prof)
     total = max(v[3] for v in stats.stats.values())

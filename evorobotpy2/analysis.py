@@ -183,13 +183,11 @@ def save_initial_agents(folder: str, seeds: Sequence[int]) -> list[str]:
     the algorithms that have one (OpenAI-ES); files already there are kept."""
     config = load_config(ini_in_folder(folder))
     implementation = config.algorithm.implementation()
-    if not hasattr(implementation, "save_initial_agent"):
-        return []
     paths = []
     for seed in seeds:
-        path = os.path.join(folder, f"initS{seed}.npy")
-        if not os.path.exists(path):
-            implementation.save_initial_agent(config, seed, path)
+        path = os.path.join(folder, f"initS{seed}{config.algorithm.agent_suffix}")
+        if not os.path.exists(path) and not implementation.save_initial_agent(config, seed, path):
+            return []
         paths.append(path)
     return paths
 

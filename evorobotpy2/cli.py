@@ -129,6 +129,7 @@ def es_main(argv: Sequence[str] | None = None) -> int:
 
 
 def _es(args: argparse.Namespace, argv: list[str]) -> int:
+    from .algorithms import Helper
     from .config import load_config
     from .results import FolderLock
 
@@ -150,12 +151,12 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
     config = load_config(args.fileini)
     output_folder(args.outdir)
     implementation = config.algorithm.implementation()
-    with implementation.workers(config, args.workers, argv) as pool:
-        if pool is None:  # the work was done by other processes
+    with implementation.workers(config, args.workers, argv) as role:
+        if isinstance(role, Helper):  # the work was done by other processes
             return EXIT_OK
         keep_ini_copy(config, args.outdir)
         for seed in range(args.seed, args.seed + args.nreplications):
-            print(f"{header(config, seed)} {pool.describe()}", flush=True)
+            print(f"{header(config, seed)} {role.description}", flush=True)
             resume = args.resume or (
                 args.continue_ and os.path.exists(config.run_paths(args.outdir, seed).checkpoint)
             )
@@ -164,7 +165,7 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
                     config,
                     seed,
                     args.outdir,
-                    workers=pool,
+                    workers=role.workers,
                     progress=lambda line: print(line, flush=True),
                     resume=resume,
                 )

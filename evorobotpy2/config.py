@@ -1,14 +1,15 @@
 """evorobotpy2 ini files: ``[EXP]``, ``[POLICY]`` and ``[ALGO]``, converted and validated.
 
-The sections' dataclasses live beside what they configure: ``[EXP]`` here, ``[ALGO]`` with
-each algorithm (:mod:`evorobotpy2.algorithms`), ``[POLICY]`` with each policy kind
-(:mod:`evorobotpy2.policies`); :mod:`evorobotpy2.schema` converts them all. ``[EXP] algo``
-chooses the ``[ALGO]`` keys and ``[POLICY] kind`` (whose default the algorithm gives) the
-``[POLICY]`` keys. Keys are case-insensitive, as in evorobotpy2; unlike evorobotpy2, an
-unknown section or key, a value of the wrong type, or a value we do not support is an error
-(:class:`~evorobotpy2.errors.ConfigError`) naming the file, section, key and value. The
-README's tables of keys are generated from the dataclasses (``python -m
-evorobotpy2.config --update README.md``), so code, errors and docs cannot drift apart.
+The sections' dataclasses: ``[EXP]`` here, ``[ALGO]`` in a schema-only module
+(:mod:`evorobotpy2.algorithms.sections`, which the registry names), ``[POLICY]`` with each
+policy kind (:mod:`evorobotpy2.policies`); :mod:`evorobotpy2.schema` converts them all.
+``[EXP] algo`` chooses the ``[ALGO]`` keys and ``[POLICY] kind`` (whose default the
+algorithm gives) the ``[POLICY]`` keys. Keys are case-insensitive, as in evorobotpy2;
+unlike evorobotpy2, an unknown section or key, a value of the wrong type, or a value we do
+not support is an error (:class:`~evorobotpy2.errors.ConfigError`) naming the file,
+section, key and value. The README's tables of keys are generated from the dataclasses
+(``python -m evorobotpy2.config --update README.md``), so code, errors and docs cannot
+drift apart.
 """
 
 from __future__ import annotations

@@ -9,8 +9,8 @@ keeps the statistics and writes them. Environment seeds (:mod:`evorobotpy2.rollo
   the individual with ``symseed = 0``;
 - post-evaluation of each generation's best sample: episode ``t`` on ``seed + 100000 + t``.
 
-This module is the registry's implementation of ``algo = OpenAI-ES``: :func:`workers`,
-:func:`train` and :func:`load_agent`.
+This module is the registry's implementation of ``algo = OpenAI-ES``
+(:class:`OpenAIESAlgorithm`).
 """
 
 from __future__ import annotations
@@ -22,16 +22,21 @@ import os
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import checkpoint, mpi
+from .algorithms import Algorithm, Helper, ProcessRole, Trainer
 from .algorithms.openaies import OpenAIES
 from .errors import EvorobotError, InputError
 from .evaluation import Evaluator, FixedGenotypes, Result, SerialEvaluator, Task
 from .policies import Policy, make_policy
 from .results import Recorder, RunResult
 from .rollout import Episode, StepHook, postevaluation_seed, training_seeds
+
+if TYPE_CHECKING:
+    from .config import Config
 
 
 def training_tasks(
@@ -86,7 +91,7 @@ class EvolutionRun:
 
     def __init__(
         self,
-        config,
+        config: Config,
         seed: int,
         outdir: str = ".",
         evaluator: Evaluator | None = None,
@@ -313,90 +318,12 @@ class Workers:
         return f"workers {self.evaluator.nworkers}"
 
 
-@contextlib.contextmanager
-def workers(config, n: int, argv: Sequence[str]) -> Iterator[Workers | None]:
-    """``-w n``: relaunch the command under ``mpiexec -n n`` (yields None here: the
-    relaunched command did the work); under MPI, rank 0 yields an MPI evaluator and the
-    other ranks evaluate until it is done (they yield None); else a serial evaluator."""
-    if n > 1 and not mpi.launched_by_mpi():
-        status = mpi.relaunch(n, argv)
-        if status != 0:
-            command = " ".join(a for a in argv if a != "--resume")
-            raise EvorobotError(
-                f"the MPI run stopped (mpiexec exit status {status}: a process died or "
-                f"failed); its files and checkpoints are kept: continue with "
-                f"es.py {command} --resume"
-            )
-        yield None
-        return
-    comm = mpi.world() if mpi.launched_by_mpi() else None
-    policy = make_policy(config)
-    # The static dealing, for comparisons (bench/bench_mpi.py): EVOROBOTPY2_DEALING=static.
-    dealing = os.environ.get("EVOROBOTPY2_DEALING", "dynamic")
-    try:
-        if comm is not None and comm.Get_size() > 1:
-            if comm.Get_rank() != 0:
-                mpi.worker_loop(policy, comm, dealing)
-                yield None
-                return
-            evaluator: Evaluator = mpi.MPIEvaluator(policy, comm, dealing)
-        else:
-            evaluator = SerialEvaluator(policy)
-        try:
-            yield Workers(policy, evaluator)
-        finally:
-            evaluator.close()
-    finally:
-        policy.close()
-
-
-def train(
-    config,
-    seed: int,
-    outdir: str = ".",
-    *,
-    workers: Workers | None = None,
-    progress: Callable[[str], None] | None = None,
-    resume: bool = False,
-) -> RunResult:
-    """Train one replication; without ``workers``, on one process."""
-    if workers is None:
-        policy = make_policy(config)
-        try:
-            return train(
-                config,
-                seed,
-                outdir,
-                workers=Workers(policy, SerialEvaluator(policy)),
-                progress=progress,
-                resume=resume,
-            )
-        finally:
-            policy.close()
-    run = EvolutionRun(
-        config, seed, outdir, evaluator=workers.evaluator, policy=workers.policy, progress=progress
-    )
-    if resume:
-        run.resume()
-    return run.run()
-
-
-def save_initial_agent(config, seed: int, path: str) -> None:
-    """Write the agent replication ``seed`` starts from (generation 0's center with the
-    policy's initial normalisation), as a bestgS file would hold it."""
-    policy = make_policy(config)
-    try:
-        policy.save_agent(path, policy.agent_vector(policy.init_genotype(seed)))
-    finally:
-        policy.close()
-
-
 class EvolvedAgent:
     """An agent file on its ini's policy."""
 
     def __init__(
         self,
-        config,
+        config: Config,
         path: str,
         render_mode: str | None = None,
         render_kwargs: dict | None = None,
@@ -418,7 +345,95 @@ class EvolvedAgent:
         self.policy.close()
 
 
-def load_agent(
-    config, path: str, render_mode: str | None = None, render_kwargs: dict | None = None
-) -> EvolvedAgent:
-    return EvolvedAgent(config, path, render_mode, render_kwargs)
+class OpenAIESAlgorithm(Algorithm):
+    """The registry's implementation of ``algo = OpenAI-ES``."""
+
+    @contextlib.contextmanager
+    def workers(self, config: Config, n: int, argv: Sequence[str]) -> Iterator[ProcessRole]:
+        """``-w n``: relaunch the command under ``mpiexec -n n`` (this process is then a
+        helper: the relaunched command did the work); under MPI, rank 0 trains with an MPI
+        evaluator and the other ranks evaluate until it is done (helpers); else a serial
+        evaluator."""
+        config.algorithm.workers_rule.check(config, n)
+        if n > 1 and not mpi.launched_by_mpi():
+            status = mpi.relaunch(n, argv)
+            if status != 0:
+                command = " ".join(a for a in argv if a != "--resume")
+                raise EvorobotError(
+                    f"the MPI run stopped (mpiexec exit status {status}: a process died or "
+                    f"failed); its files and checkpoints are kept: continue with "
+                    f"es.py {command} --resume"
+                )
+            yield Helper(f"{n} MPI processes trained")
+            return
+        comm = mpi.world() if mpi.launched_by_mpi() else None
+        policy = make_policy(config)
+        # The static dealing, for comparisons (bench/bench_mpi.py): EVOROBOTPY2_DEALING=static.
+        dealing = os.environ.get("EVOROBOTPY2_DEALING", "dynamic")
+        try:
+            if comm is not None and comm.Get_size() > 1:
+                if comm.Get_rank() != 0:
+                    mpi.worker_loop(policy, comm, dealing)
+                    yield Helper(f"MPI rank {comm.Get_rank()} evaluated for rank 0")
+                    return
+                evaluator: Evaluator = mpi.MPIEvaluator(policy, comm, dealing)
+            else:
+                evaluator = SerialEvaluator(policy)
+            try:
+                pool = Workers(policy, evaluator)
+                yield Trainer(pool, pool.describe())
+            finally:
+                evaluator.close()
+        finally:
+            policy.close()
+
+    def train(
+        self,
+        config: Config,
+        seed: int,
+        outdir: str = ".",
+        *,
+        workers: Workers | None = None,
+        progress: Callable[[str], None] | None = None,
+        resume: bool = False,
+    ) -> RunResult:
+        """Train one replication; without ``workers``, on one process."""
+        if workers is None:
+            policy = make_policy(config)
+            try:
+                pool = Workers(policy, SerialEvaluator(policy))
+                return self.train(
+                    config, seed, outdir, workers=pool, progress=progress, resume=resume
+                )
+            finally:
+                policy.close()
+        run = EvolutionRun(
+            config,
+            seed,
+            outdir,
+            evaluator=workers.evaluator,
+            policy=workers.policy,
+            progress=progress,
+        )
+        if resume:
+            run.resume()
+        return run.run()
+
+    def load_agent(
+        self,
+        config: Config,
+        path: str,
+        render_mode: str | None = None,
+        render_kwargs: dict | None = None,
+    ) -> EvolvedAgent:
+        return EvolvedAgent(config, path, render_mode, render_kwargs)
+
+    def save_initial_agent(self, config: Config, seed: int, path: str) -> bool:
+        """Write the agent replication ``seed`` starts from (generation 0's center with the
+        policy's initial normalisation), as a bestgS file would hold it."""
+        policy = make_policy(config)
+        try:
+            policy.save_agent(path, policy.agent_vector(policy.init_genotype(seed)))
+        finally:
+            policy.close()
+        return True

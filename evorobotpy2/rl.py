@@ -23,8 +23,8 @@ on the same environments, measured, saved and resumed like OpenAI-ES.
   bit-identical one. A run that is not interrupted gives the same files for one seed.
 - stable-baselines3 and torch come with the ``rl`` extra (``pip install -e '.[rl]'``).
 
-This module is the registry's implementation of PPO, TD3 and SAC: :func:`workers`,
-:func:`train` and :func:`load_agent`.
+This module is the registry's implementation of PPO, TD3 and SAC
+(:class:`StableBaselinesAlgorithm`).
 """
 
 from __future__ import annotations
@@ -41,16 +41,20 @@ import warnings
 import zipfile
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
 
 from . import checkpoint
+from .algorithms import Algorithm, ProcessRole, Trainer
 from .envs import make_config_env
 from .errors import CheckpointError, EvorobotError, InputError
 from .results import Recorder, RunResult, write_atomic
 from .rollout import Episode, StepHook, postevaluation_seed, run_episode
+
+if TYPE_CHECKING:
+    from .config import Config
 
 CLIP_OBS = 10.0  # VecNormalize's default clipping of normalised observations
 
@@ -89,7 +93,7 @@ class ButtonActions(gym.ActionWrapper):
 
 
 def rl_env(
-    config,
+    config: Config,
     render_mode: str | None = None,
     render_kwargs: dict | None = None,
     training: bool = False,
@@ -111,7 +115,9 @@ class RLAgent:
     """A stable-baselines3 model acting deterministically, with its observation
     normalisation."""
 
-    def __init__(self, config, model, obs_rms=None, env: gym.Env | None = None) -> None:
+    def __init__(
+        self, config: Config, model: Any, obs_rms: Any = None, env: gym.Env | None = None
+    ) -> None:
         self.config = config
         self.model = model
         self.obs_rms = obs_rms
@@ -138,27 +144,6 @@ def normalization_path(model_path: str) -> str:
     return model_path[: -len(".zip")] + "_vecnormalize.pkl"
 
 
-def load_agent(
-    config, path: str, render_mode: str | None = None, render_kwargs: dict | None = None
-) -> RLAgent:
-    """The model saved at ``path`` (and its ``_vecnormalize.pkl`` beside it, if any)."""
-    if not os.path.isfile(path):
-        raise InputError(f"{path}: model file not found")
-    if not path.endswith(".zip"):
-        raise InputError(f"{path}: an algo = {config.exp.algo} agent is a .zip model")
-    try:
-        model = model_class(config.exp.algo).load(path, device="cpu")
-    except (ValueError, KeyError, OSError, RuntimeError, zipfile.BadZipFile) as exc:
-        raise InputError(f"{path}: not a {config.exp.algo} model ({exc})") from None
-    obs_rms = None
-    norm_path = normalization_path(path)
-    if os.path.isfile(norm_path):
-        with open(norm_path, "rb") as fh:
-            stats = pickle.load(fh)
-        obs_rms = stats.obs_rms if stats.norm_obs else None
-    return RLAgent(config, model, obs_rms, rl_env(config, render_mode, render_kwargs))
-
-
 # ---------------------------------------------------------------------- workers
 @dataclass(frozen=True)
 class EnvProcesses:
@@ -170,20 +155,6 @@ class EnvProcesses:
     def describe(self) -> str:
         where = "subprocesses" if self.subprocesses else "this process"
         return f"environments {self.count} in {where}"
-
-
-@contextlib.contextmanager
-def workers(config, n: int, argv: Sequence[str]) -> Iterator[EnvProcesses]:
-    """``-w 1``: the ``n_envs`` environments in this process; ``-w n_envs``: one subprocess
-    each. The rollout is ``n_steps`` × ``n_envs`` steps whatever ``-w`` is."""
-    n_envs = config.algo.n_envs
-    if n not in (1, n_envs):
-        raise InputError(
-            f"-w {n}: {config.path} [ALGO] n_envs = {n_envs}: algo = {config.exp.algo} runs its "
-            f"environments in this process (-w 1) or one process each (-w {n_envs}); change "
-            "n_envs to change the number of environments (and the rollout)"
-        )
-    yield EnvProcesses(subprocesses=n > 1, count=n_envs)
 
 
 # ---------------------------------------------------------------------- training
@@ -225,7 +196,7 @@ class RLRun:
 
     def __init__(
         self,
-        config,
+        config: Config,
         seed: int,
         outdir: str,
         processes: EnvProcesses,
@@ -426,21 +397,58 @@ def _jsonable(state: dict[str, Any]) -> dict[str, Any]:
     return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in state.items()}
 
 
-def train(
-    config,
-    seed: int,
-    outdir: str = ".",
-    *,
-    workers: EnvProcesses | None = None,
-    progress: Callable[[str], None] | None = None,
-    resume: bool = False,
-) -> RunResult:
-    """Train one replication with stable-baselines3; without ``workers``, in one process."""
-    processes = workers or EnvProcesses(subprocesses=False, count=config.algo.n_envs)
-    run = RLRun(config, seed, outdir, processes, progress)
-    try:
-        if resume:
-            run.resume()
-        return run.run()
-    finally:
-        run.close()
+class StableBaselinesAlgorithm(Algorithm):
+    """The registry's implementation of PPO, TD3 and SAC."""
+
+    @contextlib.contextmanager
+    def workers(self, config: Config, n: int, argv: Sequence[str]) -> Iterator[ProcessRole]:
+        """``-w 1``: the ``n_envs`` environments in this process; ``-w n_envs``: one
+        subprocess each. The rollout is ``n_steps`` × ``n_envs`` steps whatever ``-w`` is."""
+        config.algorithm.workers_rule.check(config, n)
+        processes = EnvProcesses(subprocesses=n > 1, count=config.algo.n_envs)
+        yield Trainer(processes, processes.describe())
+
+    def train(
+        self,
+        config: Config,
+        seed: int,
+        outdir: str = ".",
+        *,
+        workers: EnvProcesses | None = None,
+        progress: Callable[[str], None] | None = None,
+        resume: bool = False,
+    ) -> RunResult:
+        """Train one replication with stable-baselines3; without ``workers``, in one
+        process."""
+        processes = workers or EnvProcesses(subprocesses=False, count=config.algo.n_envs)
+        run = RLRun(config, seed, outdir, processes, progress)
+        try:
+            if resume:
+                run.resume()
+            return run.run()
+        finally:
+            run.close()
+
+    def load_agent(
+        self,
+        config: Config,
+        path: str,
+        render_mode: str | None = None,
+        render_kwargs: dict | None = None,
+    ) -> RLAgent:
+        """The model saved at ``path`` (and its ``_vecnormalize.pkl`` beside it, if any)."""
+        if not os.path.isfile(path):
+            raise InputError(f"{path}: model file not found")
+        if not path.endswith(".zip"):
+            raise InputError(f"{path}: an algo = {config.exp.algo} agent is a .zip model")
+        try:
+            model = model_class(config.exp.algo).load(path, device="cpu")
+        except (ValueError, KeyError, OSError, RuntimeError, zipfile.BadZipFile) as exc:
+            raise InputError(f"{path}: not a {config.exp.algo} model ({exc})") from exc
+        obs_rms = None
+        norm_path = normalization_path(path)
+        if os.path.isfile(norm_path):
+            with open(norm_path, "rb") as fh:
+                stats = pickle.load(fh)
+            obs_rms = stats.obs_rms if stats.norm_obs else None
+        return RLAgent(config, model, obs_rms, rl_env(config, render_mode, render_kwargs))

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from evorobotpy2.algorithms.openaies import OpenAIES, OpenAIESConfig, centered_ranks, noise_vector
+from evorobotpy2.algorithms.openaies import OpenAIES, centered_ranks, noise_vector
+from evorobotpy2.algorithms.sections import OpenAIESConfig
 
 
 def test_centered_ranks():

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from evorobotpy2.algorithms.sb3 import schedule
+from evorobotpy2.algorithms.sections import schedule
 from evorobotpy2.config import load_config
 from evorobotpy2.errors import ConfigError, InputError
 from evorobotpy2.results import read_stat

@@ -12,7 +12,7 @@ from test_mpi import same_files
 import xenvs  # noqa: F401
 from evorobotpy2 import analysis
 from evorobotpy2.config import load_config
-from evorobotpy2.evolution import EvolutionRun, save_initial_agent
+from evorobotpy2.evolution import EvolutionRun, OpenAIESAlgorithm
 from evorobotpy2.results import read_stat, save_npy
 
 
@@ -156,7 +156,7 @@ def test_the_initial_agent_is_the_center_of_generation_zero(write_ini, tmp_path)
     run = EvolutionRun(config, 5, str(tmp_path))
     try:
         path = tmp_path / "initS5.npy"
-        save_initial_agent(config, 5, str(path))
+        assert OpenAIESAlgorithm().save_initial_agent(config, 5, str(path))
         vector = np.load(path)
         n = run.es.center.size
         np.testing.assert_array_equal(vector[:n], run.es.center)

@@ -15,66 +15,16 @@ rank unless ``ties = index``); the gradient is
 from __future__ import annotations
 
 import functools
-import typing
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..schema import key
+from .sections import OpenAIESConfig
 
 ADAM_BETA1 = 0.9
 ADAM_BETA2 = 0.999
 ADAM_EPSILON = 1e-8
 WEIGHT_DECAY = 0.005
-
-
-@dataclass
-class OpenAIESConfig:
-    """[ALGO] for algo = OpenAI-ES (Salimans et al. 2017, as in evorobotpy2's openaies.py)."""
-
-    SECTION: typing.ClassVar[str] = "ALGO"
-
-    maxmsteps: float = key(
-        1.0,
-        "budget in millions of environment steps, post-evaluation included "
-        "(a decimal is fine: 0.05 is 50,000 steps)",
-        low=0,
-        low_open=True,
-    )
-    stepsize: float = key(0.01, "Adam learning rate", low=0, low_open=True)
-    noisestddev: float = key(
-        0.02, "std of the parameter perturbations", ini="noiseStdDev", low=0, low_open=True
-    )
-    samplesize: int = key(
-        20, "number of mirrored pairs per generation (popsize / 2)", ini="sampleSize", low=1
-    )
-    wdecay: int = key(0, "1: weight decay (adds 0.005 * center to the gradient)", choices=(0, 1))
-    ties: str = key(
-        "average",
-        "ranks of equal fitnesses: average (tied individuals share their mean rank, so a "
-        "tied mirrored pair adds nothing to the gradient) or index (evorobotpy2's: the later "
-        "individual ranks higher, which gives every tied pair a spurious weight)",
-        choices=("average", "index"),
-    )
-    symseed: int = key(
-        1,
-        "1: super-symmetric, both members of a mirrored pair meet the same environment seeds; "
-        "0: standard, every individual gets its own seeds",
-        choices=(0, 1),
-    )
-    saveeach: float = key(
-        60.0,
-        "save the output files every this many minutes (a decimal is fine)",
-        low=0,
-        low_open=True,
-    )
-    noise_table: float = key(
-        0.0,
-        "0: each pair's perturbation drawn from its own generator; N: slices of one table "
-        "of N million gaussian float32 values that every process builds alike (Salimans et "
-        "al.'s scheme, for large networks: 4N MB per process)",
-        low=0,
-    )
 
 
 TABLE_SEED = 20170310  # the noise table is the same in every run and every process
