@@ -35,7 +35,9 @@ setup(
         language_level=3,
         compiler_directives={"boundscheck": False, "wraparound": False, "cdivision": True},
     ),
-    package_data={"evorobotpy2": ["*.pyx"], "xenvs": ["*.pyx"]},
+    # The ini files (ini/ in a checkout is a link to evorobotpy2/ini): reproduce.py finds
+    # the study's conditions in the installed package.
+    package_data={"evorobotpy2": ["*.pyx", "ini/*.ini", "ini/study/*.ini"], "xenvs": ["*.pyx"]},
     scripts=[
         "bin/es.py",
         "bin/plotstat.py",

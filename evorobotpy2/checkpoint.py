@@ -40,6 +40,27 @@ def settings(config: Any) -> dict[str, dict[str, Any]]:
     }
 
 
+def folder_ini(config: Any, folder: str) -> str:
+    """Where ``config``'s ini goes in run folder ``folder``, which holds the runs of one
+    configuration: an ini already there with the same settings (anything but the budget and
+    the saving interval equal), else the ini's own name. Refused (:class:`InputError`) when
+    an ini there describes other settings. es.py and reproduce.py both ask this."""
+    import glob
+
+    from .config import load_config
+    from .errors import InputError
+
+    mine = settings(config)
+    present = sorted(glob.glob(os.path.join(folder, "*.ini")))
+    for other in present:
+        if settings(load_config(other)) != mine:
+            raise InputError(
+                f"{folder} holds the runs of another configuration ({os.path.basename(other)} "
+                f"describes other settings than {config.path}): use another -o DIR"
+            )
+    return present[0] if present else os.path.join(folder, os.path.basename(config.path))
+
+
 def defaults(config: Any) -> dict[str, dict[str, Any]]:
     """The default of every setting of ``config``'s sections."""
     import dataclasses

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import glob
 import os
 import shutil
 import sys
@@ -200,25 +199,11 @@ def _replay(args: argparse.Namespace, path: str) -> int:
 
 
 def keep_ini_copy(config, outdir: str) -> None:
-    """Leave a copy of the ini beside the runs (replays and the analysis read it there).
+    """Leave a copy of the ini beside the runs (replays and the analysis read it there); a
+    folder holds the runs of one configuration (:func:`evorobotpy2.checkpoint.folder_ini`)."""
+    from .checkpoint import folder_ini
 
-    A folder holds the runs of one configuration: an ini already there with other settings
-    (anything but the budget and the saving interval) is refused, and one with the same
-    settings is updated (so that a longer budget shows), not joined by a second copy.
-    """
-    from .checkpoint import settings
-    from .config import load_config
-
-    mine = settings(config)
-    present = sorted(glob.glob(os.path.join(outdir, "*.ini")))
-    same = [p for p in present if settings(load_config(p)) == mine]
-    if present and not same:
-        names = ", ".join(os.path.basename(p) for p in present)
-        raise InputError(
-            f"{outdir} holds the runs of another configuration ({names} describes other "
-            f"settings than {config.path}): use another -o DIR"
-        )
-    target = same[0] if same else os.path.join(outdir, os.path.basename(config.path))
+    target = folder_ini(config, outdir)
     if not (os.path.exists(target) and os.path.samefile(target, config.path)):
         shutil.copyfile(config.path, target)
 

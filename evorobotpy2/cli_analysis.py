@@ -322,7 +322,14 @@ def reproduce_main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--seeds", help="these seeds instead, e.g. 1-5 or 1,3,8")
     p.add_argument("--only", nargs="+", metavar="CONDITION", help="only these conditions")
     p.add_argument("-j", "--jobs", type=int, default=1, help="replications at a time (1)")
-    p.add_argument("-w", "--workers", type=int, default=1, help="processes per replication (1)")
+    p.add_argument(
+        "-w",
+        "--workers",
+        type=int,
+        default=1,
+        help="cores per replication (1): its -w, as its algorithm takes it (OpenAI-ES: that "
+        "many MPI processes; RL: 1, or n_envs when n_envs > 1 and fits)",
+    )
     p.add_argument(
         "-e",
         "--episodes",
@@ -354,7 +361,13 @@ def reproduce_main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--slurm", action="store_true", help="write SLURM scripts instead of running")
     p.add_argument("--partition", help="SLURM partition")
     p.add_argument("--time", default="24:00:00", help="SLURM time limit per task (24:00:00)")
-    p.add_argument("--cpus-per-task", type=int, default=1, help="SLURM cpus (and -w) per task")
+    p.add_argument(
+        "--cpus-per-task",
+        type=int,
+        default=1,
+        help="SLURM cores per replication (1), given as -w as for -w above; replications "
+        "whose algorithm takes fewer go to an array of their own with fewer cores",
+    )
     p.add_argument("--account", help="SLURM account")
     p.add_argument("--mem", help="SLURM memory per task, e.g. 4G")
     args = p.parse_args(argv)
@@ -366,7 +379,7 @@ def _reproduce_list(names: Sequence[str]) -> int:
 
     for name in names or list(ex.EXPERIMENTS):
         e = ex.EXPERIMENTS[name]
-        the_plan = ex.plan([e], "reproduce", write=False)
+        the_plan = ex.plan(ex.Request((name,)), write=False)
         print(f"{e.name}: {e.title}")
         print(
             f"  {len(the_plan.folders)} conditions x {e.replications} replications, "
@@ -394,17 +407,12 @@ def _reproduce(args) -> int:
         if unknown:
             raise InputError(f"unknown figure {unknown[0]}; known: {', '.join(ex.EXPERIMENTS)}")
         return _reproduce_list(names[1:])
-    unknown = [n for n in names if n not in ex.EXPERIMENTS]
-    if unknown:
-        raise InputError(f"unknown figure {unknown[0]}; known: list, {', '.join(ex.EXPERIMENTS)}")
-    for flag, value in (("-e", args.episodes), ("-j", args.jobs), ("-w", args.workers)):
-        if value is not None and value < 1:
-            raise InputError(f"{flag} {value}: must be >= 1")
+    if args.jobs < 1:
+        raise InputError(f"-j {args.jobs}: must be >= 1")
     if args.nreplications is not None and args.seeds:
         raise InputError("give -n or --seeds, not both")
     if args.nreplications is not None and args.nreplications < 1:
         raise InputError(f"-n {args.nreplications}: at least one replication")
-    experiments = [ex.EXPERIMENTS[n] for n in names]
     seeds = (
         ex.parse_seeds(args.seeds)
         if args.seeds
@@ -412,30 +420,34 @@ def _reproduce(args) -> int:
         if args.nreplications
         else None
     )
+    elsewhere = args.print_commands or args.slurm
+    request = ex.Request(
+        figures=tuple(names),
+        # A scheduler's jobs may start anywhere: their paths are absolute.
+        outdir=os.path.abspath(args.outdir) if elsewhere else args.outdir,
+        seeds=tuple(seeds) if seeds else None,
+        only=tuple(args.only or ()),
+        settings=tuple(args.set),
+        smoke=args.smoke,
+        cpus=args.cpus_per_task if args.slurm else args.workers,
+        episodes=args.episodes,
+        videos=args.videos,
+        video_size=args.video_size,
+    )
     output_folder(args.outdir)
     if args.videos:
         from . import video
 
         video.parse_size(args.video_size)
         video.import_imageio()  # a missing extra is an error before any training
-    if args.print_commands or args.slurm:
-        return _reproduce_elsewhere(args, experiments, seeds)
+    if elsewhere:
+        return _reproduce_elsewhere(args, ex.plan(request))
     from .results import FolderLock
 
+    echo = lambda line: print(line, flush=True)  # noqa: E731
     with FolderLock(args.outdir, "reproduce", f"the reproduction in {args.outdir}"):
-        the_plan = ex.plan(
-            experiments,
-            args.outdir,
-            seeds=seeds,
-            overrides=ex.parse_overrides(args.set),
-            smoke=args.smoke,
-            only=args.only,
-            workers=args.workers,
-        )
-        if not args.analysis_only:
-            ex.run_jobs(the_plan.jobs, args.jobs, echo=lambda line: print(line, flush=True))
-        reports = ex.analyse(
-            the_plan, args.episodes, args.jobs, echo=lambda line: print(line, flush=True)
+        reports = ex.reproduce(
+            ex.plan(request), parallel=args.jobs, analysis_only=args.analysis_only, echo=echo
         )
     for (experiment, panel), report in reports.items():
         print(f"== {experiment} {panel}")
@@ -447,74 +459,27 @@ def _reproduce(args) -> int:
                 f"initial networks {v.best_minus_initial:+.3f}, one-sided p = {v.p_games:.3g}: "
                 + ("learns" if v.learns else "does not learn")
             )
-    for e in the_plan.experiments:
-        if e.positions:
-            from . import heatmap
-
-            conditions = [c for _, _, cs in the_plan.panels() for c in cs if c in e.conditions]
-            heatmap.figure(
-                [the_plan.folders[c.name] for c in conditions],
-                [c.shown for c in conditions],
-                os.path.join(args.outdir, e.name, "figure"),
-                episodes=1,
-                echo=lambda line: print(line, flush=True),
-            )
-    if args.videos:
-        from . import video
-
-        size = video.parse_size(args.video_size)
-        for e, panel, conditions in the_plan.panels():
-            video.condition_videos(
-                [the_plan.folders[c.name] for c in conditions],
-                os.path.join(args.outdir, e.name, "videos", panel),
-                metric=e.column,
-                labels=[c.shown for c in conditions],
-                together=True,
-                size=size,
-                post_episodes=args.episodes or e.episodes,
-                echo=lambda line: print(line, flush=True),
-            )
     return 0
 
 
-def _reproduce_elsewhere(args, experiments, seeds) -> int:
-    """--print-commands and --slurm: the commands for another scheduler to run."""
+def _reproduce_elsewhere(args, the_plan) -> int:
+    """--print-commands and --slurm: the plan's commands for another scheduler to run."""
     from . import experiments as ex
 
-    workers = args.cpus_per_task if args.slurm else args.workers
-    the_plan = ex.plan(
-        experiments,
-        args.outdir,
-        seeds=seeds,
-        overrides=ex.parse_overrides(args.set),
-        smoke=args.smoke,
-        only=args.only,
-        workers=workers,
-    )
-    # What the analysis command of a scheduler needs to see the same plan.
-    same = [*(["--seeds", args.seeds] if args.seeds else [])]
-    same += ["-n", str(args.nreplications)] if args.nreplications else []
-    same += ["--only", *args.only] if args.only else []
-    same += ["--smoke"] if args.smoke else []
-    same += ["--set", *args.set] if args.set else []
     if args.print_commands:
-        for job in the_plan.jobs:
-            if not job.done:
-                print(ex.shell_command(job.command()))
-        print(
-            ex.shell_command(
-                ex.analysis_command(experiments, args.outdir, args.episodes, args.jobs, same)
-            )
-        )
+        for argv in ex.commands(the_plan, args.jobs):
+            print(ex.shell_command(argv))
         return 0
-    options = ex.SlurmOptions(
+    from .schedulers import SlurmOptions, slurm_scripts, write_scripts
+
+    options = SlurmOptions(
         partition=args.partition,
         time=args.time,
         cpus_per_task=args.cpus_per_task,
         account=args.account,
         memory=args.mem,
     )
-    written = ex.write_scripts(ex.slurm_scripts(the_plan, options, args.episodes, same))
+    written = write_scripts(slurm_scripts(the_plan, options))
     for path in written:
         print(f"wrote {path}")
     print(f"submit with: bash {written[-1]}")

@@ -11,9 +11,11 @@ from collections.abc import Sequence
 PACKAGE_PARENT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def command(name: str, args: Sequence[str]) -> list[str]:
-    """The argv of ``python -m evorobotpy2 NAME ARGS`` with this interpreter."""
-    return [sys.executable, "-m", "evorobotpy2", name, *map(str, args)]
+def command(name: str, args: Sequence[str], python: str = sys.executable) -> list[str]:
+    """The argv of ``python -m evorobotpy2 NAME ARGS``, with this interpreter unless
+    ``python`` says another (``"python"``: the one of the environment a scheduler's job
+    activates)."""
+    return [python, "-m", "evorobotpy2", name, *map(str, args)]
 
 
 # Thread pools that would start one thread per core in every process (numpy's BLAS, torch):

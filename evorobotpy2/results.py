@@ -9,7 +9,9 @@ Files of replication ``seed`` in its output folder:
 - ``statS{seed}.npy``: flat float64, six values (:data:`STAT_COLUMNS`) per record (a
   generation of OpenAI-ES, a post-evaluation of an RL run);
 - ``S{seed}.fit``: a one-line summary, worded as evorobotpy2 words it;
-- ``checkpointS{seed}`` (``.npz`` or ``.zip``): everything ``--resume`` needs.
+- ``checkpointS{seed}`` (``.npz`` or ``.zip``): everything ``--resume`` needs;
+- ``.statusS{seed}`` (hidden): the steps done and the budget, rewritten at every record
+  (what a reproduction's progress line reads).
 
 Every file is written to a temporary name in the same folder, flushed to disk and renamed
 over the old one, so a run killed while saving leaves the previous version whole.
@@ -144,6 +146,33 @@ class RunPaths:
     def checkpoint(self) -> str:
         return self._file(f"checkpointS{self.seed}{self.checkpoint_suffix}")
 
+    @property
+    def status(self) -> str:
+        return status_path(self.outdir, self.seed)
+
+
+def status_path(outdir: str, seed: int) -> str:
+    return os.path.join(outdir, f".statusS{seed}")
+
+
+def write_status(path: str, steps: int, budget: int) -> None:
+    """The status file: written to a temporary name and renamed (whole or not at all), not
+    flushed to disk (it only reports progress)."""
+    tmp = f"{path}.{os.getpid()}.tmp"
+    with open(tmp, "w") as fh:
+        fh.write(f"{steps} {budget}\n")
+    os.replace(tmp, path)
+
+
+def read_status(path: str) -> tuple[int, int] | None:
+    """(steps done, budget) from a status file, None when there is none (yet)."""
+    try:
+        with open(path) as fh:
+            steps, budget = fh.read().split()
+        return int(steps), int(budget)
+    except (OSError, ValueError):
+        return None
+
 
 def fit_line(
     seed: int,
@@ -245,6 +274,8 @@ class Recorder:
         self.records += 1
         self.last = (float(bestsam), float(avgfit), float(weightsize))
         self.stat.extend([self.steps, self.bestfit, self.bestgfit, *self.last])
+        os.makedirs(self.paths.outdir, exist_ok=True)
+        write_status(self.paths.status, self.steps, self.maxsteps)
         if self.progress is not None:
             self.progress(self.line())
         return improved
@@ -257,7 +288,8 @@ class Recorder:
         left = (self.maxsteps - self.steps) / rate if rate > 0 else math.inf
         bestsam, avgfit, weightsize = self.last
         text = (
-            f"Seed {self.paths.seed} ({self.steps / self.maxsteps * 100:.1f}%) "
+            # The last generation may overshoot the budget: the line says 100% then.
+            f"Seed {self.paths.seed} ({min(self.steps / self.maxsteps, 1.0) * 100:.1f}%) "
             f"gen {self.records} msteps {self.steps // 1000000} "
             f"bestfit {self.bestfit:.2f} bestgfit {self.bestgfit:.2f} bestsam {bestsam:.2f} "
             f"avg {avgfit:.2f} weightsize {weightsize:.2f} "

@@ -1,0 +1,261 @@
+"""The study's figures as data: each figure (an :class:`Experiment`) groups conditions in
+panels, one comparison each; a :class:`Condition` is an ini of the package's ``ini/`` folder
+(``ini/study/``, package data) with, where it differs from it, ini keys of its own, and a
+folder name. A condition shared by two figures (figure 5's and figure 6's standard
+OpenAI-ES on the symmetrical game, say) has one name and one folder, trained once.
+
+Also here: the smoke budget (:data:`SMOKE`) and the single-core throughputs that
+``reproduce.py list`` turns into CPU-hours (:data:`STEPS_PER_SECOND`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .config import Config
+
+
+@dataclass(frozen=True)
+class Condition:
+    name: str  # its folder under OUTDIR (unique across the figures)
+    ini: str  # relative to the project's ini/ folder
+    label: str = ""  # in figures and tables (default: the name)
+    settings: tuple[tuple[str, str], ...] = ()  # ini keys that make it differ from its ini
+
+    @property
+    def shown(self) -> str:
+        return self.label or self.name
+
+
+@dataclass(frozen=True)
+class Experiment:
+    name: str
+    title: str
+    panels: Mapping[str, tuple[Condition, ...]]  # one comparison per panel
+    column: str  # the post-evaluation column compared (distance, fitness)
+    replications: int = 10  # the study's
+    positions: bool = False  # also the player-position maps (figure 1)
+    episodes: int = 5  # post-evaluation episodes per agent (reproduce.py -e)
+    curves: tuple[str, ...] = ("bestgfit",)  # statS columns drawn as training curves
+    learning: bool = False  # also the learning table (first/last generations, initial net)
+    judged: str = ""  # a label: the first panel in which it learns is the experiment's choice
+
+    @property
+    def conditions(self) -> list[Condition]:
+        return [c for panel in self.panels.values() for c in panel]
+
+
+def _study(stem: str, label: str = "", reading: str = "game-lives") -> Condition:
+    """The study's ini ``stem``, trained under a Slime Volley ``reading`` (the default one
+    is the ini as it is)."""
+    suffix, kwargs = SLIME_READINGS[reading]
+    settings = (("env_kwargs", kwargs),) if kwargs else ()
+    return Condition(stem + suffix, f"study/{stem}.ini", label, settings)
+
+
+# The readings of the Slime Volley game the study trained on (it does not say): name ->
+# (folder suffix, [EXP] env_kwargs), in the order of how little they change the package's
+# game (docs/reproduce.md, "Slime Volley: the training game"). Post-evaluations always play
+# the standard game.
+SLIME_READINGS: dict[str, tuple[str, str]] = {
+    "game-lives": ("", ""),  # the package's game: ±1 per point, 5 lives
+    "survival-lives": ("_survival", "reward=survival"),  # + 0.01 per step survived
+    "game-time": ("_time", "ending=time"),  # the whole 3000 steps, lives restored
+}
+SLIME_EPISODES = 50  # post-evaluation games per agent (scores in steps of 0.02)
+SLIME_CURVES = ("bestgfit", "avgfit")
+
+
+def _slime_figures(reading: str) -> list[Experiment]:
+    """Figures 5 and 6 with every condition trained under ``reading``."""
+    suffix = SLIME_READINGS[reading][0].replace("_", "-")
+    under = "" if reading == "game-lives" else f" (trained under the {reading} reading)"
+    return [
+        Experiment(
+            "figure5" + suffix,
+            "PPO and OpenAI-ES on the standard and the symmetrical Slime Volley" + under,
+            {
+                "standard": (
+                    _study("slimevolley_ppo", "PPO", reading),
+                    _study("slimevolley_standard_es", "OpenAI-ES", reading),
+                ),
+                "symmetrical": (
+                    _study("slimevolley_symmetric_ppo", "PPO", reading),
+                    _study("slimevolley_symmetric_standard_es", "OpenAI-ES", reading),
+                ),
+            },
+            column="fitness",
+            episodes=SLIME_EPISODES,
+            curves=SLIME_CURVES,
+            learning=True,
+        ),
+        Experiment(
+            "figure6" + suffix,
+            "super-symmetric vs standard OpenAI-ES on the symmetrical Slime Volley" + under,
+            {
+                "symmetrical": (
+                    _study("slimevolley_symmetric_standard_es", "standard", reading),
+                    _study("slimevolley_symmetric_supersymmetric_es", "super-symmetric", reading),
+                )
+            },
+            column="fitness",
+            episodes=SLIME_EPISODES,
+            curves=SLIME_CURVES,
+            learning=True,
+        ),
+    ]
+
+
+def _algorithms(problem: str, version: str) -> tuple[Condition, ...]:
+    es = problem + "_" + version
+    return (
+        _study(es, "OpenAI-ES"),
+        _study(es + "_ppo", "PPO"),
+        _study(es + "_td3", "TD3"),
+        _study(es + "_sac", "SAC"),
+    )
+
+
+def _noise(problem: str, deterministic: str) -> tuple[Condition, ...]:
+    return (
+        _study(deterministic, "deterministic"),
+        _study(f"{problem}_noise1", "gaussian 0.01"),
+        _study(f"{problem}_noise2", "diagonal gaussian"),
+    )
+
+
+EXPERIMENTS: dict[str, Experiment] = {
+    e.name: e
+    for e in (
+        Experiment(
+            "figure1",
+            "OpenAI-ES and PPO on Breakout and Centipede: scores and where the player stands",
+            {
+                "breakout": (_study("breakout_es", "OpenAI-ES"), _study("breakout_ppo", "PPO")),
+                "centipede": (
+                    _study("centipede_es", "OpenAI-ES"),
+                    _study("centipede_ppo", "PPO"),
+                ),
+            },
+            column="fitness",
+            replications=5,
+            positions=True,
+        ),
+        Experiment(
+            "figure2",
+            "OpenAI-ES with deterministic, slightly noisy and diagonal-gaussian policies",
+            {
+                "hopper": _noise("hopper", "hopper_v5"),
+                "walker2d": _noise("walker2d", "walker2d_v5"),
+                "humanoid": _noise("humanoid", "humanoid_noise0"),
+            },
+            column="fitness",
+        ),
+        Experiment(
+            "figure3",
+            "distance travelled without the upright incentive, four algorithms",
+            {
+                "hopper": _algorithms("hopper", "v5"),
+                "walker2d": _algorithms("walker2d", "v5"),
+                "bipedal_hardcore": _algorithms("bipedal_hardcore", "v5"),
+            },
+            column="distance",
+        ),
+        Experiment(
+            "figure4",
+            "distance travelled with the upright incentive, four algorithms",
+            {
+                "hopper": _algorithms("hopper", "v0"),
+                "walker2d": _algorithms("walker2d", "v0"),
+                "bipedal_hardcore": _algorithms("bipedal_hardcore", "v3"),
+            },
+            column="distance",
+        ),
+        *_slime_figures("game-lives"),
+        Experiment(
+            "figure6-gamepairs",
+            "figure 6 under the other reading: the second game mirrors the first",
+            {
+                "symmetrical": (
+                    _study("slimevolley_symmetric_standard_es_gamepairs", "standard"),
+                    _study("slimevolley_symmetric_supersymmetric_es_gamepairs", "super-symmetric"),
+                )
+            },
+            column="fitness",
+            episodes=SLIME_EPISODES,
+            curves=SLIME_CURVES,
+            learning=True,
+        ),
+        Experiment(
+            "slime-readings",
+            "which training game lets standard OpenAI-ES learn the symmetrical Slime Volley: "
+            "standard and super-symmetric OpenAI-ES under each reading (the protocol of "
+            "docs/reproduce.md)",
+            {
+                reading.replace("-", "_"): (
+                    _study("slimevolley_symmetric_standard_es", "standard", reading),
+                    _study("slimevolley_symmetric_supersymmetric_es", "super-symmetric", reading),
+                )
+                for reading in SLIME_READINGS
+            },
+            column="fitness",
+            replications=3,
+            episodes=SLIME_EPISODES,
+            curves=SLIME_CURVES,
+            learning=True,
+            judged="standard",
+        ),
+        *(e for r in list(SLIME_READINGS)[1:] for e in _slime_figures(r)),
+    )
+}
+
+# A budget that runs the whole pipeline in seconds (keys that a condition's sections do
+# not have are left out for it).
+SMOKE = {
+    "maxmsteps": "0.004",
+    "sampleSize": "4",
+    "maxsteps": "200",
+    "pepisodes": "2",
+    "episodes": "1",
+    "evaleach": "1000",
+    "n_steps": "256",
+    "batch_size": "64",
+    "learning_starts": "200",
+    "buffer_size": "10000",
+    "train_freq": "1",
+    "gradient_steps": "1",
+    "n_envs": "2",
+    "noise_table": "2",
+    "vbn": "16",
+}
+
+# Single-core throughput (environment steps per second, post-evaluation included) measured
+# on the development machine (docs/results.md: bench/bench_costs.py), for the estimates of
+# `reproduce.py list`; an environment not listed is estimated from the algorithm's default.
+STEPS_PER_SECOND = {
+    ("OpenAI-ES", "HopperBulletEnv"): 9170,
+    ("OpenAI-ES", "Walker2DBulletEnv"): 5470,
+    ("OpenAI-ES", "HumanoidBulletEnv"): 2540,
+    ("OpenAI-ES", "BipedalWalkerHardcore"): 6720,
+    # Slime Volley: a whole 10 M-step run of the study's setting (the baseline opponent's
+    # network runs every step): 42,134 steps/s.
+    ("OpenAI-ES", "SlimeVolley"): 42000,
+    ("OpenAI-ES", "SlimeVolleySymmetric"): 42000,
+    ("OpenAI-ES", "Breakout"): 800,
+    ("OpenAI-ES", "Centipede"): 800,
+    ("PPO", "Breakout"): 300,
+    ("PPO", "Centipede"): 300,
+    ("PPO", None): 715,
+    ("TD3", None): 93,
+    ("SAC", None): 61,
+    ("OpenAI-ES", None): 5000,
+}
+
+
+def steps_per_second(config: Config) -> float:
+    env = config.exp.environment.split("-v")[0].split("/")[-1]
+    algo = config.exp.algo
+    return STEPS_PER_SECOND.get((algo, env)) or STEPS_PER_SECOND[(algo, None)]

@@ -1,0 +1,317 @@
+"""The reproduction pipeline (reproduce.py, :mod:`evorobotpy2.experiments`): the whole
+figure at a tiny budget, resuming, the time-left rule, the commands and SLURM scripts a
+scheduler gets (each algorithm's replications with the -w its rule gives), and an
+installed (not editable) package that finds its study inis."""
+
+import csv
+import importlib.util
+import math
+import os
+import subprocess
+import sys
+import venv
+
+import pytest
+from scipy.stats import mannwhitneyu
+
+from evorobotpy2 import analysis, experiments, runner
+from evorobotpy2.config import load_config
+
+HAS_SB3 = importlib.util.find_spec("stable_baselines3") is not None
+
+
+@pytest.mark.slow
+def test_smoke_pipeline_of_figure6_with_two_jobs(run_bin, tmp_path):
+    out = tmp_path / "repro"
+    args = ["figure6", "--smoke", "-n", "3", "-e", "2", "-o", out, "-j", "2"]
+    args += ["--set", "maxmsteps=0.002"]
+    proc = run_bin("reproduce.py", *args)
+    assert proc.returncode == 0, proc.stderr
+    assert "[6/6 done, 0 running, 0 waiting" in proc.stdout
+    assert "2 running" in proc.stdout  # two replications at a time
+    rows = list(csv.DictReader((out / "figure6" / "symmetrical_posteval.csv").open()))
+    assert len(rows) == 2 * 3 * 2
+    assert {r["condition"] for r in rows} == {"standard", "super-symmetric"}
+    for name in ("symmetrical_curves.png", "symmetrical_box_fitness.png"):
+        assert (out / "figure6" / name).stat().st_size > 1000
+    tests = list(csv.DictReader((out / "figure6" / "symmetrical_tests_fitness.csv").open()))
+    groups = analysis.per_replication(rows, "fitness")
+    ref = mannwhitneyu(groups["standard"], groups["super-symmetric"], alternative="two-sided")
+    assert float(tests[0]["p_value"]) == pytest.approx(ref.pvalue)
+    # Each condition trained 3 replications with its own symseed, at the overridden budget,
+    # and each replication's files are those of a lone es.py run with its ini and seed.
+    folder = out / "slimevolley_symmetric_standard_es"
+    ini = next(folder.glob("*.ini"))
+    assert "symseed = 0" in ini.read_text() and "maxmsteps = 0.002" in ini.read_text()
+    assert len(list(folder.glob("bestgS*.npy"))) == 3
+    lone = run_bin("es.py", "-f", ini, "-s", 2, "-o", tmp_path / "lone")
+    assert lone.returncode == 0, lone.stderr
+    for name in ("bestgS2.npy", "statS2.npy"):
+        assert (tmp_path / "lone" / name).read_bytes() == (folder / name).read_bytes()
+    # Re-running skips the work done; --videos adds the typical agents' videos.
+    again = run_bin("reproduce.py", *args, "--videos", "--video-size", "320x240")
+    assert again.returncode == 0 and again.stdout.count("already trained") == 6
+    assert "post-evaluated" not in again.stdout
+    videos = out / "figure6" / "videos" / "symmetrical"
+    assert len(list(videos.glob("standard_median-fitness-S*.mp4"))) == 1
+    assert (videos / "standard_vs_super-symmetric.mp4").exists()
+
+
+def test_an_interrupted_reproduction_resumes_its_replications(run_bin, tmp_path):
+    from evorobotpy2 import experiments as ex
+    from evorobotpy2 import runner
+
+    out = tmp_path / "repro"
+    request = ex.Request(
+        ("figure6",),
+        str(out),
+        seeds=(1,),
+        smoke=True,
+        settings=("maxmsteps=0.003", "saveeach=0.0001"),
+        only=("slimevolley_symmetric_standard_es",),
+    )
+    (job,) = ex.plan(request).jobs
+    # A replication killed after its first generation: the next run resumes it.
+    proc = subprocess.Popen(job.command(), stdout=subprocess.DEVNULL)
+    while runner.steps_done(job) == 0:
+        assert proc.poll() is None
+    proc.kill()
+    proc.wait()
+    lines = []
+    assert 0 < runner.steps_done(job) < job.budget  # its status file says where it stopped
+    runner.run_jobs([job], 1, echo=lines.append, poll=0.05)
+    log = open(job.log).read()
+    assert "OpenAI-ES: seed 1" in log and job.done
+    assert ex.finished(job.config, job.folder, 1)
+    assert lines[-1].startswith("[1/1 done")
+
+
+def test_reproduce_list_and_bad_selections(run_bin, tmp_path):
+    listing = run_bin("reproduce.py", "list")
+    assert listing.returncode == 0
+    for name in ("figure2", "figure3", "figure4", "figure5", "figure6"):
+        assert f"{name}: " in listing.stdout
+    assert "CPU-hours" in listing.stdout and "hopper_v5_sac" in listing.stdout
+    bad = run_bin("reproduce.py", "figure3", "--only", "nope", "-o", tmp_path / "x")
+    assert bad.returncode == 2 and "--only nope: not a condition of figure3" in bad.stderr
+    bad = run_bin("reproduce.py", "figure9", "-o", tmp_path / "x")
+    assert bad.returncode == 2 and "unknown figure figure9" in bad.stderr
+    bad = run_bin("reproduce.py", "figure6", "--seeds", "3-x", "-o", tmp_path / "x")
+    assert bad.returncode == 2 and "--seeds 3-x" in bad.stderr
+    early = run_bin("reproduce.py", "figure6", "--analysis-only", "-n", "1", "-o", tmp_path / "y")
+    assert early.returncode == 2 and "not trained yet" in early.stderr
+
+
+def test_time_left_waits_for_a_measured_rate():
+    assert math.isinf(runner.time_left(1000, 0, 100))  # nothing done yet
+    assert math.isinf(runner.time_left(1_000_000, 500_000, 10))  # under 30 seconds
+    assert math.isinf(runner.time_left(1_000_000, 1_000, 60))  # under 0.2% of the work
+    assert runner.time_left(1_000_000, 250_000, 60) == pytest.approx(180)
+    assert runner.time_left(1000, 1200, 60) == 0  # a last generation past the budget
+
+
+def test_the_workers_rule_of_each_algorithm(write_ini, cartpole_ini, ppo_ini):
+    es = load_config(str(write_ini(cartpole_ini(0.01), "es.ini")))
+    ppo = load_config(str(write_ini(ppo_ini(0.01), "ppo.ini")))
+    ppo4 = load_config(str(write_ini(ppo_ini(0.01).replace("[ALGO]", "[ALGO]\nn_envs = 4"))))
+    rule = es.algorithm.workers_rule
+    assert [rule.for_cpus(es, c) for c in (1, 4, 64)] == [1, 4, 64]
+    rule = ppo.algorithm.workers_rule
+    assert [rule.for_cpus(ppo, c) for c in (1, 4)] == [1, 1]
+    assert [rule.for_cpus(ppo4, c) for c in (1, 2, 4, 8)] == [1, 1, 4, 4]
+    rule.check(ppo4, 4)
+    with pytest.raises(experiments.InputError, match=r"-w 2: .*n_envs = 1.*use -w 1"):
+        rule.check(ppo, 2)
+    with pytest.raises(experiments.InputError, match=r"\(-w 1\) or one process each \(-w 4\)"):
+        rule.check(ppo4, 2)
+
+
+def test_analysis_flags_are_forwarded_to_another_schedulers_analysis():
+    request = experiments.Request(
+        ("figure6",),
+        "/tmp/out",
+        seeds=(2, 5),
+        only=("slimevolley_symmetric_standard_es",),
+        settings=("maxmsteps=0.01", "POLICY.episodes=2"),
+        smoke=True,
+        episodes=7,
+        videos=True,
+        video_size="320x240",
+    )
+    argv = request.analysis_argv()
+    assert len(experiments.ANALYSIS_FLAGS) == 7
+    for flag, _ in experiments.ANALYSIS_FLAGS:
+        assert flag in argv, flag
+    assert argv[argv.index("--seeds") + 1] == "2,5"
+    assert argv[argv.index("--set") + 1 : argv.index("--set") + 3] == [
+        "maxmsteps=0.01",
+        "POLICY.episodes=2",
+    ]
+    assert argv[argv.index("-e") + 1] == "7" and argv[argv.index("--video-size") + 1] == "320x240"
+    assert experiments.Request(("figure6",)).analysis_argv() == []
+
+
+def fake_sbatch(tmp_path):
+    """A PATH with an sbatch that records its arguments and answers a job id; and the
+    file it records to."""
+    fake = tmp_path / "fakebin"
+    fake.mkdir()
+    calls = tmp_path / "sbatch_calls.txt"
+    (fake / "sbatch").write_text(
+        f'#!/bin/bash\necho "$@" >> {calls}\necho "$((RANDOM + 100));cluster"\n'
+    )
+    (fake / "sbatch").chmod(0o755)
+    # "python" in the scripts is the environment's: here, this interpreter's.
+    path = f"{fake}:{os.path.dirname(sys.executable)}:{os.environ['PATH']}"
+    return dict(os.environ, PATH=path), calls
+
+
+def test_print_commands_give_every_replication_and_the_analysis(run_bin, tmp_path):
+    base = ["figure3", "--only", "hopper_v5", "hopper_v5_ppo", "--seeds", "1-3", "--smoke"]
+    proc = run_bin("reproduce.py", *base, "-o", tmp_path / "out", "--print-commands", "-w", "4")
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert len(lines) == 2 * 3 + 1
+    assert all(x.startswith("python -m evorobotpy2 es -f /") for x in lines[:-1])
+    assert all(x.endswith("--continue") for x in lines[:-1])
+    es, ppo = lines[:3], lines[3:6]
+    assert all(" -w 4 " in x for x in es)
+    assert all(" -w 2 " in x for x in ppo)  # the smoke budget's n_envs = 2, in processes
+    assert lines[-1].startswith("python -m evorobotpy2 reproduce figure3 -o /")
+    for flag in ("--seeds 1,2,3", "--only hopper_v5 hopper_v5_ppo", "--smoke", "--analysis-only"):
+        assert flag in lines[-1], flag
+
+
+def test_slurm_arrays_per_workers_rule_and_an_rl_task_that_trains(run_bin, tmp_path):
+    out = tmp_path / "repro"
+    args = ["figure3", "--only", "hopper_v5", "hopper_v5_ppo", "--seeds", "1-2", "-o", out]
+    args += ["--set", "maxmsteps=0.003", "-e", "2", "--videos", "--video-size", "320x240"]
+    args += ["--slurm", "--partition", "short", "--time", "02:00:00", "--cpus-per-task", "4"]
+    proc = run_bin("reproduce.py", *args, "--account", "lab")
+    assert proc.returncode == 0, proc.stderr
+    folder = out / "slurm"
+    es = (folder / "figure3_train_4cpu.sbatch").read_text()
+    rl = (folder / "figure3_train_1cpu.sbatch").read_text()  # PPO: n_envs = 1, so -w 1
+    after = (folder / "figure3_analysis.sbatch").read_text()
+    for script in (es, rl):
+        assert "#SBATCH --array=0-1" in script and "#SBATCH --partition=short" in script
+        assert "#SBATCH --account=lab" in script and script.count(" --continue ;;") == 2
+    assert "#SBATCH --cpus-per-task=4" in es and es.count(" -w 4 ") == 2
+    assert "#SBATCH --cpus-per-task=1" in rl and rl.count(" -w 1 ") == 2
+    # No path of this checkout or interpreter: the environment the job activates runs it.
+    for text in (es, rl, after):
+        assert sys.executable not in text and "PYTHONPATH" not in text
+        assert str(experiments.INI_ROOT) not in text
+        assert "exec python -m evorobotpy2 " in text
+    forwarded = ["--seeds 1,2", "--only hopper_v5 hopper_v5_ppo", "--set maxmsteps=0.003"]
+    for flag in [*forwarded, "-e 2", "--videos", "--video-size 320x240", "--analysis-only"]:
+        assert flag in after, flag
+    for script in folder.glob("*"):
+        assert subprocess.run(["bash", "-n", str(script)]).returncode == 0, script
+    env, calls = fake_sbatch(tmp_path)
+    submitted = subprocess.run(
+        ["bash", str(folder / "figure3_submit.sh")], capture_output=True, text=True, env=env
+    )
+    assert submitted.returncode == 0, submitted.stderr
+    first, second, third = calls.read_text().splitlines()
+    assert first.endswith("figure3_train_1cpu.sbatch") and second.endswith("4cpu.sbatch")
+    ids = submitted.stdout.split("job(s) ")[1].split()[0].split(":")
+    assert f"--dependency=afterok:{ids[0]}:{ids[1]}" in third
+    assert third.endswith("analysis.sbatch")
+    wrong = subprocess.run(
+        ["bash", str(folder / "figure3_train_1cpu.sbatch")],
+        capture_output=True,
+        text=True,
+        env=dict(env, SLURM_ARRAY_TASK_ID="99"),
+    )
+    assert wrong.returncode == 2 and "no task 99" in wrong.stderr
+    if not HAS_SB3:
+        pytest.skip("running the PPO task needs the rl extra: pip install -e '.[rl]'")
+    task = subprocess.run(
+        ["bash", str(folder / "figure3_train_1cpu.sbatch")],
+        capture_output=True,
+        text=True,
+        env=dict(env, SLURM_ARRAY_TASK_ID="0"),
+    )
+    assert task.returncode == 0, task.stderr
+    assert "environments 1 in this process" in task.stdout
+    assert experiments.finished(
+        load_config(str(next((out / "hopper_v5_ppo").glob("*.ini")))), str(out / "hopper_v5_ppo"), 1
+    )
+
+
+@pytest.mark.rl
+def test_reproduce_with_w_2_on_an_rl_condition(run_bin, tmp_path):
+    out = tmp_path / "repro"
+    base = ["figure3", "--only", "hopper_v5_ppo", "--seeds", "1", "-o", out, "-e", "1"]
+    proc = run_bin("reproduce.py", *base, "--smoke", "-w", "2")
+    assert proc.returncode == 0, proc.stderr
+    log = (out / "hopper_v5_ppo" / "logS1.txt").read_text()
+    assert "environments 2 in subprocesses" in log  # the smoke budget's n_envs = 2
+    # The study's own n_envs = 1: -w 2 gives it -w 1, not an error.
+    proc = run_bin(
+        "reproduce.py",
+        *base[:-4],
+        "-o",
+        tmp_path / "study",
+        "-e",
+        "1",
+        "-w",
+        "2",
+        "--set",
+        "maxmsteps=0.002",
+        "evaleach=1000",
+    )
+    assert proc.returncode == 0, proc.stderr
+    log = (tmp_path / "study" / "hopper_v5_ppo" / "logS1.txt").read_text()
+    assert "environments 1 in this process" in log
+
+
+@pytest.mark.slow
+def test_an_installed_wheel_finds_its_inis_from_an_empty_folder(root, tmp_path):
+    """pip install . (not editable) into a fresh environment, then reproduce.py list and a
+    smoke figure from an empty folder: the study's inis come with the package."""
+    env_dir = tmp_path / "venv"
+    venv.create(env_dir, system_site_packages=True, with_pip=True)
+    python = str(env_dir / "bin" / "python")
+    install = subprocess.run(
+        [python, "-m", "pip", "install", "-q", "--no-deps", str(root)],
+        capture_output=True,
+        text=True,
+    )
+    assert install.returncode == 0, install.stderr
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    where = subprocess.run(
+        [python, "-c", "import evorobotpy2; print(evorobotpy2.__file__)"],
+        cwd=empty,
+        capture_output=True,
+        text=True,
+    )
+    assert where.stdout.startswith(str(env_dir)), where.stdout  # not the checkout
+    reproduce = str(env_dir / "bin" / "reproduce.py")
+    listing = subprocess.run([python, reproduce, "list"], cwd=empty, capture_output=True, text=True)
+    assert listing.returncode == 0 and "figure2: " in listing.stdout, listing.stderr
+    smoke = subprocess.run(
+        [
+            python,
+            reproduce,
+            "figure2",
+            "--smoke",
+            "-n",
+            "1",
+            "-j",
+            "2",
+            "-e",
+            "1",
+            "--only",
+            "hopper_v5",
+            "hopper_noise2",
+        ],
+        cwd=empty,
+        capture_output=True,
+        text=True,
+    )
+    assert smoke.returncode == 0, smoke.stderr
+    assert (empty / "reproduce" / "figure2" / "hopper_tests_fitness.csv").exists()
+    assert "[2/2 done" in smoke.stdout
