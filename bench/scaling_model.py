@@ -53,9 +53,9 @@ class Lengths(SerialEvaluator):
         super().__init__(policy)
         self.phases: list[list[int]] = []
 
-    def evaluate(self, candidates, tasks, normalization):
-        results = super().evaluate(candidates, tasks, normalization)
-        self.phases.append([r.steps for r in results])
+    def evaluate(self, batches, normalization):
+        results = super().evaluate(batches, normalization)
+        self.phases.append([r.steps for batch in results for r in batch])
         return results
 
 

@@ -29,10 +29,11 @@ class Recording(SerialEvaluator):
         super().__init__(policy)
         self.fitness = []
 
-    def evaluate(self, candidates, tasks, normalization):
-        results = super().evaluate(candidates, tasks, normalization)
-        if not isinstance(candidates, FixedGenotypes):  # not a post-evaluation
-            self.fitness.append(np.array([r.fitness for r in results]))
+    def evaluate(self, batches, normalization):
+        results = super().evaluate(batches, normalization)
+        for batch, got in zip(batches, results, strict=True):
+            if not isinstance(batch.candidates, FixedGenotypes):  # not a post-evaluation
+                self.fitness.append(np.array([r.fitness for r in got]))
         return results
 
 

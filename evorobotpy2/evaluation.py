@@ -1,7 +1,10 @@
 """Evaluators: they run evaluation tasks and return their results, in task order.
 
-The algorithm never runs episodes itself: it builds :class:`Task` lists and hands them, with
-a compact description of the candidates (anything with ``genotype(i)``), to an evaluator.
+The algorithm never runs episodes itself: it builds :class:`Task` lists and hands them, each
+list with a compact description of its candidates (anything with ``genotype(i)``) as a
+:class:`Batch`, to an evaluator; one call may carry several batches (a population and the
+previous generation's post-evaluation, say), which the evaluator deals as one piece of
+:class:`Work` and returns batch by batch.
 :class:`SerialEvaluator` runs them here; :class:`~evorobotpy2.mpi.MPIEvaluator` spreads them
 over processes. Every random number a task needs comes from its seeds, never from where it
 runs, so both give the same results.
@@ -94,12 +97,47 @@ def run_task(
     )
 
 
+@dataclass(frozen=True)
+class Batch:
+    """Tasks on one set of candidates (a population, a post-evaluation's agent)."""
+
+    candidates: Candidates
+    tasks: Sequence[Task]
+
+
+class Work:
+    """Every task of some batches, numbered in order: what an evaluator deals out."""
+
+    def __init__(self, batches: Sequence[Batch]) -> None:
+        self.batches = list(batches)
+        self.where = [
+            (b, i) for b, batch in enumerate(self.batches) for i in range(len(batch.tasks))
+        ]
+
+    def __len__(self) -> int:
+        return len(self.where)
+
+    def run(self, policy: Policy, k: int, on_step: StepHook | None = None) -> Result:
+        b, i = self.where[k]
+        batch = self.batches[b]
+        return run_task(policy, batch.candidates, batch.tasks[i], on_step)
+
+    def split(self, results: Sequence[Result]) -> list[list[Result]]:
+        """Results in work order -> one list per batch, in task order."""
+        out: list[list[Result]] = [[] for _ in self.batches]
+        for (b, _), result in zip(self.where, results, strict=True):
+            out[b].append(result)
+        return out
+
+
 class Evaluator(Protocol):
     nworkers: int
 
     def evaluate(
-        self, candidates: Candidates, tasks: Sequence[Task], normalization: np.ndarray | None
-    ) -> list[Result]: ...
+        self, batches: Sequence[Batch], normalization: np.ndarray | None
+    ) -> list[list[Result]]:
+        """The results of every batch's tasks, one list per batch, in task order."""
+        ...
 
     def close(self) -> None: ...
 
@@ -118,11 +156,11 @@ class SerialEvaluator:
         warm_up(policy)
 
     def evaluate(
-        self, candidates: Candidates, tasks: Sequence[Task], normalization: np.ndarray | None
-    ) -> list[Result]:
+        self, batches: Sequence[Batch], normalization: np.ndarray | None
+    ) -> list[list[Result]]:
         if normalization is not None:
             self.policy.set_normalization(normalization)
-        return [run_task(self.policy, candidates, task) for task in tasks]
+        return [[run_task(self.policy, b.candidates, t) for t in b.tasks] for b in batches]
 
     def close(self) -> None:
         pass

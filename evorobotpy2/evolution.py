@@ -16,7 +16,6 @@ This module is the registry's implementation of ``algo = OpenAI-ES``
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import math
 import os
 import time
@@ -28,9 +27,9 @@ import numpy as np
 
 from . import checkpoint, mpi
 from .algorithms import Algorithm, Helper, ProcessRole, Trainer
-from .algorithms.openaies import OpenAIES
+from .algorithms.openaies import MirroredSamples, OpenAIES
 from .errors import EvorobotError, InputError
-from .evaluation import Evaluator, FixedGenotypes, Result, SerialEvaluator, Task
+from .evaluation import Batch, Evaluator, FixedGenotypes, Result, SerialEvaluator, Task
 from .policies import Policy, make_policy
 from .results import Recorder, RunResult
 from .rollout import Episode, StepHook, postevaluation_seed, training_seeds
@@ -52,25 +51,16 @@ def training_tasks(
 class PendingPost:
     """A generation whose best sample is still to be post-evaluated."""
 
-    bestsol: np.ndarray
-    tasks: list[Task]
+    batch: Batch  # the best sample and its post-evaluation tasks
     bestsam: float
     avgfit: float
     weightsize: float
     vector: np.ndarray  # what bestS/bestgS would hold (the normalisation in use now)
 
-
-@dataclass(frozen=True)
-class Together:
-    """Two sets of candidates evaluated in one phase: ``first``'s individuals, then
-    ``rest``'s (whose index 0 is the phase's ``len(first)``)."""
-
-    first: FixedGenotypes
-    rest: object
-
-    def genotype(self, index: int) -> np.ndarray:
-        n = len(self.first.genotypes)
-        return self.first.genotype(index) if index < n else self.rest.genotype(index - n)
+    @property
+    def collects(self) -> bool:
+        """Whether it collects normalisation data (then the next population must wait)."""
+        return any(t.collect_normalization for t in self.batch.tasks)
 
 
 @dataclass
@@ -121,9 +111,10 @@ class EvolutionRun:
         return self.recorder.finished
 
     def generation(self) -> None:
-        """Evaluate one population and update the center; post-evaluate its best sample
-        now if that post-evaluation collects normalisation data, else together with the
-        next population (:meth:`flush` when there is none).
+        """Evaluate one population (with the previous generation's deferred
+        post-evaluation, in one call) and update the center; post-evaluate its best sample
+        now if that post-evaluation collects normalisation data, else defer it to the next
+        generation (:meth:`flush` when there is none).
 
         A deferred post-evaluation changes nothing the next population meets (the
         normalisation only changes after a collecting one), so the files are those of
@@ -132,49 +123,53 @@ class EvolutionRun:
         budget, the population evaluated beside it is dropped, as if never asked.
         """
         t0 = time.perf_counter()
-        cfg, rec = self.config, self.recorder
+        cfg = self.config
         samples = self.es.ask()
         tasks = training_tasks(
             self.seed, self.es.generation, self.popsize, cfg.policy.episodes, cfg.algo.symseed
         )
         pending, self._pending = self._pending, None
-        t_eval = time.perf_counter()
-        if pending is None:
-            results = self.evaluator.evaluate(samples, tasks, self.normalization)
+        batches = (
+            [Batch(samples, tasks)] if pending is None else [pending.batch, Batch(samples, tasks)]
+        )
+        results, eval_seconds = self._evaluate(batches)
+        if pending is not None:
+            self._finish(pending, results.pop(0))
+            if self.finished:
+                self.es.forget()  # the budget is spent: this population never was
+                self._account(t0, eval_seconds)
+                return
+        post = self._tell(samples, results[0])
+        if post.collects:
+            post_results, seconds = self._evaluate([post.batch])
+            self._finish(post, post_results[0])
+            eval_seconds += seconds
         else:
-            both = Together(FixedGenotypes((pending.bestsol,)), samples)
-            shifted = [dataclasses.replace(t, individual=t.individual + 1) for t in tasks]
-            results = self.evaluator.evaluate(both, pending.tasks + shifted, self.normalization)
-            k = len(pending.tasks)
-            self._finish(pending, results[:k])
-            results = results[k:]
-        eval_seconds = time.perf_counter() - t_eval
-        if pending is not None and self.finished:
-            self.es.forget()  # the budget is spent: this population never was
-            self._account(t0, eval_seconds)
-            return
-        fitness = self._fitness(results)
-        rec.add_steps(sum(r.steps for r in results))
+            self._pending = post
+        self._account(t0, eval_seconds)
 
+    def _evaluate(self, batches: list[Batch]) -> tuple[list[list[Result]], float]:
+        """The evaluator's results for ``batches``, and the seconds it took."""
+        t = time.perf_counter()
+        results = self.evaluator.evaluate(batches, self.normalization)
+        return results, time.perf_counter() - t
+
+    def _tell(self, samples: MirroredSamples, results: list[Result]) -> PendingPost:
+        """Count the population's steps, update the center with its fitnesses, and return
+        its best sample's post-evaluation, still to run."""
+        fitness = self._fitness(results)
+        self.recorder.add_steps(sum(r.steps for r in results))
         # Ties go to the highest index, as evorobotpy2's ascending sort leaves them.
         best = int(np.argsort(fitness, kind="stable")[-1])
         bestsol = samples.genotype(best)
         self.es.tell(fitness)
-        post = PendingPost(
-            bestsol=bestsol,
-            tasks=self._post_tasks(),
+        return PendingPost(
+            batch=Batch(FixedGenotypes((bestsol,)), self._post_tasks()),
             bestsam=float(fitness[best]),
             avgfit=float(np.mean(fitness)),
             weightsize=float(np.mean(np.abs(self.es.center))),
             vector=self.policy.agent_vector(bestsol),
         )
-        if any(t.collect_normalization for t in post.tasks):
-            t_eval = time.perf_counter()
-            self._finish(post, self._evaluate_post(post))
-            eval_seconds += time.perf_counter() - t_eval
-        else:
-            self._pending = post
-        self._account(t0, eval_seconds)
 
     def _account(self, t0: float, eval_seconds: float) -> None:
         total = time.perf_counter() - t0
@@ -186,13 +181,9 @@ class EvolutionRun:
         pending, self._pending = self._pending, None
         if pending is not None:
             t0 = time.perf_counter()
-            self._finish(pending, self._evaluate_post(pending))
-            self._account(t0, time.perf_counter() - t0)
-
-    def _evaluate_post(self, post: PendingPost) -> list[Result]:
-        return self.evaluator.evaluate(
-            FixedGenotypes((post.bestsol,)), post.tasks, self.normalization
-        )
+            results, seconds = self._evaluate([pending.batch])
+            self._finish(pending, results[0])
+            self._account(t0, seconds)
 
     def _post_tasks(self) -> list[Task]:
         """The post-evaluation's episodes; about 1% of the generation's episodes collect

@@ -42,7 +42,7 @@ import numpy as np
 
 from . import launch
 from .errors import EvorobotError
-from .evaluation import Candidates, Result, Task, run_task, warm_up
+from .evaluation import Batch, Result, Work, warm_up
 from .policies import Policy
 
 # Variables that MPI launchers (MPICH/Hydra, Open MPI, Intel MPI, PMIx, SLURM) set.
@@ -113,23 +113,21 @@ class MPIEvaluator:
         warm_up(policy)
 
     def evaluate(
-        self, candidates: Candidates, tasks: Sequence[Task], normalization: np.ndarray | None
-    ) -> list[Result]:
-        tasks = list(tasks)
-        self.comm.bcast(("evaluate", candidates, tasks, normalization), root=0)
+        self, batches: Sequence[Batch], normalization: np.ndarray | None
+    ) -> list[list[Result]]:
+        work = Work(batches)
+        self.comm.bcast(("evaluate", work.batches, normalization), root=0)
         if normalization is not None:
             self.policy.set_normalization(normalization)
         if self.dealing == "static":
-            return self._static(candidates, tasks)
-        return _Dealer(self.comm, self.policy, candidates, tasks).run()
+            return work.split(self._static(work))
+        return work.split(_Dealer(self.comm, self.policy, work).run())
 
-    def _static(self, candidates: Candidates, tasks: list[Task]) -> list[Result]:
+    def _static(self, work: Work) -> list[Result]:
         size = self.nworkers
-        mine = [
-            (i, run_task(self.policy, candidates, tasks[i])) for i in range(0, len(tasks), size)
-        ]
+        mine = [(k, work.run(self.policy, k)) for k in range(0, len(work), size)]
         gathered = self.comm.gather(mine, root=0)
-        results: list[Result | None] = [None] * len(tasks)
+        results: list[Result | None] = [None] * len(work)
         for rank, part in enumerate(gathered):
             if isinstance(part, str):
                 raise EvorobotError(f"MPI rank {rank} failed while evaluating: {part}")
@@ -139,7 +137,7 @@ class MPIEvaluator:
 
     def close(self) -> None:
         if not self._closed:
-            self.comm.bcast(("stop", None, None, None), root=0)
+            self.comm.bcast(("stop", None, None), root=0)
             self._closed = True
 
 
@@ -155,10 +153,10 @@ class _Dealer:
     it has nothing left, so that the last tasks go to whoever is idle.
     """
 
-    def __init__(self, comm, policy: Policy, candidates: Candidates, tasks: list[Task]) -> None:
-        self.comm, self.policy, self.candidates, self.tasks = comm, policy, candidates, tasks
-        self.results: list[Result | None] = [None] * len(tasks)
-        self.missing = len(tasks)
+    def __init__(self, comm, policy: Policy, work: Work) -> None:
+        self.comm, self.policy, self.work = comm, policy, work
+        self.results: list[Result | None] = [None] * len(work)
+        self.missing = len(work)
         self.next = 0
         self.failure: str | None = None
         self.size = comm.Get_size()
@@ -171,7 +169,7 @@ class _Dealer:
 
     @property
     def left(self) -> int:
-        return len(self.tasks) - self.next
+        return len(self.work) - self.next
 
     def _take(self) -> int:
         self.next += 1
@@ -218,9 +216,7 @@ class _Dealer:
                 if self.missing:
                     time.sleep(IDLE_SLEEP)
                 continue
-            self.results[mine] = run_task(
-                self.policy, self.candidates, self.tasks[mine], on_step=self._poll
-            )
+            self.results[mine] = self.work.run(self.policy, mine, on_step=self._poll)
             self.missing -= 1
             self.serve()
         if self.failure:
@@ -233,17 +229,15 @@ def worker_loop(policy: Policy, comm, dealing: str = "dynamic") -> None:
     rank, size = comm.Get_rank(), comm.Get_size()
     warm_up(policy)
     while True:
-        command, candidates, tasks, normalization = comm.bcast(None, root=0)
+        command, batches, normalization = comm.bcast(None, root=0)
         if command == "stop":
             return
+        work = Work(batches)
         if normalization is not None:
             policy.set_normalization(normalization)
         if dealing == "static":
             try:
-                part: object = [
-                    (i, run_task(policy, candidates, tasks[i]))
-                    for i in range(rank, len(tasks), size)
-                ]
+                part: object = [(k, work.run(policy, k)) for k in range(rank, len(work), size)]
             except Exception as exc:  # sent to the root, which stops the run with the message
                 part = f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}"
             comm.gather(part, root=0)
@@ -263,7 +257,7 @@ def worker_loop(policy: Policy, comm, dealing: str = "dynamic") -> None:
             if index == NO_TASK:
                 break
             try:
-                result: object = run_task(policy, candidates, tasks[index])
+                result: object = work.run(policy, index)
             except Exception as exc:  # sent to the root, which stops the run with the message
                 result = f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}"
             comm.send((index, result), dest=0, tag=TAG_RESULT)
