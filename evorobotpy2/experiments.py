@@ -296,7 +296,8 @@ def reproduce(
 
 
 def _positions(the_plan: Plan, echo: Callable[[str], None]) -> None:
-    """Figure 1's player-position maps, for the figures that have them."""
+    """Figure 1's player-position maps, for the figures that have them, over the
+    post-evaluation's number of games (``-e``, or the figure's)."""
     for e in the_plan.experiments:
         if not e.positions:
             continue
@@ -307,7 +308,7 @@ def _positions(the_plan: Plan, echo: Callable[[str], None]) -> None:
             [the_plan.folders[c.name] for c in conditions],
             [c.shown for c in conditions],
             os.path.join(the_plan.outdir, e.name, "figure"),
-            episodes=1,
+            episodes=the_plan.request.episodes or e.episodes,
             echo=echo,
         )
 

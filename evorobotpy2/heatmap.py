@@ -123,35 +123,30 @@ class Concentration:
     replications: int
 
 
-def figure(
+Games = dict[str, list[tuple[str, list[Positions]]]]  # game -> [(condition, replications)]
+
+
+def record_games(
     folders: Sequence[str],
     labels: Sequence[str],
-    prefix: str,
-    episodes: int = 1,
-    echo: Callable[[str], None] | None = print,
-) -> list[Concentration]:
-    """Draw the maps of ``folders`` (conditions, grouped by game), write the CSV, return the
-    concentration of each condition."""
-    from .analysis import bootstrap_mean_ci, pyplot, save_figure, write_csv
-
+    episodes: int,
+    echo: Callable[[str], None] | None = None,
+) -> Games:
+    """Run every replication of every folder (a condition) and group them by game."""
     if len(labels) != len(folders):
         raise InputError("give one label per run folder")
-    games: dict[str, list[tuple[str, list[Positions]]]] = {}
+    games: Games = {}
     for folder, label in zip(folders, labels, strict=True):
         games.setdefault(game_of(folder), []).append((label, record(folder, episodes, echo)))
-    rows, result = [], []
-    plt = pyplot()
-    from matplotlib.colors import PowerNorm
+    return games
 
-    ncols = 1 + max(len(c) for c in games.values())
-    fig, axes = plt.subplots(
-        len(games), ncols, figsize=(2.6 * ncols, 3.4 * len(games)), squeeze=False
-    )
-    for r, (game, conditions) in enumerate(games.items()):
-        maps = {}
+
+def histogram_rows(games: Games) -> list[dict]:
+    """The position histograms as rows (game, condition, cell x, cell y, steps)."""
+    rows = []
+    for game, conditions in games.items():
         for label, reps in conditions:
             total = sum(p.histogram() for p in reps)
-            maps[label] = total / max(total.sum(), 1.0)
             for (cy, cx), n in np.ndenumerate(total):
                 if n:
                     rows.append(
@@ -163,15 +158,45 @@ def figure(
                             "steps": int(n),
                         }
                     )
+    return rows
+
+
+def concentrations(games: Games) -> list[Concentration]:
+    """How concentrated each condition's positions are: the mean over replications of the
+    share of steps in the most visited tenth of the width, with a 90% bootstrap interval."""
+    from .analysis import bootstrap_mean_ci
+
+    out = []
+    for game, conditions in games.items():
+        for label, reps in conditions:
             values = np.array([p.concentration() for p in reps])
             values = values[np.isfinite(values)]
             if values.size:
                 mean, low, high = bootstrap_mean_ci(values[:, None], confidence=0.9)
-                result.append(
+                out.append(
                     Concentration(
                         game, label, float(mean[0]), float(low[0]), float(high[0]), int(values.size)
                     )
                 )
+    return out
+
+
+def plot_maps(games: Games, out: str) -> None:
+    """One row per game: a screenshot, then each condition's map, on one colour scale."""
+    from matplotlib.colors import PowerNorm
+
+    from .analysis import pyplot, save_figure
+
+    plt = pyplot()
+    ncols = 1 + max(len(c) for c in games.values())
+    fig, axes = plt.subplots(
+        len(games), ncols, figsize=(2.6 * ncols, 3.4 * len(games)), squeeze=False
+    )
+    for r, (game, conditions) in enumerate(games.items()):
+        maps = {}
+        for label, reps in conditions:
+            total = sum(p.histogram() for p in reps)
+            maps[label] = total / max(total.sum(), 1.0)
         top = max(m.max() for m in maps.values()) or 1.0
         shot = next(
             (p.screenshot for _, reps in conditions for p in reps if p.screenshot is not None), None
@@ -195,9 +220,28 @@ def figure(
         for c in range(ncols):
             axes[r][c].set_xticks([])
             axes[r][c].set_yticks([])
-    save_figure(fig, f"{prefix}_positions.png")
+    save_figure(fig, out)
     plt.close(fig)
-    write_csv(f"{prefix}_positions.csv", rows, ["game", "condition", "x", "y", "steps"])
+
+
+def figure(
+    folders: Sequence[str],
+    labels: Sequence[str],
+    prefix: str,
+    episodes: int = 1,
+    echo: Callable[[str], None] | None = print,
+) -> list[Concentration]:
+    """Figure 1's maps of ``folders`` (conditions, grouped by game): ``PREFIX_positions.png``,
+    the histograms (``PREFIX_positions.csv``) and the concentrations
+    (``PREFIX_concentration.csv``), which it also returns."""
+    from .analysis import write_csv
+
+    games = record_games(folders, labels, episodes, echo)
+    result = concentrations(games)
+    plot_maps(games, f"{prefix}_positions.png")
+    write_csv(
+        f"{prefix}_positions.csv", histogram_rows(games), ["game", "condition", "x", "y", "steps"]
+    )
     write_csv(
         f"{prefix}_concentration.csv",
         [c.__dict__ for c in result],
