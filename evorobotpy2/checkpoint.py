@@ -127,6 +127,6 @@ def load_arrays(path: str, config: Any, seed: int) -> dict[str, np.ndarray]:
             arrays = {name: data[name] for name in data.files}
         meta = json.loads(str(arrays.pop("meta")))
     except (OSError, ValueError, KeyError, zipfile.BadZipFile) as exc:
-        raise CheckpointError(f"{path}: not a readable checkpoint ({exc})") from None
+        raise CheckpointError(f"{path}: not a readable checkpoint ({exc})") from exc
     check_metadata(path, meta, config, seed)
     return arrays

@@ -9,6 +9,7 @@ import dataclasses
 import os
 import shutil
 import sys
+import traceback
 from collections.abc import Callable, Sequence
 
 from .errors import EvorobotError, InputError
@@ -25,22 +26,23 @@ def _speaks() -> bool:
 
 
 def guarded(prog: str, main: Callable[[], int]) -> int:
-    """Run ``main`` and map exceptions to exit statuses with a one-line message."""
+    """Run ``main`` and map exceptions to exit statuses with a one-line message; with
+    ``EVOROBOTPY2_TRACEBACK=1``, the traceback first (the causes included), same status."""
     try:
         return main()
-    except InputError as exc:
-        if _speaks():
-            print(f"{prog}: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
-    except Exception as exc:  # every other failure: one line, no traceback
+    except Exception as exc:  # one line, no traceback
+        if not _speaks():
+            return EXIT_BAD_INPUT if isinstance(exc, InputError) else EXIT_FAILURE
         if os.environ.get("EVOROBOTPY2_TRACEBACK") == "1":
-            raise
+            traceback.print_exc()
+        if isinstance(exc, InputError):
+            print(f"{prog}: error: {exc}", file=sys.stderr)
+            return EXIT_BAD_INPUT
         kind = "" if isinstance(exc, EvorobotError) else f"{type(exc).__name__}: "
-        if _speaks():
-            print(f"{prog}: failed: {kind}{exc}", file=sys.stderr)
+        print(f"{prog}: failed: {kind}{exc}", file=sys.stderr)
         return EXIT_FAILURE
 
 
@@ -50,7 +52,7 @@ def output_folder(path: str, flag: str = "-o") -> str:
     try:
         os.makedirs(path, exist_ok=True)
     except OSError as exc:
-        raise InputError(f"{flag} {path}: cannot create this folder ({exc.strerror})") from None
+        raise InputError(f"{flag} {path}: cannot create this folder ({exc.strerror})") from exc
     if not os.access(path, os.W_OK | os.X_OK):
         raise InputError(f"{flag} {path}: this folder is not writable")
     return path

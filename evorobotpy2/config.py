@@ -156,7 +156,7 @@ def _read_ini(path: str) -> dict[str, dict[str, str]]:
         with open(path, encoding="utf-8") as fh:
             parser.read_file(fh, source=path)
     except (configparser.Error, UnicodeDecodeError, OSError) as exc:
-        raise ConfigError(f"cannot be read as an ini file: {exc}", file=path) from None
+        raise ConfigError(f"cannot be read as an ini file: {exc}", file=path) from exc
     raw: dict[str, dict[str, str]] = {}
     for name in parser.sections():
         upper = name.upper()

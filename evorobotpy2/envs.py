@@ -60,7 +60,9 @@ def make_env(
             # gymnasium calls a -v0/-v3 id "out of date" when a -v5 exists; here the versions
             # are reward variants of one problem, not replacements.
             warnings.filterwarnings("ignore", message=".*is out of date")
-            return gym.make(env_id, render_mode=render_mode, disable_env_checker=True, **kwargs)
+            # An environment that does not render may take no render_mode at all.
+            mode = {"render_mode": render_mode} if render_mode is not None else {}
+            return gym.make(env_id, disable_env_checker=True, **mode, **kwargs)
     except (TypeError, ValueError) as exc:
         if not kwargs:
             raise
@@ -71,7 +73,7 @@ def make_env(
             section="EXP",
             key="env_kwargs",
             value=given,
-        ) from None
+        ) from exc
     except gym.error.Error as exc:
         namespace = gym.envs.registration.parse_env_id(env_id)[0] if "/" in env_id else None
         if namespace == "ALE" and importlib.util.find_spec("ale_py") is None:
@@ -79,15 +81,15 @@ def make_env(
                 "Atari games need ale-py (it ships the ROMs), in the atari extra: "
                 "pip install -e '.[atari]'",
                 **where,
-            ) from None
+            ) from exc
         ids = list(gym.registry)
         close = difflib.get_close_matches(env_id, ids, n=3)
         hint = f"; close registered ids: {', '.join(close)}" if close else ""
-        raise ConfigError(f"cannot make this environment ({exc}){hint}", **where) from None
+        raise ConfigError(f"cannot make this environment ({exc}){hint}", **where) from exc
     except ImportError as exc:
         raise ConfigError(
             f"this environment needs a package that is not installed: {exc}", **where
-        ) from None
+        ) from exc
 
 
 def make_config_env(
@@ -121,7 +123,7 @@ def make_config_env(
             section="EXP",
             key="preprocessing",
             value="atari",
-        ) from None
+        ) from exc
 
 
 def entry_point(env_id: str) -> Any:

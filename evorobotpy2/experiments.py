@@ -64,8 +64,8 @@ def parse_seeds(text: str) -> list[int]:
         for part in text.split(","):
             low, _, high = part.strip().partition("-")
             seeds.extend(range(int(low), int(high or low) + 1))
-    except ValueError:
-        raise InputError(f"--seeds {text}: expected seeds like 1-5 or 1,3,8") from None
+    except ValueError as exc:
+        raise InputError(f"--seeds {text}: expected seeds like 1-5 or 1,3,8") from exc
     if not seeds or min(seeds) < 0 or len(set(seeds)) != len(seeds):
         raise InputError(f"--seeds {text}: expected distinct seeds >= 0, like 1-5 or 1,3,8")
     return seeds

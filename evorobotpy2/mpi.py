@@ -61,7 +61,7 @@ def world():
     except ImportError as exc:
         raise EvorobotError(
             f"MPI evaluation needs mpi4py and an MPI runtime: pip install mpi4py mpich ({exc})"
-        ) from None
+        ) from exc
     return MPI.COMM_WORLD
 
 

@@ -76,12 +76,12 @@ class FolderLock:
         fh = open(self.path, "ab")  # noqa: SIM115 - held until __exit__
         try:
             fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
+        except BlockingIOError as exc:
             fh.close()
             raise InputError(
                 f"{self.what} is being written by another process right now "
                 f"({self.path} is locked); wait for it, or use another -o DIR"
-            ) from None
+            ) from exc
         except OSError:
             pass  # no locks on this file system
         self._fh = fh

@@ -71,7 +71,7 @@ def import_sb3():
             "algo = PPO/TD3/SAC needs stable-baselines3 and torch, the rl extra: "
             "pip install torch==2.13.0 && pip install -e '.[rl]' "
             f"(the CPU build of torch first; {exc})"
-        ) from None
+        ) from exc
     return stable_baselines3, vec_env
 
 
@@ -255,7 +255,7 @@ class RLRun:
             self.venv.close()
             raise InputError(
                 f"{self.config.path} [ALGO]: stable-baselines3 refused these settings: {exc}"
-            ) from None
+            ) from exc
 
     # ------------------------------------------------------------ post-evaluation
     def post_evaluate(self) -> None:
@@ -328,7 +328,7 @@ class RLRun:
             meta = json.loads(parts["meta.json"])
             state = json.loads(parts["state.json"])
         except (OSError, KeyError, ValueError, zipfile.BadZipFile) as exc:
-            raise CheckpointError(f"{path}: not a readable checkpoint ({exc})") from None
+            raise CheckpointError(f"{path}: not a readable checkpoint ({exc})") from exc
         checkpoint.check_metadata(path, meta, self.config, self.seed)
         venv = self.venv
         if "vecnormalize.pkl" in parts:
@@ -385,7 +385,7 @@ class RLRun:
             self.save_model(self.paths.best)
             self.save_checkpoint()
         except (RuntimeError, ValueError) as exc:
-            raise EvorobotError(f"{self.name} training failed: {exc}") from None
+            raise EvorobotError(f"{self.name} training failed: {exc}") from exc
         return self.recorder.result()
 
     def close(self) -> None:

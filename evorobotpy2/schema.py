@@ -89,8 +89,8 @@ def convert(raw: str, f: dataclasses.Field, typ: type, where: dict[str, str | No
                 raise ValueError(text)
         else:
             value = text
-    except ValueError:
-        raise ConfigError(f"not {_describe_valid(f, typ)[len('expected ') :]}", **where) from None
+    except ValueError as exc:
+        raise ConfigError(f"not {_describe_valid(f, typ)[len('expected ') :]}", **where) from exc
     choices = meta.get("choices")
     if choices is not None:
         match = [c for c in choices if (c.lower() == value.lower() if typ is str else c == value)]

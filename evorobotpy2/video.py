@@ -36,7 +36,7 @@ def import_imageio():
         raise InputError(
             f"videos need imageio and imageio-ffmpeg, the video extra: "
             f"pip install -e '.[video]' ({exc})"
-        ) from None
+        ) from exc
     return imageio
 
 
@@ -44,8 +44,8 @@ def parse_size(text: str) -> tuple[int, int]:
     """'640x480' -> (640, 480)."""
     try:
         width, height = (int(x) for x in text.lower().split("x"))
-    except ValueError:
-        raise InputError(f"--video-size {text}: expected WIDTHxHEIGHT, e.g. 640x480") from None
+    except ValueError as exc:
+        raise InputError(f"--video-size {text}: expected WIDTHxHEIGHT, e.g. 640x480") from exc
     if not (16 <= width <= 4096 and 16 <= height <= 4096):
         raise InputError(f"--video-size {text}: each side between 16 and 4096 pixels")
     return width, height
@@ -64,7 +64,7 @@ def check_target(path: str) -> str:
     try:
         os.makedirs(folder, exist_ok=True)
     except OSError as exc:
-        raise InputError(f"--video {path}: cannot create {folder} ({exc.strerror})") from None
+        raise InputError(f"--video {path}: cannot create {folder} ({exc.strerror})") from exc
     if not os.access(folder, os.W_OK | os.X_OK):
         raise InputError(f"--video {path}: {folder} is not writable")
     if os.path.isdir(path):

@@ -109,6 +109,12 @@ def test_es_py_exits_2_on_an_unknown_environment(write_ini, es):
     assert "[EXP] environment = CartPol-v1: cannot make" in proc.stderr
     assert "CartPole-v1" in proc.stderr  # the close match
     assert "Traceback" not in proc.stderr
+    # EVOROBOTPY2_TRACEBACK=1: the same status and line, after the traceback and its cause.
+    shown = es("-f", path, env_extra={"EVOROBOTPY2_TRACEBACK": "1"})
+    assert shown.returncode == 2 and shown.stderr.startswith("Traceback")
+    assert "gymnasium.error" in shown.stderr  # the cause: gymnasium's own error
+    assert "direct cause of the following exception" in shown.stderr
+    assert shown.stderr.rstrip().splitlines()[-1] == proc.stderr.rstrip()
 
 
 def test_es_py_exits_2_on_bad_flags(write_ini, es):

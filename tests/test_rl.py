@@ -368,3 +368,44 @@ def test_without_the_rl_extra_the_error_says_what_to_install(write_ini, ppo_ini,
     assert proc.returncode == 2, proc.stderr
     assert "the rl extra" in proc.stderr and "pip install" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+BROKEN_ENV = '''
+import gymnasium as gym
+import numpy as np
+from gymnasium.envs.registration import register
+
+
+class Broken(gym.Env):
+    """A one-dimensional walk whose physics fails after 300 steps."""
+
+    observation_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+    action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.t = getattr(self, "t", 0)
+        return np.zeros(2, np.float32), {}
+
+    def step(self, action):
+        self.t += 1
+        if self.t > 300:
+            raise ValueError("the simulator diverged at step 301")
+        return np.zeros(2, np.float32), 0.0, False, self.t % 50 == 0, {}
+
+
+register(id="Broken-v0", entry_point=Broken)
+'''
+
+
+def test_an_error_inside_learn_keeps_its_cause_for_the_traceback(write_ini, ppo_ini, es, tmp_path):
+    (tmp_path / "broken_env.py").write_text(BROKEN_ENV)
+    ini = write_ini(ppo_ini(0.01).replace("CartPole-v1", "broken_env:Broken-v0"))
+    env = {"PYTHONPATH": str(tmp_path)}
+    plain = es("-f", ini, "-o", tmp_path / "a", env_extra=env)
+    assert plain.returncode == 1 and "Traceback" not in plain.stderr
+    assert "PPO training failed: the simulator diverged at step 301" in plain.stderr
+    shown = es("-f", ini, "-o", tmp_path / "b", env_extra={**env, "EVOROBOTPY2_TRACEBACK": "1"})
+    assert shown.returncode == 1
+    assert "Traceback" in shown.stderr and "broken_env.py" in shown.stderr
+    assert "direct cause of the following exception" in shown.stderr

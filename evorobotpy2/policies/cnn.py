@@ -105,7 +105,7 @@ class CNNPolicy:
             raise InputError(
                 f"{config.path} [POLICY] kind = cnn needs torch, in the atari extra: "
                 f"pip install torch==2.13.0 && pip install -e '.[atari]' ({exc})"
-            ) from None
+            ) from exc
         obs, act = env.observation_space, env.action_space
         where = {"file": config.path, "section": "EXP", "key": "environment"}
         if not (isinstance(obs, gym.spaces.Box) and len(obs.shape) == 3):

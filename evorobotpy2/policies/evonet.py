@@ -222,7 +222,7 @@ class EvonetPolicy:
             try:
                 self.net.set_normalization(vector[self.nparams :])
             except ValueError as exc:
-                raise GenotypeError(f"{source}: {exc}") from None
+                raise GenotypeError(f"{source}: {exc}") from exc
 
     def close(self) -> None:
         self.env.close()
@@ -238,4 +238,4 @@ def load_genotype_file(path: str) -> np.ndarray:
             raise ValueError("it holds an archive, not one array")
         return np.asarray(data, dtype=np.float64)
     except (ValueError, TypeError, OSError, EOFError) as exc:
-        raise GenotypeError(f"{path}: not a .npy genotype file ({exc})") from None
+        raise GenotypeError(f"{path}: not a .npy genotype file ({exc})") from exc
