@@ -4,9 +4,13 @@ that each is trained once).
 
 Markers (``pytest -m "not slow"`` is the one-minute inner loop; the README's command runs
 everything): ``slow`` (a test that trains for more than a few seconds), ``mpi`` (real MPI
-processes), ``rl`` (stable-baselines3).
+processes), and the extras a test needs: ``rl`` (stable-baselines3 and torch), ``atari``
+(ale-py and torch), ``video`` (imageio and imageio-ffmpeg). A test marked with an extra
+that is not installed is skipped, saying which extra to install, so that the README's
+``pip install -e '.[test]'`` followed by ``python -m pytest -q`` passes on a fresh machine.
 """
 
+import importlib.util
 import os
 import subprocess
 import sys
@@ -73,6 +77,30 @@ def _run(script, *args, cwd=None, timeout=900, env_extra=None, python=sys.execut
         timeout=timeout,
         env=env,
     )
+
+
+EXTRAS = {
+    "rl": ("stable_baselines3", "torch"),
+    "atari": ("ale_py", "torch"),
+    "video": ("imageio", "imageio_ffmpeg"),
+}
+
+
+def missing(extra):
+    return [m for m in EXTRAS[extra] if importlib.util.find_spec(m) is None]
+
+
+def pytest_collection_modifyitems(config, items):
+    gone = {extra: missing(extra) for extra in EXTRAS}
+    for item in items:
+        for extra, modules in gone.items():
+            if modules and item.get_closest_marker(extra):
+                reason = (
+                    f"needs the {extra} extra ({', '.join(modules)} not installed): "
+                    f"pip install -e '.[{extra}]'"
+                )
+                item.add_marker(pytest.mark.skip(reason=reason))
+                break
 
 
 @pytest.fixture(scope="session")
@@ -152,5 +180,6 @@ def two_conditions(tmp_path_factory):
 @pytest.fixture(scope="session")
 def ppo_run(tmp_path_factory):
     """PPO on CartPole, seed 1, 20,000 steps: (run folder, ini, CompletedProcess)."""
-    pytest.importorskip("stable_baselines3")
+    if missing("rl"):
+        pytest.skip("needs the rl extra: pip install -e '.[rl]'")
     return _train(tmp_path_factory, "ppo", PPO_INI.format(budget=0.02))

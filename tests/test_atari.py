@@ -8,12 +8,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-ale_py = pytest.importorskip("ale_py")
+pytestmark = pytest.mark.atari
+ale_py = pytest.importorskip("ale_py", reason="needs the atari extra: pip install -e '.[atari]'")
 import gymnasium as gym  # noqa: E402
 
 from evorobotpy2.config import load_config  # noqa: E402
 from evorobotpy2.policies import make_policy  # noqa: E402
 from evorobotpy2.policies.cnn import count_parameters  # noqa: E402
+from evorobotpy2.results import read_stat  # noqa: E402
 from xenvs.atari import player_position, preprocess  # noqa: E402
 
 gym.register_envs(ale_py)
@@ -22,6 +24,15 @@ STUDY = Path(__file__).resolve().parent.parent / "ini" / "study"
 
 def game(name, **kw):
     return preprocess(gym.make(f"ALE/{name}-v5", frameskip=1, repeat_action_probability=0.0, **kw))
+
+
+def replays_its_post_evaluation(es, run, agent):
+    """The replay's first game is the post-evaluation game that made ``agent`` the best
+    (seed + 100000, pepisodes = 1): the same score as statS says."""
+    replay = es("-t", run / agent, "-s", 1)
+    assert replay.returncode == 0, replay.stderr
+    first = float(re.search(r"^Trial 0 Fit (\S+)", replay.stdout, re.M).group(1))
+    assert first == pytest.approx(read_stat(str(run / "statS1.npy"))[-1, 2], abs=1e-4)
 
 
 def tiny_ini(write_ini, name, algo="es", extra=""):
@@ -106,9 +117,7 @@ def test_one_es_generation_trains_and_replays(write_ini, es, tmp_path, name):
     proc = es("-f", ini, "-s", 1, "-o", tmp_path / "run")
     assert proc.returncode == 0, proc.stderr
     assert "noise_table 2.0" in proc.stdout and re.search(r"^Seed 1 \(.*gen 1 ", proc.stdout, re.M)
-    replay = es("-t", tmp_path / "run" / "bestgS1.npy")
-    assert replay.returncode == 0, replay.stderr
-    assert "Average Fitness" in replay.stdout
+    replays_its_post_evaluation(es, tmp_path / "run", "bestgS1.npy")
 
 
 @pytest.mark.slow
@@ -132,8 +141,7 @@ def test_ppo_trains_on_pixels_and_replays_whole_games(write_ini, es, tmp_path):
 
     model = model_class("PPO").load(str(tmp_path / "run" / "bestgS1.zip"), device="cpu")
     assert type(model.policy.features_extractor).__name__ == "NatureCNN"
-    replay = es("-t", tmp_path / "run" / "bestgS1.zip")
-    assert replay.returncode == 0 and "Average Fitness" in replay.stdout
+    replays_its_post_evaluation(es, tmp_path / "run", "bestgS1.zip")
 
 
 def test_breakout_paddle_from_ram_is_where_the_frame_shows_it():
@@ -177,16 +185,6 @@ def test_centipede_wand_from_ram_is_where_the_frame_shows_it():
         assert near > 50 and near >= 9 * far
     finally:
         env.close()
-
-
-def test_without_the_atari_extra_the_error_names_it(write_ini, es, tmp_path):
-    hide = tmp_path / "hide"
-    hide.mkdir()
-    (hide / "sitecustomize.py").write_text("import sys\nsys.modules['ale_py'] = None\n")
-    ini = write_ini((STUDY / "breakout_es.ini").read_text())
-    proc = es("-f", ini, "-o", tmp_path / "out", env_extra={"PYTHONPATH": str(hide)})
-    assert proc.returncode == 2, proc.stderr
-    assert "the atari extra" in proc.stderr and "Traceback" not in proc.stderr
 
 
 @pytest.mark.slow

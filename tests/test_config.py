@@ -1,6 +1,8 @@
 """The ini loader and es.py's handling of bad input: message, exit status, no traceback."""
 
 import dataclasses
+import re
+from pathlib import Path
 
 import pytest
 
@@ -20,6 +22,9 @@ sampleSize = 5
 [POLICY]
 nhiddens = 5
 """
+
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def test_defaults_are_evorobotpy2s(write_ini):
@@ -78,10 +83,9 @@ def test_keys_are_case_insensitive_and_decimals_allowed(write_ini):
 )
 def test_bad_ini_is_a_clear_error(write_ini, text, fragments):
     path = write_ini(text)
-    with pytest.raises(ConfigError) as info:
+    with pytest.raises(ConfigError, match=re.escape(str(path))) as info:
         load_config(path)
     message = str(info.value)
-    assert str(path) in message
     for fragment in fragments:
         assert fragment in message
 
@@ -203,3 +207,27 @@ def test_every_study_ini_loads(root):
     assert len(inis) >= 40
     algos = {load_config(p).exp.algo for p in inis}
     assert algos == {"OpenAI-ES", "PPO", "TD3", "SAC"}
+
+
+# ---------------------------------------------------------------------- missing extras
+def test_without_the_rl_extra_the_error_says_what_to_install(write_ini, ppo_ini, es, tmp_path):
+    # stable-baselines3 made unimportable in the child process, as on a machine without it.
+    hide = tmp_path / "hide"
+    hide.mkdir()
+    (hide / "sitecustomize.py").write_text("import sys\nsys.modules['stable_baselines3'] = None\n")
+    proc = es(
+        "-f", write_ini(ppo_ini(0.01)), "-o", tmp_path / "out", env_extra={"PYTHONPATH": str(hide)}
+    )
+    assert proc.returncode == 2, proc.stderr
+    assert "the rl extra" in proc.stderr and "pip install" in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_without_the_atari_extra_the_error_names_it(write_ini, es, tmp_path):
+    hide = tmp_path / "hide"
+    hide.mkdir()
+    (hide / "sitecustomize.py").write_text("import sys\nsys.modules['ale_py'] = None\n")
+    ini = write_ini((ROOT / "ini" / "study" / "breakout_es.ini").read_text())
+    proc = es("-f", ini, "-o", tmp_path / "out", env_extra={"PYTHONPATH": str(hide)})
+    assert proc.returncode == 2, proc.stderr
+    assert "the atari extra" in proc.stderr and "Traceback" not in proc.stderr

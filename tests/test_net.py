@@ -40,8 +40,78 @@ def test_outputs_match_evonet_recordings(path):
     np.testing.assert_allclose(outputs, d["outputs"], atol=1e-5, rtol=0)
 
 
-def test_recordings_cover_every_kind():
-    assert len(RECORDINGS) == 5
+def test_recordings_cover_what_they_are_used_for():
+    """The recordings exercise both bias settings, two hidden layers, every output type but
+    binary, normalisation and clipping: the checks above are not five copies of one."""
+    kinds = [
+        {k: int(np.load(p)[k]) for k in ("bias", "nlayers", "out_type", "normalize", "clip")}
+        for p in RECORDINGS
+    ]
+    assert {k["bias"] for k in kinds} == {0, 1}
+    assert max(k["nlayers"] for k in kinds) == 2
+    assert {k["out_type"] for k in kinds} >= {1, 2, 3}
+    assert any(k["normalize"] and k["clip"] for k in kinds)
+
+
+ACTIVATIONS = {
+    1: lambda x: 1.0 / (1.0 + np.exp(-x)),
+    2: np.tanh,
+    3: lambda x: x,
+    4: lambda x: np.where(x >= 0.5, 1.0, -1.0),
+}
+
+
+def numpy_forward(genotype, sizes, bias, afunction, out_type, x, norm=None, clip=False):
+    """The documented layout computed with numpy: the biases of every hidden and output
+    unit first (layer by layer), then each layer's weights, receiving unit by receiving
+    unit; inputs normalised, clipped to [-5, 5] and held in float32."""
+    x = np.asarray(x, np.float64)
+    if norm is not None:
+        n = len(x)
+        x = (x - norm[:n]) / norm[n:]
+    if clip:
+        x = np.clip(x, -5, 5)
+    a = x.astype(np.float32).astype(np.float64)
+    nbias = sum(sizes[1:]) if bias else 0
+    biases, weights = genotype[:nbias], genotype[nbias:]
+    b = w = 0
+    for layer in range(1, len(sizes)):
+        nrec, nsend = sizes[layer], sizes[layer - 1]
+        matrix = weights[w : w + nrec * nsend].reshape(nrec, nsend)
+        w += nrec * nsend
+        v = matrix @ a + (biases[b : b + nrec] if bias else 0.0)
+        b += nrec
+        a = ACTIVATIONS[out_type if layer == len(sizes) - 1 else afunction](v)
+    return a.astype(np.float32)
+
+
+@pytest.mark.parametrize("nlayers", [0, 1, 2])
+@pytest.mark.parametrize("bias", [0, 1])
+@pytest.mark.parametrize("afunction,out_type", [(2, 3), (1, 2), (3, 1), (2, 4)])
+def test_outputs_match_an_independent_numpy_forward_pass(nlayers, bias, afunction, out_type):
+    rng = np.random.default_rng(100 * nlayers + 10 * bias + out_type)
+    ninputs, nhiddens, noutputs = 7, 9, 3
+    net = Evonet(
+        ninputs,
+        nhiddens if nlayers else 0,
+        noutputs,
+        nlayers=max(nlayers, 1),
+        bias=bias,
+        afunction=afunction,
+        out_type=out_type,
+        normalize=1,
+        clip=1,
+    )
+    sizes = [ninputs, *[nhiddens] * nlayers, noutputs]
+    genotype = rng.normal(0, 0.7, net.nparams)
+    net.set_genotype(genotype)
+    norm = np.concatenate([rng.normal(0, 1, ninputs), rng.uniform(0.2, 2, ninputs)])
+    net.set_normalization(norm)
+    xs = rng.normal(0, 3, (40, ninputs)).astype(np.float32)
+    xs[0, 0] = 1e4  # far outside: clipped
+    for x in xs:  # one after the other: no state carried from one call to the next
+        want = numpy_forward(genotype, sizes, bias, afunction, out_type, x, norm, clip=True)
+        np.testing.assert_allclose(net.activate(x), want, atol=2e-6, rtol=0)
 
 
 def test_bias0_net_inputs_do_not_carry_over():
@@ -175,13 +245,6 @@ def test_gaussian_action_noise_range_and_seeding():
     np.testing.assert_array_equal(a, b)
     net.seed(12)
     assert not np.array_equal(a[:10], np.array([net.activate(x) for _ in range(10)]))
-
-
-def test_deterministic_without_noise():
-    net = Evonet(3, 5, 2, bias=1)
-    net.init_weights(0)
-    x = np.ones(3, np.float32)
-    np.testing.assert_array_equal(net.activate(x), net.activate(x))
 
 
 def test_bad_arguments_raise_clear_errors():

@@ -35,7 +35,7 @@ def test_mirrored_population_and_regenerated_noise():
     np.testing.assert_allclose(pop.genotype(2), 1 + 0.1 * eps)
     np.testing.assert_allclose(pop.genotype(3), 1 - 0.1 * eps)
     assert not np.allclose(pop.noise(0), pop.noise(1))
-    with pytest.raises(IndexError):
+    with pytest.raises(IndexError, match="individual 6 outside a population of 6"):
         pop.genotype(6)
 
 
@@ -78,7 +78,7 @@ def test_state_dict_round_trip_continues_identically():
 
 def test_tell_checks_its_input():
     es = OpenAIES(OpenAIESConfig(samplesize=2), np.zeros(3), run_seed=0)
-    with pytest.raises(RuntimeError):
+    with pytest.raises(RuntimeError, match=r"tell\(\) without a preceding ask\(\)"):
         es.tell(np.zeros(4))
     es.ask()
     with pytest.raises(ValueError, match="expected 4 fitness values"):

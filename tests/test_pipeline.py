@@ -21,6 +21,7 @@ HAS_SB3 = importlib.util.find_spec("stable_baselines3") is not None
 
 
 @pytest.mark.slow
+@pytest.mark.video
 def test_smoke_pipeline_of_figure6_with_two_jobs(run_bin, tmp_path):
     out = tmp_path / "repro"
     args = ["figure6", "--smoke", "-n", "3", "-e", "2", "-o", out, "-j", "2"]

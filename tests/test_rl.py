@@ -3,6 +3,8 @@ like OpenAI-ES."""
 
 import csv
 import json
+import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -100,20 +102,24 @@ def test_linear_schedules_go_from_their_value_down_to_zero(write_ini, ppo_ini, t
     np.testing.assert_allclose(seen + [end], [0.004, 0.003, 0.002, 0.001, 0.0], atol=1e-12)
 
 
-def test_rollout_size_does_not_depend_on_w(write_ini, ppo_ini, es, tmp_path):
-    text = ppo_ini(0.003).replace("evaleach = 5000", "evaleach = 1000\nn_envs = 2")
-    config = load_config(write_ini(text))
-    run = rl_run(config, tmp_path)
-    try:
-        assert run.model.n_steps * run.model.n_envs == 512
-    finally:
-        run.close()
-    proc = es("-f", write_ini(text, "two.ini"), "-s", 1, "-w", 2, "-o", tmp_path / "w2")
-    assert proc.returncode == 0, proc.stderr
-    assert "environments 2 in subprocesses" in proc.stdout
-    assert read_stat(str(tmp_path / "w2" / "statS1.npy"))[-1, 0] >= 3000
+def test_w_runs_the_environments_elsewhere_and_changes_nothing_else(
+    write_ini, ppo_ini, es, tmp_path
+):
+    ini = write_ini(ppo_ini(0.003).replace("evaleach = 5000", "evaleach = 1000\nn_envs = 2"))
+    for w, where in ((1, "in this process"), (2, "in subprocesses")):
+        proc = es("-f", ini, "-s", 1, "-w", w, "-o", tmp_path / f"w{w}")
+        assert proc.returncode == 0, proc.stderr
+        assert f"environments 2 {where}" in proc.stdout
+    # The same rollouts (2 x 256 steps) and updates in both: the same statistics, model.
+    a, b = tmp_path / "w1", tmp_path / "w2"
+    assert (a / "statS1.npy").read_bytes() == (b / "statS1.npy").read_bytes()
+    # Post-evaluations every 1000 steps, then at the end of the last rollout (6 x 512).
+    assert read_stat(str(a / "statS1.npy"))[:, 0].tolist() == [1000, 2000, 3000, 3072]
+    assert policy_parameters(a / "bestS1.zip") == policy_parameters(b / "bestS1.zip")
     refused = es("-f", write_ini(ppo_ini(0.003), "one.ini"), "-w", 2, "-o", tmp_path / "x")
-    assert refused.returncode == 2 and "n_envs = 1" in refused.stderr
+    assert (
+        refused.returncode == 2 and "n_envs = 1" in refused.stderr and "use -w 1" in refused.stderr
+    )
 
 
 def test_slime_volley_buttons_are_binary_for_rl(write_ini, tmp_path):
@@ -155,21 +161,36 @@ def test_ppo_learns_cartpole_and_replays(ppo_run, es):
 def test_es_and_rl_print_the_same_progress_line_and_write_the_same_files(
     write_ini, ppo_ini, cartpole_ini, es, tmp_path
 ):
-    names = {}
-    lines = {}
+    import re
+
+    from evorobotpy2.results import fit_line
+
+    pattern = re.compile(
+        r"Seed 1 \(([\d.]+)%\) gen (\d+) msteps \d+ bestfit (\S+) bestgfit (\S+) bestsam (\S+) "
+        r"avg (\S+) weightsize (\S+) steps/s \d+ left \S+$"
+    )
     for algo, text in (("es", cartpole_ini(0.004)), ("ppo", ppo_ini(0.004))):
         text = text.replace("evaleach = 5000", "evaleach = 2000")
-        proc = es("-f", write_ini(text, f"{algo}.ini"), "-s", 1, "-o", tmp_path / algo)
+        out = tmp_path / algo
+        proc = es("-f", write_ini(text, f"{algo}.ini"), "-s", 1, "-o", out)
         assert proc.returncode == 0, proc.stderr
-        lines[algo] = [x for x in proc.stdout.splitlines() if x.startswith("Seed 1 (")][-1]
-        names[algo] = sorted(p.stem.split(".")[0] for p in (tmp_path / algo).iterdir())
-    pattern = (
-        r"Seed 1 \(\d+\.\d%\) gen \d+ msteps \d+ bestfit \S+ bestgfit \S+ bestsam \S+ "
-        r"avg \S+ weightsize \S+ steps/s \d+ left \S+$"
-    )
-    assert all(__import__("re").match(pattern, line) for line in lines.values()), lines
-    common = {"bestS1", "bestgS1", "statS1", "S1", "checkpointS1"}
-    assert common <= set(names["es"]) and common <= set(names["ppo"])
+        lines = [x for x in proc.stdout.splitlines() if x.startswith("Seed 1 (")]
+        stat = read_stat(str(out / "statS1.npy"))
+        # One progress line per statS row, saying what the row holds.
+        assert len(lines) == len(stat) >= 2, algo
+        for line, row in zip(lines, stat, strict=True):
+            m = pattern.match(line)
+            assert m, line
+            assert [float(v) for v in m.groups()[2:]] == pytest.approx(
+                [row[1], row[2], row[3], row[4], row[5]], abs=0.006
+            )
+        assert np.all(np.diff(stat[:, 0]) > 0) and np.all(np.diff(stat[:, 2]) >= 0)
+        assert float(m.group(1)) == 100.0  # the budget spent, never more than 100%
+        # S1.fit is evorobotpy2's summary of the last row; the best agents replay.
+        want = fit_line(1, stat[-1, 0] / 4000 * 100, len(stat), int(stat[-1, 0]), *stat[-1, 1:])
+        assert (out / "S1.fit").read_text() == want
+        replay = es("-t", out / ("bestgS1.zip" if algo == "ppo" else "bestgS1.npy"), "-s", 1)
+        assert replay.returncode == 0, replay.stderr
 
 
 def test_same_seed_same_files(write_ini, ppo_ini, es, tmp_path):
@@ -222,12 +243,18 @@ def test_speedups_keep_the_numbers(write_ini, ppo_ini, es, tmp_path, algo):
 @pytest.mark.slow
 @pytest.mark.parametrize("algo", ["TD3", "SAC"])
 def test_off_policy_algorithms_train_and_replay(write_ini, es, tmp_path, algo):
-    ini = write_ini(OFF_POLICY_INI.format(algo=algo, budget=0.0015, saveeach=60))
+    text = OFF_POLICY_INI.format(algo=algo, budget=0.0015, saveeach=60)
+    ini = write_ini(text.replace("pepisodes = 2", "pepisodes = 1"))
     proc = es("-f", ini, "-s", 1, "-o", tmp_path)
     assert proc.returncode == 0, proc.stderr
-    assert np.isfinite(read_stat(str(tmp_path / "statS1.npy"))[:, 2]).all()
+    stat = read_stat(str(tmp_path / "statS1.npy"))
+    assert np.isfinite(stat[:, 2]).all()
+    # The replay is the post-evaluation episode (seed + 100000) that made the model the
+    # best one: the same return.
     replay = es("-f", ini, "-s", 1, "-t", tmp_path / "bestgS1.zip")
-    assert replay.returncode == 0 and "Average Fitness" in replay.stdout
+    assert replay.returncode == 0, replay.stderr
+    fits = [float(x) for x in re.findall(r"^Trial \d+ Fit (\S+)", replay.stdout, re.M)]
+    assert fits == [pytest.approx(stat[-1, 2], abs=1e-3)]
 
 
 def kill_when(cmd, ready, timeout=300):
@@ -322,12 +349,14 @@ def test_td3_resumes_with_its_replay_buffer(write_ini, tmp_path):
         assert result.steps >= 2000
     finally:
         second.close()
-    with pytest.raises(InputError):  # another seed's checkpoint is not this run's
-        other = rl.RLRun(config, 5, str(tmp_path), rl.EnvProcesses(False, 1), None)
-        try:
+    # Another seed's checkpoint is not this run's.
+    shutil.copyfile(tmp_path / "checkpointS1.zip", tmp_path / "checkpointS5.zip")
+    other = rl.RLRun(config, 5, str(tmp_path), rl.EnvProcesses(False, 1), None)
+    try:
+        with pytest.raises(InputError, match="written for seed 1, not 5"):
             other.resume()
-        finally:
-            other.close()
+    finally:
+        other.close()
 
 
 def test_analysis_handles_es_and_ppo_folders_side_by_side(
@@ -355,19 +384,6 @@ def test_analysis_handles_es_and_ppo_folders_side_by_side(
     )
     assert cmp.returncode == 0, cmp.stderr
     assert "es vs ppo" in cmp.stdout and (tmp_path / "cmp_box_fitness.png").exists()
-
-
-def test_without_the_rl_extra_the_error_says_what_to_install(write_ini, ppo_ini, es, tmp_path):
-    # stable-baselines3 made unimportable in the child process, as on a machine without it.
-    hide = tmp_path / "hide"
-    hide.mkdir()
-    (hide / "sitecustomize.py").write_text("import sys\nsys.modules['stable_baselines3'] = None\n")
-    proc = es(
-        "-f", write_ini(ppo_ini(0.01)), "-o", tmp_path / "out", env_extra={"PYTHONPATH": str(hide)}
-    )
-    assert proc.returncode == 2, proc.stderr
-    assert "the rl extra" in proc.stderr and "pip install" in proc.stderr
-    assert "Traceback" not in proc.stderr
 
 
 BROKEN_ENV = '''

@@ -63,19 +63,59 @@ def test_the_package_has_no_import_cycle():
     assert not cycles, cycles
 
 
-def test_the_analysis_imports_no_training_code_and_no_network():
+def all_imports(path):
+    """Every module ``path`` imports, at the top or inside functions, as absolute names."""
+    name = module_name(path)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            base = (
+                package.split(".")[: len(package.split(".")) - node.level + 1] if node.level else []
+            )
+            target = ".".join(base + ([node.module] if node.module else []))
+            found.add(target)
+            found.update(f"{target}.{alias.name}" for alias in node.names)
+        elif isinstance(node, ast.Import):
+            found.update(a.name for a in node.names)
+    return found
+
+
+def implementation_modules():
+    """The modules that train (the registry's implementations, the optimiser, the network,
+    MPI), whatever they are called."""
+    from evorobotpy2.algorithms import ALGORITHMS
+
+    modules = {spec.implementation_path.split(":")[0] for spec in ALGORITHMS.values()}
+    return modules | {"evorobotpy2.algorithms.openaies", "evorobotpy2.net", "evorobotpy2.mpi"}
+
+
+def test_the_analysis_loads_no_optimiser_training_loop_or_cython_module():
     code = (
-        "import sys, evorobotpy2.analysis, evorobotpy2.experiments\n"
-        "heavy = ['evorobotpy2.net', 'evorobotpy2.evolution', 'evorobotpy2.rl', "
-        "'evorobotpy2.mpi', 'evorobotpy2.algorithms.openaies.OpenAIES', 'torch', "
-        "'stable_baselines3', 'mpi4py']\n"
-        "print([m for m in heavy if m in sys.modules])\n"
+        "import sys, evorobotpy2.analysis, evorobotpy2.experiments, evorobotpy2.schedulers\n"
+        "print(sorted(m for m in sys.modules if m.startswith('evorobotpy2')))\n"
+        "print(sorted(m for m in ('torch', 'stable_baselines3', 'mpi4py') if m in sys.modules))\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]"
+    loaded, heavy = (ast.literal_eval(line) for line in out.stdout.splitlines())
+    assert "evorobotpy2.analysis" in loaded  # the check sees what was imported
+    assert not set(loaded) & implementation_modules(), sorted(
+        set(loaded) & implementation_modules()
+    )
+    assert heavy == []
 
 
-def test_the_command_line_does_not_branch_on_the_algorithm():
-    source = (PACKAGE / "cli.py").read_text()
-    for word in ("PPO", "TD3", "SAC", "OpenAI-ES", "family", "rl.", "evolution", "mpi"):
-        assert word not in source, word
+def test_the_command_line_imports_no_algorithm_and_compares_no_algorithm_name():
+    from evorobotpy2.algorithms import ALGORITHMS
+
+    for cli in ("cli.py", "cli_analysis.py"):
+        imported = all_imports(PACKAGE / cli)
+        assert not imported & implementation_modules(), (cli, imported & implementation_modules())
+    names = {n.lower() for s in ALGORITHMS.values() for n in (s.name, *s.aliases)}
+    tree = ast.parse((PACKAGE / "cli.py").read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Compare):
+            for side in [node.left, *node.comparators]:
+                for c in ast.walk(side):
+                    if isinstance(c, ast.Constant) and isinstance(c.value, str):
+                        assert c.value.lower() not in names, ast.unparse(node)

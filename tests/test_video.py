@@ -30,6 +30,7 @@ def assert_moving_frames(frames, size):
     assert first.std() > 5  # not a blank frame
 
 
+@pytest.mark.video
 @pytest.mark.slow
 def test_video_of_an_evorobotpy2_genotype_is_its_replay(es, tmp_path):
     ini, genotype = REPLAY / "hopper_det.ini", REPLAY / "hopper_v5_bestgS1.npy"
@@ -73,6 +74,7 @@ def test_the_camera_draws_the_floor_as_pybullet_does():
         env.close()
 
 
+@pytest.mark.video
 @pytest.mark.parametrize(
     "env_id,size",
     [("BipedalWalkerHardcore-v5", (640, 426)), ("SlimeVolley-v0", (640, 266))],
@@ -94,6 +96,7 @@ def test_videos_of_other_environments_keep_their_aspect(write_ini, es, tmp_path,
     assert_moving_frames(frames, size)
 
 
+@pytest.mark.video
 @pytest.mark.rl
 def test_video_of_an_rl_model_and_a_gif(ppo_run, es, tmp_path):
     run, ini, _ = ppo_run
@@ -107,6 +110,7 @@ def test_video_of_an_rl_model_and_a_gif(ppo_run, es, tmp_path):
     assert_moving_frames(frames, (frames[0].shape[1], frames[0].shape[0]))
 
 
+@pytest.mark.video
 def test_bad_video_requests_fail_before_the_replay(es, tmp_path):
     ini, genotype = REPLAY / "hopper_det.ini", REPLAY / "hopper_v5_bestgS1.npy"
     (tmp_path / "plain").write_text("a file")
@@ -138,6 +142,7 @@ def test_an_environment_without_frames_is_bad_input(write_ini, tmp_path):
         del gym.registry["BlindForVideoTest-v0"]
 
 
+@pytest.mark.video
 @pytest.mark.slow
 def test_study_videos_pick_the_median_replication_and_make_a_montage(
     two_conditions, run_bin, tmp_path
