@@ -61,6 +61,17 @@ def folder_ini(config: Any, folder: str) -> str:
     return present[0] if present else os.path.join(folder, os.path.basename(config.path))
 
 
+def keep_ini_copy(config: Any, outdir: str) -> str:
+    """Leave a copy of the ini beside the runs (replays and the analysis read it there), in
+    the one place :func:`folder_ini` allows; return its path."""
+    import shutil
+
+    target = folder_ini(config, outdir)
+    if not (os.path.exists(target) and os.path.samefile(target, config.path)):
+        shutil.copyfile(config.path, target)
+    return target
+
+
 def defaults(config: Any) -> dict[str, dict[str, Any]]:
     """The default of every setting of ``config``'s sections."""
     import dataclasses

@@ -7,7 +7,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
-import shutil
 import sys
 import traceback
 from collections.abc import Callable, Sequence
@@ -131,6 +130,7 @@ def es_main(argv: Sequence[str] | None = None) -> int:
 
 def _es(args: argparse.Namespace, argv: list[str]) -> int:
     from .algorithms import Helper
+    from .checkpoint import keep_ini_copy
     from .config import load_config
     from .results import FolderLock
 
@@ -198,16 +198,6 @@ def _replay(args: argparse.Namespace, path: str) -> int:
     else:
         replay(config, args.seed, path, render=args.render)
     return EXIT_OK
-
-
-def keep_ini_copy(config, outdir: str) -> None:
-    """Leave a copy of the ini beside the runs (replays and the analysis read it there); a
-    folder holds the runs of one configuration (:func:`evorobotpy2.checkpoint.folder_ini`)."""
-    from .checkpoint import folder_ini
-
-    target = folder_ini(config, outdir)
-    if not (os.path.exists(target) and os.path.samefile(target, config.path)):
-        shutil.copyfile(config.path, target)
 
 
 def header(config, seed: int) -> str:
