@@ -10,7 +10,8 @@ before and after the speedups that keep their numbers (``[ALGO] speedups = 0`` a
 torch's foreach Adam, no argument validation in torch's distributions), one after the
 other in the same run, and the script checks that both give the same statS.
 
-    python bench/bench_costs.py [SCALE]     (default 1: 100k steps for ES, 30k for RL)
+    python bench/bench_costs.py [SCALE] [--csv docs/data/costs.csv]
+                                            (default 1: 100k steps for ES, 30k for RL)
 """
 
 import os
@@ -41,7 +42,13 @@ RUNS = {
 
 
 def main():
-    scale = float(sys.argv[1]) if len(sys.argv) > 1 else 1.0
+    args = sys.argv[1:]
+    csv_path = None
+    if "--csv" in args:
+        at = args.index("--csv")
+        csv_path = args[at + 1]
+        del args[at : at + 2]
+    scale = float(args[0]) if args else 1.0
     print(machine_line())
     rows, stats = [], {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -79,6 +86,11 @@ def main():
         per = 1e6 / steps
         print(f"{name:11s} {wall * per:10.0f} {cpu * per:10.0f}   {wall / steps / base:8.1f}x")
     timing = {name: wall / steps for name, steps, wall, _ in rows}
+    if csv_path:
+        with open(csv_path, "w") as fh:
+            fh.write("algorithm,seconds_per_million_steps,cpu_seconds_per_million_steps\n")
+            for name, steps, wall, cpu in rows:
+                fh.write(f"{name},{wall * 1e6 / steps:.1f},{cpu * 1e6 / steps:.1f}\n")
     for algo in ("PPO", "SAC"):
         same = (stats[algo] == stats[f"{algo} before"]).all()
         print(

@@ -1,0 +1,755 @@
+"""docs/results.md's tables, computed from the data the project's runs left in ``docs/data``:
+the study's claims as data (:data:`CLAIMS`), one rule that turns a measurement into a
+verdict (:func:`verdict`), and the per-replication tables of each figure.
+
+The page's generated parts sit between ``<!-- generated: NAME -->`` and ``<!-- end: NAME
+-->`` markers; ``python -m evorobotpy2.resultspage --update docs/results.md`` rewrites
+them from ``docs/data`` (and ``--check`` fails when the page is not current), so that no
+number on the page is copied by hand.
+
+Evidence kinds: a two-sided Wilcoxon rank-sum (Mann-Whitney U) test on one value per
+replication; a two-sided Fisher exact test of the proportions of replications that show a
+behaviour; the readings protocol's learning test (docs/reproduce.md); a cost measurement
+(a ratio, no test).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import re
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .analysis import describe, per_replication, read_csv
+from .errors import InputError
+
+ALPHA = 0.05
+
+# Behaviour of a locomotor replication's best agent, from its post-evaluation means: the
+# episodes are 1000 steps unless the robot falls.
+FULL_EPISODE = 1000
+STILL_METRES = 1.0
+
+
+def behaviour(distance: float, steps: float) -> str:
+    """stands: less than 1 m and the whole 1000 steps; falls: less than 1 m and the episode
+    ended early (a fall); moves: 1 m or more."""
+    if distance >= STILL_METRES:
+        return "moves"
+    return "stands" if steps >= FULL_EPISODE else "falls"
+
+
+# ---------------------------------------------------------------------- the rule
+def verdict(kind: str, direction: bool | None, p: float | None) -> str:
+    """The page's one rule: a claim holds here when the measurement goes the study's way
+    and its test gives p < 0.05; the same direction without significance is "direction
+    only". A cost measurement (no test) holds when its ratio goes the study's way."""
+    if direction is None:
+        return "not measured"
+    if not direction:
+        return "no (the other way)"
+    if kind == "cost":
+        return "yes"
+    if p is None or not math.isfinite(p):
+        return "direction only (no test possible)"
+    return "yes" if p < ALPHA else "no, direction only"
+
+
+@dataclass(frozen=True)
+class Measurement:
+    text: str  # what was measured, with n and p
+    direction: bool | None
+    p: float | None
+    evidence: str
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One of the study's claims and how this project measures it."""
+
+    figure: str
+    claim: str  # in our words
+    reported: str  # what the study reports
+    measure: Callable[[str], Measurement]  # from the data folder
+    budget: str
+
+    def row(self, data: str) -> list[str]:
+        m = self.measure(data)
+        return [
+            self.claim,
+            self.figure,
+            self.reported,
+            m.text,
+            self.budget,
+            m.evidence,
+            verdict(_kind(m.evidence), m.direction, m.p),
+        ]
+
+
+def _kind(evidence: str) -> str:
+    return "cost" if evidence.startswith("cost") else "test"
+
+
+# ---------------------------------------------------------------------- measurements
+def _groups(data: str, csv: str, column: str) -> dict[str, list[float]] | None:
+    path = os.path.join(data, csv)
+    rows = read_csv(path)
+    return per_replication(rows, column) if rows else None
+
+
+def _fmt(x: float) -> str:
+    if not math.isfinite(x):
+        return "nan"
+    return f"{x:.2f}" if abs(x) < 100 else f"{x:.0f}"
+
+
+def _p(p: float) -> str:
+    return f"p = {p:.2g}" if p >= 0.001 else f"p = {p:.1e}"
+
+
+def rank_sum(csv: str, higher: str, lower: str, column: str, unit: str = "") -> Callable:
+    """``higher``'s replications above ``lower``'s (one value each: the mean of its
+    post-evaluation episodes), two-sided rank-sum test."""
+
+    def measure(data: str) -> Measurement:
+        from scipy.stats import mannwhitneyu
+
+        groups = _groups(data, csv, column)
+        if not groups or higher not in groups or lower not in groups:
+            return Measurement("not run", None, None, "rank-sum test")
+        a, b = groups[higher], groups[lower]
+        test = mannwhitneyu(a, b, alternative="two-sided")
+        da, db = describe(a), describe(b)
+        text = (
+            f"median {_fmt(da['median'])}{unit} ({higher}, n = {len(a)}) vs "
+            f"{_fmt(db['median'])}{unit} ({lower}, n = {len(b)}); {_p(float(test.pvalue))}"
+        )
+        # The direction of the test itself: U above its mean under no difference.
+        direction = bool(test.statistic > len(a) * len(b) / 2)
+        return Measurement(text, direction, float(test.pvalue), "rank-sum test")
+
+    return measure
+
+
+def replications(data: str, csv: str) -> dict[str, list[tuple[int, float, float]]]:
+    """condition -> [(seed, mean distance, mean steps)] of a locomotor panel."""
+    out: dict[str, dict[int, list[tuple[float, float]]]] = {}
+    for r in read_csv(os.path.join(data, csv)):
+        out.setdefault(r["condition"], {}).setdefault(int(r["seed"]), []).append(
+            (float(r["distance"]), float(r["steps"]))
+        )
+    return {
+        c: [
+            (s, float(np.mean([d for d, _ in v])), float(np.mean([n for _, n in v])))
+            for s, v in sorted(seeds.items())
+        ]
+        for c, seeds in out.items()
+    }
+
+
+def proportion(csv: str, more: str, fewer: str, what: str) -> Callable:
+    """``more``'s replications show behaviour ``what`` more often than ``fewer``'s,
+    two-sided Fisher exact test."""
+
+    def measure(data: str) -> Measurement:
+        from scipy.stats import fisher_exact
+
+        reps = replications(data, csv) if os.path.exists(os.path.join(data, csv)) else {}
+        if more not in reps or fewer not in reps:
+            return Measurement("not run", None, None, "proportion test (Fisher)")
+        ka = sum(behaviour(d, n) == what for _, d, n in reps[more])
+        kb = sum(behaviour(d, n) == what for _, d, n in reps[fewer])
+        na, nb = len(reps[more]), len(reps[fewer])
+        p = float(fisher_exact([[ka, na - ka], [kb, nb - kb]]).pvalue)
+        text = f"{what}: {ka} of {na} ({more}) vs {kb} of {nb} ({fewer}); {_p(p)}"
+        return Measurement(text, ka / na > kb / nb, p, "proportion test (Fisher)")
+
+    return measure
+
+
+def learns(csv: str, condition: str) -> Callable:
+    """The readings protocol's learning test on ``condition``'s learning table."""
+
+    def measure(data: str) -> Measurement:
+        from .analysis import learning_verdict
+
+        rows = [r for r in read_csv(os.path.join(data, csv)) if r["condition"] == condition]
+        if not rows:
+            return Measurement("not run", None, None, "learning test")
+        best = read_csv(os.path.join(data, csv.replace("_learning.csv", "_posteval.csv")))
+        initial = read_csv(os.path.join(data, csv.replace("_learning.csv", "_initial.csv")))
+        v = learning_verdict(rows, best, initial)
+        text = (
+            f"last 20 generations above the first 20 in {v.improved} of {v.seeds} seeds; "
+            f"best agents {v.best_minus_initial:+.2f} points per game over the initial "
+            f"networks, one-sided {_p(v.p_games)}"
+        )
+        # Both parts of the protocol: the generations (2 of 3, or two thirds) and the games.
+        ok = 3 * v.improved >= 2 * v.seeds
+        return Measurement(text, v.best_minus_initial > 0 and ok, v.p_games, "learning test")
+
+    return measure
+
+
+def cost(csv: str, cheaper: str, dearer: Sequence[str]) -> Callable:
+    """Seconds per million steps from bench_costs (a CSV: algorithm, seconds)."""
+
+    def measure(data: str) -> Measurement:
+        rows = {
+            r["algorithm"]: float(r["seconds_per_million_steps"])
+            for r in read_csv(os.path.join(data, csv))
+        }
+        if cheaper not in rows or not all(d in rows for d in dearer):
+            return Measurement("not measured", None, None, "cost measurement")
+        ratios = ", ".join(f"{d} {rows[d] / rows[cheaper]:.0f}x" for d in dearer)
+        text = f"seconds per million Hopper steps, one core: {ratios} those of {cheaper}"
+        return Measurement(
+            text, all(rows[d] > rows[cheaper] for d in dearer), None, "cost measurement"
+        )
+
+    return measure
+
+
+# ---------------------------------------------------------------------- the claims
+TWO_M = "2·10⁶ steps"
+TEN_M = "10⁷ steps"
+
+CLAIMS: list[Claim] = [
+    Claim(
+        "3-4",
+        "With the upright bonus, OpenAI-ES Hopper agents stand still",
+        "ES avoids falling by standing still with the incentive",
+        proportion("figures34_hopper_posteval.csv", "OpenAI-ES v0", "OpenAI-ES v5", "stands"),
+        TWO_M,
+    ),
+    Claim(
+        "3-4",
+        "Without the bonus, OpenAI-ES Hopper agents travel farther",
+        "ES develops walking without the incentive",
+        rank_sum("figures34_hopper_posteval.csv", "OpenAI-ES v5", "OpenAI-ES v0", "distance", " m"),
+        TWO_M,
+    ),
+    Claim(
+        "3-4",
+        "With the upright bonus, OpenAI-ES Walker2D agents stand still",
+        "as for Hopper",
+        proportion("figures34_walker2d_posteval.csv", "OpenAI-ES v0", "OpenAI-ES v5", "stands"),
+        TWO_M,
+    ),
+    Claim(
+        "3-4",
+        "Without the bonus, OpenAI-ES Walker2D agents travel farther",
+        "as for Hopper",
+        rank_sum(
+            "figures34_walker2d_posteval.csv", "OpenAI-ES v5", "OpenAI-ES v0", "distance", " m"
+        ),
+        TWO_M,
+    ),
+    Claim(
+        "3",
+        "Without the bonus, OpenAI-ES Hopper agents travel farther than PPO's",
+        "PPO agents fall after a few steps without the incentive",
+        rank_sum("figures34_hopper_posteval.csv", "OpenAI-ES v5", "PPO v5", "distance", " m"),
+        TWO_M,
+    ),
+    Claim(
+        "3-4",
+        "PPO Hopper agents travel farther with the bonus than without",
+        "PPO benefits from the incentive",
+        rank_sum("figures34_hopper_posteval.csv", "PPO v0", "PPO v5", "distance", " m"),
+        TWO_M,
+    ),
+    Claim(
+        "2",
+        "Small action noise (0.01) beats a deterministic policy, Hopper",
+        "p < 0.001",
+        rank_sum("figure2_hopper_posteval.csv", "gaussian 0.01", "deterministic", "fitness"),
+        TWO_M,
+    ),
+    Claim(
+        "2",
+        "A diagonal gaussian policy is worse than a deterministic one, Hopper",
+        "p < 0.001",
+        rank_sum("figure2_hopper_posteval.csv", "deterministic", "diagonal gaussian", "fitness"),
+        TWO_M,
+    ),
+    Claim(
+        "2",
+        "Small action noise (0.01) does as well as a deterministic policy, Walker2D",
+        "p > 0.05 (no difference)",
+        rank_sum("figure2_walker2d_posteval.csv", "gaussian 0.01", "deterministic", "fitness"),
+        TWO_M,
+    ),
+    Claim(
+        "2",
+        "A diagonal gaussian policy is worse than a deterministic one, Walker2D",
+        "p < 0.001",
+        rank_sum("figure2_walker2d_posteval.csv", "deterministic", "diagonal gaussian", "fitness"),
+        TWO_M,
+    ),
+    Claim(
+        "5",
+        "Standard OpenAI-ES learns the symmetrical Slime Volley",
+        "ES solves the symmetrical version (figure 5, bottom)",
+        learns("figure5_symmetrical_learning.csv", "OpenAI-ES"),
+        TEN_M,
+    ),
+    Claim(
+        "5",
+        "Standard OpenAI-ES does better on the symmetrical game than on the standard one",
+        "ES fails on the standard game (figure 5, top), solves the symmetrical one",
+        rank_sum("figure5_games_posteval.csv", "symmetrical", "standard", "fitness"),
+        TEN_M,
+    ),
+    Claim(
+        "6",
+        "Super-symmetric OpenAI-ES beats standard OpenAI-ES on the symmetrical game",
+        "p < 0.01",
+        rank_sum("figure6_symmetrical_posteval.csv", "super-symmetric", "standard", "fitness"),
+        TEN_M,
+    ),
+    Claim(
+        "2 (section)",
+        "OpenAI-ES costs less per step than PPO, TD3 and SAC",
+        "ES is cheaper and parallelises better",
+        cost("costs.csv", "OpenAI-ES", ("PPO", "TD3", "SAC")),
+        "bench_costs",
+    ),
+]
+
+CLAIMS_HEADER = [
+    "claim",
+    "figure",
+    "the study reports",
+    "measured here",
+    "budget",
+    "evidence",
+    "holds here?",
+]
+
+
+def markdown(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    lines = [" | ".join(header), " | ".join("---" for _ in header)]
+    lines += [" | ".join(str(c).replace("|", "\\|") for c in row) for row in rows]
+    return "\n".join(lines)
+
+
+def claims_table(data: str, claims: Sequence[Claim] = CLAIMS) -> str:
+    return markdown(CLAIMS_HEADER, [c.row(data) for c in claims])
+
+
+# ---------------------------------------------------------------------- per-figure tables
+def summary_table(data: str, csv: str, column: str, unit: str = "") -> str:
+    """Per condition: n, median, IQR, mean and every replication's value (seed order)."""
+    rows = read_csv(os.path.join(data, csv))
+    if not rows:
+        return "(not run)"
+    groups = per_replication(rows, column)
+    seeds = {c: sorted({int(r["seed"]) for r in rows if r["condition"] == c}) for c in groups}
+    out = []
+    for c, values in groups.items():
+        d = describe(values)
+        each = ", ".join(f"{v:.1f}" for v in values)
+        out.append(
+            [
+                c,
+                d["n"],
+                _fmt(d["median"]) + unit,
+                _fmt(d["iqr"]),
+                _fmt(d["mean"]),
+                f"{_seeds(seeds[c])}: {each}",
+            ]
+        )
+    return markdown(["condition", "n", "median", "IQR", "mean", "per replication (seeds)"], out)
+
+
+def _seeds(seeds: Sequence[int]) -> str:
+    if seeds == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}-{seeds[-1]}"
+    return ",".join(map(str, seeds))
+
+
+def tests_table(data: str, csv: str, column: str) -> str:
+    from .analysis import rank_sum_tests
+
+    rows = read_csv(os.path.join(data, csv))
+    if not rows:
+        return "(not run)"
+    tests = rank_sum_tests(per_replication(rows, column))
+    return markdown(
+        ["comparison", "U", "p (two-sided rank-sum)"],
+        [[f"{t.a} vs {t.b}", f"{t.statistic:.1f}", f"{t.pvalue:.2g}"] for t in tests],
+    )
+
+
+def behaviour_table(data: str, csv: str) -> str:
+    """Each replication's distance, episode length and behaviour, by the rule above."""
+    reps = replications(data, csv) if os.path.exists(os.path.join(data, csv)) else {}
+    if not reps:
+        return "(not run)"
+    out = []
+    for c, values in reps.items():
+        kinds = [behaviour(d, n) for _, d, n in values]
+        counts = ", ".join(
+            f"{k} {kinds.count(k)}" for k in ("moves", "stands", "falls") if kinds.count(k)
+        )
+        each = "; ".join(f"{s}: {d:.1f} m, {n:.0f} steps" for s, d, n in values)
+        out.append([c, len(values), counts, each])
+    return markdown(["condition", "n", "behaviour", "per replication (seed: distance, steps)"], out)
+
+
+def learning_table(data: str, csv: str) -> str:
+    rows = read_csv(os.path.join(data, csv))
+    if not rows:
+        return "(not run)"
+    out = [
+        [
+            r["condition"],
+            r["seed"],
+            r["generations"],
+            _fmt(float(r["first"])),
+            _fmt(float(r["last"])),
+            f"{float(r['p_generations']):.2g}",
+            _fmt(float(r["best_score"])),
+            _fmt(float(r["initial_score"])),
+            f"{float(r['p_games']):.2g}",
+        ]
+        for r in rows
+    ]
+    header = [
+        "condition",
+        "seed",
+        "generations",
+        "population mean, first 20",
+        "last 20",
+        "p (last > first)",
+        "best agent, 50 games",
+        "initial network",
+        "p (best > initial)",
+    ]
+    return markdown(header, out)
+
+
+READINGS = (
+    ("game_lives", "game, lives"),
+    ("survival_lives", "survival, lives"),
+    ("game_time", "game, time"),
+)
+
+
+def readings_table(data: str) -> str:
+    """The sweep's cells: per reading and variant, the learning test's parts and the
+    50-game scores; the protocol's verdict on standard OpenAI-ES, and the choice."""
+    from scipy.stats import mannwhitneyu
+
+    from .analysis import learning_verdict
+
+    out, chosen = [], False
+    for reading, shown in READINGS:
+        base = os.path.join(data, f"readings_{reading}")
+        learning = read_csv(base + "_learning.csv")
+        if not learning:
+            out.append([shown, "", "not run", "", "", "", "", ""])
+            continue
+        best, initial = read_csv(base + "_posteval.csv"), read_csv(base + "_initial.csv")
+        groups = per_replication(best, "fitness")
+        for variant in ("standard", "super-symmetric"):
+            rows = [r for r in learning if r["condition"] == variant]
+            v = learning_verdict(rows, best, initial)
+            pick = ""
+            if variant == "standard":
+                pick = "chosen" if v.learns and not chosen else ""
+                chosen = chosen or v.learns
+            scores = ", ".join(f"{x:.2f}" for x in groups.get(variant, []))
+            out.append(
+                [
+                    shown,
+                    variant,
+                    f"{v.improved} of {v.seeds} (untested: {v.improved_bare})",
+                    f"{v.best_minus_initial:+.2f}",
+                    f"{v.p_games:.2g}",
+                    scores,
+                    ("qualifies" if v.learns else "does not qualify")
+                    if variant == "standard"
+                    else ("learns" if v.learns else "does not learn"),
+                    pick,
+                ]
+            )
+        a, b = groups.get("super-symmetric", []), groups.get("standard", [])
+        if a and b:
+            p = float(mannwhitneyu(a, b, alternative="two-sided").pvalue)
+            out.append(
+                [
+                    shown,
+                    "super-symmetric vs standard",
+                    "",
+                    "",
+                    "",
+                    f"rank-sum on the 50-game scores: {_p(p)}",
+                    "",
+                    "",
+                ]
+            )
+    header = [
+        "reading (reward, ending)",
+        "OpenAI-ES",
+        "seeds whose last 20 generations are above the first 20 (p < 0.05)",
+        "best agents minus initial networks (points per game)",
+        "one-sided p (150 vs 150 games)",
+        "best agents' 50-game scores (seeds 1-3)",
+        "the protocol says",
+        "choice",
+    ]
+    return markdown(header, out)
+
+
+# What each generated block holds: NAME -> function of the data folder.
+BLOCKS: dict[str, Callable[[str], str]] = {
+    "claims": claims_table,
+}
+
+
+def register_tables() -> None:
+    """The per-figure blocks (their names say the CSV and the column)."""
+    for name, csv, column, unit in (
+        ("figures34_hopper", "figures34_hopper_posteval.csv", "distance", " m"),
+        ("figures34_walker2d", "figures34_walker2d_posteval.csv", "distance", " m"),
+        ("figure2_hopper", "figure2_hopper_posteval.csv", "fitness", ""),
+        ("figure2_walker2d", "figure2_walker2d_posteval.csv", "fitness", ""),
+        ("figure6", "figure6_symmetrical_posteval.csv", "fitness", ""),
+        ("figure5_games", "figure5_games_posteval.csv", "fitness", ""),
+        ("figure5_ppo", "figure5_ppo_posteval.csv", "fitness", ""),
+    ):
+        BLOCKS[f"{name}_summary"] = lambda d, csv=csv, column=column, unit=unit: summary_table(
+            d, csv, column, unit
+        )
+        BLOCKS[f"{name}_tests"] = lambda d, csv=csv, column=column: tests_table(d, csv, column)
+    for name in ("figures34_hopper", "figures34_walker2d"):
+        BLOCKS[f"{name}_behaviour"] = lambda d, name=name: behaviour_table(
+            d, f"{name}_posteval.csv"
+        )
+    for name in ("figure6_symmetrical", "figure5_symmetrical", "figure5_standard"):
+        BLOCKS[f"{name}_learning"] = lambda d, name=name: learning_table(d, f"{name}_learning.csv")
+    BLOCKS["readings"] = readings_table
+    for reading in ("game_lives", "survival_lives", "game_time"):
+        BLOCKS[f"readings_{reading}_learning"] = lambda d, r=reading: learning_table(
+            d, f"readings_{r}_learning.csv"
+        )
+
+
+register_tables()
+
+
+# ---------------------------------------------------------------------- the data
+@dataclass(frozen=True)
+class Dataset:
+    """A CSV of docs/data: the post-evaluation rows of some condition folders, relabelled
+    (and, with ``learning``, their initial networks' rows and their learning table)."""
+
+    episodes: int
+    conditions: tuple[tuple[str, str], ...]  # (label on the page, condition folder name)
+    learning: bool = False
+
+
+def _pairs(**labels: str) -> tuple[tuple[str, str], ...]:
+    return tuple(labels.items())
+
+
+def _slime(suffix: str) -> dict[str, Dataset]:
+    """Figures 5-6's data under a reading (folder suffix: "", "_survival", "_time")."""
+    s = suffix
+    return {
+        "figure6_symmetrical": Dataset(
+            50,
+            (
+                ("standard", f"slimevolley_symmetric_standard_es{s}"),
+                ("super-symmetric", f"slimevolley_symmetric_supersymmetric_es{s}"),
+            ),
+            learning=True,
+        ),
+        "figure5_symmetrical": Dataset(
+            50, (("OpenAI-ES", f"slimevolley_symmetric_standard_es{s}"),), learning=True
+        ),
+        "figure5_standard": Dataset(
+            50, (("OpenAI-ES", f"slimevolley_standard_es{s}"),), learning=True
+        ),
+        "figure5_games": Dataset(
+            50,
+            (
+                ("symmetrical", f"slimevolley_symmetric_standard_es{s}"),
+                ("standard", f"slimevolley_standard_es{s}"),
+            ),
+        ),
+        "figure5_ppo": Dataset(
+            50,
+            (
+                ("PPO, symmetrical", f"slimevolley_symmetric_ppo{s}"),
+                ("PPO, standard", f"slimevolley_ppo{s}"),
+            ),
+        ),
+    }
+
+
+def datasets(slime_suffix: str = "") -> dict[str, Dataset]:
+    out = {
+        "figures34_hopper": Dataset(
+            5,
+            (
+                ("OpenAI-ES v5", "hopper_v5"),
+                ("OpenAI-ES v0", "hopper_v0"),
+                ("PPO v5", "hopper_v5_ppo"),
+                ("PPO v0", "hopper_v0_ppo"),
+            ),
+        ),
+        "figures34_walker2d": Dataset(
+            5, (("OpenAI-ES v5", "walker2d_v5"), ("OpenAI-ES v0", "walker2d_v0"))
+        ),
+        "figure2_hopper": Dataset(
+            5,
+            (
+                ("deterministic", "hopper_v5"),
+                ("gaussian 0.01", "hopper_noise1"),
+                ("diagonal gaussian", "hopper_noise2"),
+            ),
+        ),
+        "figure2_walker2d": Dataset(
+            5,
+            (
+                ("deterministic", "walker2d_v5"),
+                ("gaussian 0.01", "walker2d_noise1"),
+                ("diagonal gaussian", "walker2d_noise2"),
+            ),
+        ),
+    }
+    for reading, suffix in (
+        ("game_lives", ""),
+        ("survival_lives", "_survival"),
+        ("game_time", "_time"),
+    ):
+        out[f"readings_{reading}"] = Dataset(
+            50,
+            (
+                ("standard", f"slimevolley_symmetric_standard_es{suffix}"),
+                ("super-symmetric", f"slimevolley_symmetric_supersymmetric_es{suffix}"),
+            ),
+            learning=True,
+        )
+    out.update(_slime(slime_suffix))
+    return out
+
+
+def collect(
+    roots: Sequence[str],
+    data: str,
+    slime_suffix: str = "",
+    seeds: dict[str, Sequence[int]] | None = None,
+) -> list[str]:
+    """Write docs/data's CSVs from the run folders under ``roots`` (a dataset whose folders
+    are not all there is skipped); ``seeds`` keeps those replications of a dataset only
+    (the readings sweep: seeds 1-3 of folders figure 6 extends). Returns the files."""
+    from .analysis import CSV_FIELDS, LEARNING_FIELDS, learning_rows, write_csv
+
+    def find(name: str) -> str | None:
+        hits = [os.path.join(r, name) for r in roots if os.path.isdir(os.path.join(r, name))]
+        return hits[0] if hits else None
+
+    os.makedirs(data, exist_ok=True)
+    written = []
+    for name, ds in datasets(slime_suffix).items():
+        folders = [(label, find(cond)) for label, cond in ds.conditions]
+        if any(
+            f is None or not os.path.exists(os.path.join(f, f"posteval_e{ds.episodes}.csv"))
+            for _, f in folders
+        ):
+            continue
+        keep = set((seeds or {}).get(name, ())) or None
+        best, initial, learning = [], [], []
+        for label, folder in folders:
+            rows = [
+                {**r, "condition": label}
+                for r in read_csv(os.path.join(folder, f"posteval_e{ds.episodes}.csv"))
+                if keep is None or int(r["seed"]) in keep
+            ]
+            best += rows
+            if ds.learning:
+                init = [
+                    {**r, "condition": label}
+                    for r in read_csv(os.path.join(folder, f"posteval_init_e{ds.episodes}.csv"))
+                    if keep is None or int(r["seed"]) in keep
+                ]
+                initial += init
+                run_seeds = sorted({int(r["seed"]) for r in rows})
+                learning += learning_rows(folder, label, run_seeds, rows, init)
+        files = {f"{name}_posteval.csv": (best, CSV_FIELDS)}
+        if ds.learning:
+            files[f"{name}_initial.csv"] = (initial, CSV_FIELDS)
+            files[f"{name}_learning.csv"] = (learning, LEARNING_FIELDS)
+        for file, (rows, fields) in files.items():
+            path = os.path.join(data, file)
+            write_csv(path, rows, fields)
+            written.append(path)
+    return written
+
+
+MARKER = re.compile(r"<!-- generated: (\S+) -->\n.*?<!-- end: \1 -->", re.S)
+
+
+def render(page: str, data: str) -> str:
+    """``page`` with every generated block rewritten from ``data``."""
+
+    def block(m: re.Match) -> str:
+        name = m.group(1)
+        if name not in BLOCKS:
+            raise InputError(f"unknown generated block {name!r}; known: {', '.join(BLOCKS)}")
+        return f"<!-- generated: {name} -->\n{BLOCKS[name](data)}\n<!-- end: {name} -->"
+
+    return MARKER.sub(block, page)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(
+        prog="python -m evorobotpy2.resultspage", description=__doc__.splitlines()[0]
+    )
+    p.add_argument("page", help="the Markdown page (docs/results.md)")
+    p.add_argument("--data", default=None, help="the data folder (default: data/ beside the page)")
+    p.add_argument("--check", action="store_true", help="fail when the page is not current")
+    p.add_argument(
+        "--collect",
+        nargs="+",
+        metavar="ROOT",
+        help="first rewrite the data folder from these run roots",
+    )
+    p.add_argument("--slime", default="", help="folder suffix of the reading figures 5-6 ran under")
+    args = p.parse_args(argv)
+    data = args.data or os.path.join(os.path.dirname(os.path.abspath(args.page)), "data")
+    if args.collect:
+        for path in collect(
+            args.collect,
+            data,
+            args.slime,
+            {f"readings_{r}": (1, 2, 3) for r in ("game_lives", "survival_lives", "game_time")},
+        ):
+            print(f"wrote {path}")
+    with open(args.page) as fh:
+        page = fh.read()
+    new = render(page, data)
+    if args.check:
+        if new != page:
+            print(
+                f"{args.page} is not current: python -m evorobotpy2.resultspage {args.page}",
+                file=sys.stderr,
+            )
+            return 1
+        return 0
+    with open(args.page, "w") as fh:
+        fh.write(new)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
