@@ -65,8 +65,15 @@ SLIME_READINGS: dict[str, tuple[str, str]] = {
     "survival-lives": ("_survival", "reward=survival"),  # + 0.01 per step survived
     "game-time": ("_time", "ending=time"),  # the whole 3000 steps, lives restored
 }
-SLIME_EPISODES = 50  # post-evaluation games per agent (scores in steps of 0.02)
-SLIME_CURVES = ("bestgfit", "avgfit")
+# What every Slime Volley figure compares: the score of 50 post-evaluation games per agent
+# (in steps of 0.02), the best post-evaluated score and the population mean during
+# training, and whether each condition learns (the readings protocol's test).
+SLIME = {
+    "column": "fitness",
+    "episodes": 50,
+    "curves": ("bestgfit", "avgfit"),
+    "learning": True,
+}
 
 
 def _slime_figures(reading: str) -> list[Experiment]:
@@ -87,10 +94,7 @@ def _slime_figures(reading: str) -> list[Experiment]:
                     _study("slimevolley_symmetric_standard_es", "OpenAI-ES", reading),
                 ),
             },
-            column="fitness",
-            episodes=SLIME_EPISODES,
-            curves=SLIME_CURVES,
-            learning=True,
+            **SLIME,
         ),
         Experiment(
             "figure6" + suffix,
@@ -101,10 +105,7 @@ def _slime_figures(reading: str) -> list[Experiment]:
                     _study("slimevolley_symmetric_supersymmetric_es", "super-symmetric", reading),
                 )
             },
-            column="fitness",
-            episodes=SLIME_EPISODES,
-            curves=SLIME_CURVES,
-            learning=True,
+            **SLIME,
         ),
     ]
 
@@ -184,10 +185,7 @@ EXPERIMENTS: dict[str, Experiment] = {
                     _study("slimevolley_symmetric_supersymmetric_es_gamepairs", "super-symmetric"),
                 )
             },
-            column="fitness",
-            episodes=SLIME_EPISODES,
-            curves=SLIME_CURVES,
-            learning=True,
+            **SLIME,
         ),
         Experiment(
             "slime-readings",
@@ -201,12 +199,9 @@ EXPERIMENTS: dict[str, Experiment] = {
                 )
                 for reading in SLIME_READINGS
             },
-            column="fitness",
             replications=3,
-            episodes=SLIME_EPISODES,
-            curves=SLIME_CURVES,
-            learning=True,
             judged="standard",
+            **SLIME,
         ),
         *(e for r in list(SLIME_READINGS)[1:] for e in _slime_figures(r)),
     )
