@@ -32,6 +32,9 @@ def guarded(prog: str, main: Callable[[], int]) -> int:
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (| head): nothing more to say
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_OK
     except Exception as exc:  # one line, no traceback
         if not _speaks():
             return EXIT_BAD_INPUT if isinstance(exc, InputError) else EXIT_FAILURE
