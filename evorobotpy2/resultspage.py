@@ -508,9 +508,29 @@ def readings_table(data: str) -> str:
     return markdown(header, out)
 
 
+def costs_table(data: str) -> str:
+    """bench_costs's seconds per million Hopper steps, before and after the speedups."""
+    rows = read_csv(os.path.join(data, "costs.csv"))
+    if not rows:
+        return "(not measured)"
+    seconds = {r["algorithm"]: float(r["seconds_per_million_steps"]) for r in rows}
+    base = seconds["OpenAI-ES"]
+    out = [
+        [
+            r["algorithm"],
+            f"{float(r['seconds_per_million_steps']):.0f}",
+            f"{float(r['cpu_seconds_per_million_steps']):.0f}",
+            f"{float(r['seconds_per_million_steps']) / base:.1f}x",
+        ]
+        for r in rows
+    ]
+    return markdown(["algorithm", "seconds per million steps (wall)", "(CPU)", "x OpenAI-ES"], out)
+
+
 # What each generated block holds: NAME -> function of the data folder.
 BLOCKS: dict[str, Callable[[str], str]] = {
     "claims": claims_table,
+    "costs": costs_table,
 }
 
 
