@@ -18,6 +18,7 @@ from evorobotpy2 import analysis, experiments, runner
 from evorobotpy2.config import load_config
 
 HAS_SB3 = importlib.util.find_spec("stable_baselines3") is not None
+HAS_VIDEO = importlib.util.find_spec("imageio") is not None
 
 
 @pytest.mark.slow
@@ -186,7 +187,10 @@ def test_print_commands_give_every_replication_and_the_analysis(run_bin, tmp_pat
 def test_slurm_arrays_per_workers_rule_and_an_rl_task_that_trains(run_bin, tmp_path):
     out = tmp_path / "repro"
     args = ["figure3", "--only", "hopper_v5", "hopper_v5_ppo", "--seeds", "1-2", "-o", out]
-    args += ["--set", "maxmsteps=0.003", "-e", "2", "--videos", "--video-size", "320x240"]
+    args += ["--set", "maxmsteps=0.003", "-e", "2"]
+    # --videos needs the video extra here already (reproduce.py checks before any work).
+    videos = ["--videos", "--video-size", "320x240"] if HAS_VIDEO else []
+    args += videos
     args += ["--slurm", "--partition", "short", "--time", "02:00:00", "--cpus-per-task", "4"]
     proc = run_bin("reproduce.py", *args, "--account", "lab")
     assert proc.returncode == 0, proc.stderr
@@ -205,7 +209,9 @@ def test_slurm_arrays_per_workers_rule_and_an_rl_task_that_trains(run_bin, tmp_p
         assert str(experiments.INI_ROOT) not in text
         assert "exec python -m evorobotpy2 " in text
     forwarded = ["--seeds 1,2", "--only hopper_v5 hopper_v5_ppo", "--set maxmsteps=0.003"]
-    for flag in [*forwarded, "-e 2", "--videos", "--video-size 320x240", "--analysis-only"]:
+    if videos:
+        forwarded += ["--videos", "--video-size 320x240"]
+    for flag in [*forwarded, "-e 2", "--analysis-only"]:
         assert flag in after, flag
     for script in folder.glob("*"):
         assert subprocess.run(["bash", "-n", str(script)]).returncode == 0, script
