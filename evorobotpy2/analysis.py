@@ -305,6 +305,9 @@ LEARNING_FIELDS = (
     "best_score",
     "initial_score",
     "p_games",
+    "best_steps",
+    "initial_steps",
+    "p_steps",
 )
 
 
@@ -338,12 +341,16 @@ def learning_rows(
     and of the last ``window`` generations and the one-sided rank-sum p that the last are
     above the first; the mean post-evaluated ``column`` of its best agent (``best`` rows)
     and of its initial network (``initial`` rows, empty for algorithms without one), and
-    the one-sided p that the best agent's episodes are above the initial network's."""
+    the one-sided p that the best agent's episodes are above the initial network's; and
+    the same for the episodes' length in steps (reported beside the score: in Slime
+    Volley, how long the agent holds out in the standard game)."""
     avg = column_index("avgfit")
     best_by, init_by = (
         episodes_by_seed(best, label, column),
         episodes_by_seed(initial, label, column),
     )
+    best_steps = episodes_by_seed(best, label, "steps")
+    init_steps = episodes_by_seed(initial, label, "steps")
     out = []
     for seed in seeds:
         stat = read_stat(os.path.join(folder, f"statS{seed}.npy"))
@@ -351,6 +358,7 @@ def learning_rows(
         first, last = means[:window], means[-window:]
         enough = len(means) >= 2 * window
         b, i = best_by.get(seed, []), init_by.get(seed, [])
+        bs, ins = best_steps.get(seed, []), init_steps.get(seed, [])
         out.append(
             {
                 "condition": label,
@@ -362,6 +370,9 @@ def learning_rows(
                 "best_score": float(np.mean(b)) if b else math.nan,
                 "initial_score": float(np.mean(i)) if i else math.nan,
                 "p_games": one_sided_greater(b, i),
+                "best_steps": float(np.mean(bs)) if bs else math.nan,
+                "initial_steps": float(np.mean(ins)) if ins else math.nan,
+                "p_steps": one_sided_greater(bs, ins),
             }
         )
     return out

@@ -244,6 +244,13 @@ def video_main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--montage", action="store_true", help="also the conditions side by side")
     p.add_argument("--video-size", default="640x480", metavar="WxH", help="(640x480)")
     p.add_argument("-e", "--episodes", type=int, default=1, help="episodes in a video (1)")
+    p.add_argument(
+        "--post-episodes",
+        type=int,
+        default=5,
+        help="post-evaluation episodes the median is taken over (5; reuses the folder's "
+        "posteval_eK.csv, e.g. 50 for Slime Volley)",
+    )
     p.add_argument("-s", "--seed", type=int, default=1, help="replay seed, as es.py -s (1)")
     args = p.parse_args(argv)
     return guarded("video.py", lambda: _video(args))
@@ -253,6 +260,7 @@ def _video(args) -> int:
     from . import video
 
     _check_episodes(args.episodes)
+    _check_episodes(args.post_episodes)
     if args.metric not in analysis.CSV_FIELDS[3:]:
         raise InputError(f"--metric {args.metric}: one of {', '.join(analysis.CSV_FIELDS[3:])}")
     size = video.parse_size(args.video_size)
@@ -265,6 +273,7 @@ def _video(args) -> int:
         together=args.montage,
         size=size,
         episodes=args.episodes,
+        post_episodes=args.post_episodes,
         seed=args.seed,
         echo=lambda line: print(line, flush=True),
     )

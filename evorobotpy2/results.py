@@ -39,11 +39,20 @@ from .formatting import format_duration
 STAT_COLUMNS = ("steps", "bestfit", "bestgfit", "bestsam", "avgfit", "weightsize")
 
 
+def file_mode() -> int:
+    """The mode a new file gets from this process's umask (0644 under the usual 022)."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
 def write_atomic(path: str, write: Callable[[IO[bytes]], None]) -> None:
-    """Write ``path`` through ``write(fileobj)`` so that it appears whole or not at all."""
+    """Write ``path`` through ``write(fileobj)`` so that it appears whole or not at all,
+    with the permissions a plain ``open`` would give it (not mkstemp's private 0600)."""
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", dir=folder)
     try:
+        os.fchmod(fd, file_mode())
         with os.fdopen(fd, "wb") as fh:
             write(fh)
             fh.flush()

@@ -404,6 +404,8 @@ def behaviour_table(data: str, csv: str) -> str:
 
 
 def learning_table(data: str, csv: str) -> str:
+    """Each replication's learning test (docs/reproduce.md): its population means, its best
+    agent's and its initial network's standard-game score and game length."""
     rows = read_csv(os.path.join(data, csv))
     if not rows:
         return "(not run)"
@@ -418,6 +420,8 @@ def learning_table(data: str, csv: str) -> str:
             _fmt(float(r["best_score"])),
             _fmt(float(r["initial_score"])),
             f"{float(r['p_games']):.2g}",
+            f"{float(r['best_steps']):.0f} vs {float(r['initial_steps']):.0f}",
+            f"{float(r['p_steps']):.2g}",
         ]
         for r in rows
     ]
@@ -428,9 +432,11 @@ def learning_table(data: str, csv: str) -> str:
         "population mean, first 20",
         "last 20",
         "p (last > first)",
-        "best agent, 50 games",
-        "initial network",
+        "best agent's score, 50 games",
+        "initial network's",
         "p (best > initial)",
+        "game length, best vs initial (steps)",
+        "p (longer)",
     ]
     return markdown(header, out)
 
@@ -442,9 +448,21 @@ READINGS = (
 )
 
 
+def _length(best: Sequence[dict], initial: Sequence[dict], condition: str) -> str:
+    """Mean standard-game length of the best agents against the initial networks."""
+    from .analysis import one_sided_greater
+
+    b = [float(r["steps"]) for r in best if r["condition"] == condition]
+    i = [float(r["steps"]) for r in initial if r["condition"] == condition]
+    if not b or not i:
+        return ""
+    return f"{np.mean(b):.0f} vs {np.mean(i):.0f}; {_p(one_sided_greater(b, i))}"
+
+
 def readings_table(data: str) -> str:
-    """The sweep's cells: per reading and variant, the learning test's parts and the
-    50-game scores; the protocol's verdict on standard OpenAI-ES, and the choice."""
+    """The sweep's cells: per reading and variant, the learning test's parts, the game
+    length and the 50-game scores; the protocol's verdict on standard OpenAI-ES, the
+    choice, and the variants compared."""
     from scipy.stats import mannwhitneyu
 
     from .analysis import learning_verdict
@@ -454,53 +472,43 @@ def readings_table(data: str) -> str:
         base = os.path.join(data, f"readings_{reading}")
         learning = read_csv(base + "_learning.csv")
         if not learning:
-            out.append([shown, "", "not run", "", "", "", "", ""])
+            out.append([shown, "", "not run", "", "", "", "", "", ""])
             continue
         best, initial = read_csv(base + "_posteval.csv"), read_csv(base + "_initial.csv")
         groups = per_replication(best, "fitness")
         for variant in ("standard", "super-symmetric"):
-            rows = [r for r in learning if r["condition"] == variant]
-            v = learning_verdict(rows, best, initial)
-            pick = ""
+            v = learning_verdict([r for r in learning if r["condition"] == variant], best, initial)
             if variant == "standard":
+                says = "qualifies" if v.learns else "does not qualify"
                 pick = "chosen" if v.learns and not chosen else ""
                 chosen = chosen or v.learns
-            scores = ", ".join(f"{x:.2f}" for x in groups.get(variant, []))
+            else:
+                says, pick = ("learns" if v.learns else "does not learn"), ""
             out.append(
                 [
                     shown,
                     variant,
                     f"{v.improved} of {v.seeds} (untested: {v.improved_bare})",
-                    f"{v.best_minus_initial:+.2f}",
+                    f"{v.best_minus_initial:+.3f}",
                     f"{v.p_games:.2g}",
-                    scores,
-                    ("qualifies" if v.learns else "does not qualify")
-                    if variant == "standard"
-                    else ("learns" if v.learns else "does not learn"),
+                    _length(best, initial, variant),
+                    ", ".join(f"{x:.2f}" for x in groups.get(variant, [])),
+                    says,
                     pick,
                 ]
             )
         a, b = groups.get("super-symmetric", []), groups.get("standard", [])
         if a and b:
             p = float(mannwhitneyu(a, b, alternative="two-sided").pvalue)
-            out.append(
-                [
-                    shown,
-                    "super-symmetric vs standard",
-                    "",
-                    "",
-                    "",
-                    f"rank-sum on the 50-game scores: {_p(p)}",
-                    "",
-                    "",
-                ]
-            )
+            versus = f"rank-sum on the 50-game scores: {_p(p)}"
+            out.append([shown, "super-symmetric vs standard", "", "", "", "", versus, "", ""])
     header = [
         "reading (reward, ending)",
         "OpenAI-ES",
         "seeds whose last 20 generations are above the first 20 (p < 0.05)",
         "best agents minus initial networks (points per game)",
         "one-sided p (150 vs 150 games)",
+        "game length, best agents vs initial networks (steps)",
         "best agents' 50-game scores (seeds 1-3)",
         "the protocol says",
         "choice",

@@ -172,9 +172,9 @@ def fake_run(folder, seed, avgfit):
     save_npy(str(folder / f"statS{seed}.npy"), stat.ravel())
 
 
-def rows_of(label, scores):
+def rows_of(label, scores, steps=600):
     return [
-        {"condition": label, "seed": s, "episode": k, "fitness": v}
+        {"condition": label, "seed": s, "episode": k, "fitness": v, "steps": steps + 10 * k}
         for s, values in scores.items()
         for k, v in enumerate(values)
     ]
@@ -189,13 +189,16 @@ def test_learning_rows_and_the_protocols_verdict(tmp_path):
     fake_run(tmp_path, 3, flat)
     better = {s: list(rng.choice([-5, -4, -3], 50)) for s in (1, 2, 3)}
     worse = {s: list(rng.choice([-5, -5, -4], 50)) for s in (1, 2, 3)}
-    best, initial = rows_of("std", better), rows_of("std", worse)
+    best, initial = rows_of("std", better, steps=700), rows_of("std", worse)
     rows = analysis.learning_rows(str(tmp_path), "std", [1, 2, 3], best, initial)
     assert [r["generations"] for r in rows] == [60, 60, 60]
     assert rows[0]["first"] == pytest.approx(np.mean(rising[:20]))
     assert rows[0]["last"] == pytest.approx(np.mean(rising[-20:]))
     assert rows[0]["p_generations"] < 0.001 and rows[2]["p_generations"] > 0.05
     assert rows[1]["best_score"] == pytest.approx(np.mean(better[2]))
+    # The game length is reported beside the score (it does not decide).
+    assert rows[1]["best_steps"] == pytest.approx(700 + 245) and rows[1]["initial_steps"] == 845
+    assert rows[1]["p_steps"] < 0.001
     verdict = analysis.learning_verdict(rows, best, initial)
     assert (verdict.improved, verdict.learns) == (2, True)
     assert verdict.p_games < 0.05

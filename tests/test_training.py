@@ -1,5 +1,6 @@
 """OpenAI-ES runs end to end: learning, symseed, determinism, files, replay."""
 
+import os
 import re
 from pathlib import Path
 
@@ -56,6 +57,12 @@ def test_openai_es_learns_cartpole(cartpole_run):
     assert np.all(np.diff(stat[:, 2]) >= 0)  # best-so-far never decreases
     fit = (run / "S1.fit").read_text()
     assert fit.startswith("Seed 1 (") and "bestgfit" in fit and "paramsize" in fit
+    # Files written atomically get the permissions of a plain open (the umask's), so that a
+    # collaborator on a shared cluster can read them: not the temporary file's 0600.
+    mask = os.umask(0)
+    os.umask(mask)
+    for name in ("statS1.npy", "bestgS1.npy", "S1.fit", "checkpointS1.npz", "cartpole.ini"):
+        assert (run / name).stat().st_mode & 0o777 == 0o666 & ~mask, name
 
 
 def test_same_seed_same_files_other_seed_other_files(write_ini, cartpole_ini, es, tmp_path):
