@@ -77,6 +77,7 @@ class Claim:
     reported: str  # what the study reports
     measure: Callable[[str], Measurement]  # from the data folder
     budget: str
+    missing: str = "not run"  # what the page says when the data is not there, and why
 
     def row(self, data: str) -> list[str]:
         m = self.measure(data)
@@ -84,7 +85,7 @@ class Claim:
             self.claim,
             self.figure,
             self.reported,
-            m.text,
+            self.missing if m.direction is None else m.text,
             self.budget,
             m.evidence,
             verdict(_kind(m.evidence), m.direction, m.p),
@@ -216,6 +217,13 @@ def cost(csv: str, cheaper: str, dearer: Sequence[str]) -> Callable:
 
 
 # ---------------------------------------------------------------------- the claims
+# Slime Volley's readings of the training game (reward, ending), the protocol's order.
+READINGS = (
+    ("game_lives", "game, lives"),
+    ("survival_lives", "survival, lives"),
+    ("game_time", "game, time"),
+)
+
 TWO_M = "2·10⁶ steps"
 TEN_M = "10⁷ steps"
 
@@ -292,26 +300,34 @@ CLAIMS: list[Claim] = [
         rank_sum("figure2_walker2d_posteval.csv", "deterministic", "diagonal gaussian", "fitness"),
         TWO_M,
     ),
-    Claim(
-        "5",
-        "Standard OpenAI-ES learns the symmetrical Slime Volley",
-        "ES solves the symmetrical version (figure 5, bottom)",
-        learns("figure5_symmetrical_learning.csv", "OpenAI-ES"),
-        TEN_M,
+    *(
+        Claim(
+            "5",
+            f"Standard OpenAI-ES learns the symmetrical Slime Volley, trained under ({shown})",
+            "ES solves the symmetrical version (figure 5, bottom)",
+            learns(f"readings_{reading}_learning.csv", "standard"),
+            TEN_M + ", seeds 1-3",
+        )
+        for reading, shown in READINGS
+    ),
+    *(
+        Claim(
+            "6",
+            f"Super-symmetric OpenAI-ES beats standard OpenAI-ES, trained under ({shown})",
+            "p < 0.01 (10 replications)",
+            rank_sum(f"readings_{reading}_posteval.csv", "super-symmetric", "standard", "fitness"),
+            TEN_M + ", seeds 1-3",
+        )
+        for reading, shown in READINGS
     ),
     Claim(
         "5",
-        "Standard OpenAI-ES does better on the symmetrical game than on the standard one",
+        "Standard OpenAI-ES fails the standard game and solves the symmetrical one",
         "ES fails on the standard game (figure 5, top), solves the symmetrical one",
         rank_sum("figure5_games_posteval.csv", "symmetrical", "standard", "fitness"),
         TEN_M,
-    ),
-    Claim(
-        "6",
-        "Super-symmetric OpenAI-ES beats standard OpenAI-ES on the symmetrical game",
-        "p < 0.01",
-        rank_sum("figure6_symmetrical_posteval.csv", "super-symmetric", "standard", "fitness"),
-        TEN_M,
+        missing="not run: no reading of the training game qualified (the readings protocol "
+        "runs figures 5-6 only under one that does)",
     ),
     Claim(
         "2 (section)",
@@ -439,13 +455,6 @@ def learning_table(data: str, csv: str) -> str:
         "p (longer)",
     ]
     return markdown(header, out)
-
-
-READINGS = (
-    ("game_lives", "game, lives"),
-    ("survival_lives", "survival, lives"),
-    ("game_time", "game, time"),
-)
 
 
 def _length(best: Sequence[dict], initial: Sequence[dict], condition: str) -> str:
@@ -623,7 +632,9 @@ def _slime(suffix: str) -> dict[str, Dataset]:
     }
 
 
-def datasets(slime_suffix: str = "") -> dict[str, Dataset]:
+def datasets(slime_suffix: str | None = None) -> dict[str, Dataset]:
+    """Every dataset; figures 5-6's only with ``slime_suffix``, the reading they were run
+    under (the readings protocol may choose none: then they are not run)."""
     out = {
         "figures34_hopper": Dataset(
             5,
@@ -667,14 +678,15 @@ def datasets(slime_suffix: str = "") -> dict[str, Dataset]:
             ),
             learning=True,
         )
-    out.update(_slime(slime_suffix))
+    if slime_suffix is not None:
+        out.update(_slime(slime_suffix))
     return out
 
 
 def collect(
     roots: Sequence[str],
     data: str,
-    slime_suffix: str = "",
+    slime_suffix: str | None = None,
     seeds: dict[str, Sequence[int]] | None = None,
 ) -> list[str]:
     """Write docs/data's CSVs from the run folders under ``roots`` (a dataset whose folders
@@ -752,7 +764,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         metavar="ROOT",
         help="first rewrite the data folder from these run roots",
     )
-    p.add_argument("--slime", default="", help="folder suffix of the reading figures 5-6 ran under")
+    p.add_argument(
+        "--slime",
+        default=None,
+        help="folder suffix of the reading figures 5-6 ran under (none given: not run)",
+    )
     args = p.parse_args(argv)
     data = args.data or os.path.join(os.path.dirname(os.path.abspath(args.page)), "data")
     if args.collect:
