@@ -243,9 +243,12 @@ STEPS_PER_SECOND = {
     ("OpenAI-ES", "Centipede"): 800,
     ("PPO", "Breakout"): 300,
     ("PPO", "Centipede"): 300,
-    ("PPO", None): 715,
-    ("TD3", None): 93,
-    ("SAC", None): 61,
+    # RL on Hopper, bench_costs.py of 2026-12-15 with speedups = 1, from CPU seconds (the
+    # machine was shared: CPU time is what one idle core would take): PPO 1,168 s, TD3
+    # 8,610 s, SAC 13,046 s per million steps (docs/performance.md).
+    ("PPO", None): 856,
+    ("TD3", None): 116,
+    ("SAC", None): 77,
     ("OpenAI-ES", None): 5000,
 }
 

@@ -544,10 +544,28 @@ def costs_table(data: str) -> str:
     return markdown(["algorithm", "seconds per million steps (wall)", "(CPU)", "x OpenAI-ES"], out)
 
 
+def cpu_hours_table(data: str) -> str:
+    """``reproduce.py list``'s estimate of each figure of the study, at its replications,
+    from the measured single-core throughputs (:data:`evorobotpy2.figures.STEPS_PER_SECOND`)."""
+    from .experiments import EXPERIMENTS, Request, plan
+    from .figures import steps_per_second
+
+    out, total, seen = [], 0.0, set()
+    for name in ("figure1", "figure2", "figure3", "figure4", "figure5", "figure6"):
+        jobs = [j for j in plan(Request((name,)), write=False).jobs if j.name not in seen]
+        seen.update(j.name for j in jobs)
+        hours = sum(j.budget / 3600.0 / steps_per_second(j.config) for j in jobs)
+        total += hours
+        out.append([name, EXPERIMENTS[name].title, f"{hours:,.0f}"])
+    out.append(["all", "(a condition shared by two figures counted once)", f"{total:,.0f}"])
+    return markdown(["figure", "what", "CPU-hours on one core"], out)
+
+
 # What each generated block holds: NAME -> function of the data folder.
 BLOCKS: dict[str, Callable[[str], str]] = {
     "claims": claims_table,
     "costs": costs_table,
+    "cpu_hours": cpu_hours_table,
 }
 
 
