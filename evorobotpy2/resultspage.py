@@ -707,9 +707,10 @@ def collect(
     slime_suffix: str | None = None,
     seeds: dict[str, Sequence[int]] | None = None,
 ) -> list[str]:
-    """Write docs/data's CSVs from the run folders under ``roots`` (a dataset whose folders
-    are not all there is skipped); ``seeds`` keeps those replications of a dataset only
-    (the readings sweep: seeds 1-3 of folders figure 6 extends). Returns the files."""
+    """Write docs/data's CSVs from the run folders under ``roots`` (the conditions of a
+    dataset that are post-evaluated; a dataset with none is skipped); ``seeds`` keeps
+    those replications of a dataset only (the readings sweep: seeds 1-3 of folders a
+    figure may extend). Returns the files."""
     from .analysis import CSV_FIELDS, LEARNING_FIELDS, learning_rows, write_csv
 
     def find(name: str) -> str | None:
@@ -719,11 +720,13 @@ def collect(
     os.makedirs(data, exist_ok=True)
     written = []
     for name, ds in datasets(slime_suffix).items():
-        folders = [(label, find(cond)) for label, cond in ds.conditions]
-        if any(
-            f is None or not os.path.exists(os.path.join(f, f"posteval_e{ds.episodes}.csv"))
-            for _, f in folders
-        ):
+        # The conditions post-evaluated so far (a dataset none of whose are is skipped).
+        folders = [
+            (label, f)
+            for label, f in ((label, find(cond)) for label, cond in ds.conditions)
+            if f is not None and os.path.exists(os.path.join(f, f"posteval_e{ds.episodes}.csv"))
+        ]
+        if not folders:
             continue
         keep = set((seeds or {}).get(name, ())) or None
         best, initial, learning = [], [], []
