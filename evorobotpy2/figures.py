@@ -85,14 +85,11 @@ def _slime_figures(reading: str) -> list[Experiment]:
             "figure5" + suffix,
             "PPO and OpenAI-ES on the standard and the symmetrical Slime Volley" + under,
             {
-                "standard": (
-                    _study("slimevolley_ppo", "PPO", reading),
-                    _study("slimevolley_standard_es", "OpenAI-ES", reading),
-                ),
-                "symmetrical": (
-                    _study("slimevolley_symmetric_ppo", "PPO", reading),
-                    _study("slimevolley_symmetric_standard_es", "OpenAI-ES", reading),
-                ),
+                game: (
+                    _study(f"slimevolley{infix}_ppo", "PPO", reading),
+                    _study(f"slimevolley{infix}_standard_es", "OpenAI-ES", reading),
+                )
+                for game, infix in (("standard", ""), ("symmetrical", "_symmetric"))
             },
             **SLIME,
         ),
