@@ -379,6 +379,14 @@ def reproduce_main(argv: Sequence[str] | None = None) -> int:
     )
     p.add_argument("--account", help="SLURM account")
     p.add_argument("--mem", help="SLURM memory per task, e.g. 4G")
+    p.add_argument(
+        "--archive",
+        metavar="DIR",
+        default=None,
+        help="the archive of finished replications: read from, and each replication that "
+        "finishes stored there (default: docs/runs of the checkout the package runs from, "
+        "when there is one); none: no archive",
+    )
     args = p.parse_args(argv)
     return guarded("reproduce.py", lambda: _reproduce(args))
 
@@ -430,6 +438,11 @@ def _reproduce(args) -> int:
         else None
     )
     elsewhere = args.print_commands or args.slurm
+    from .archive import checkout_root
+
+    archive = "" if args.archive == "none" else (args.archive or checkout_root() or "")
+    if archive and args.archive and not os.path.isdir(archive):
+        output_folder(archive, "--archive")
     request = ex.Request(
         figures=tuple(names),
         # A scheduler's jobs may start anywhere: their paths are absolute.
@@ -442,6 +455,7 @@ def _reproduce(args) -> int:
         episodes=args.episodes,
         videos=args.videos,
         video_size=args.video_size,
+        archive=os.path.abspath(archive) if archive and elsewhere else archive,
     )
     output_folder(args.outdir)
     if args.videos:

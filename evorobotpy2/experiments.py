@@ -19,6 +19,13 @@ Files under the output folder ``OUTDIR``:
   their labels), curves, boxplots, summary and test tables (and ``PANEL_learning.csv``,
   ``choice.csv``, ``videos/``, ``figure_positions.png`` where the figure has them).
 
+With an archive (:mod:`evorobotpy2.archive`, ``docs/runs`` of a checkout by default), a
+condition run at the study's settings reads its finished replications from
+``ARCHIVE/CONDITION/`` and stores each replication there as soon as it finishes (with its
+post-evaluation rows for every figure that shows the condition); its analysis reads the
+archive folder. A condition whose settings differ from the study's (``--smoke``, a
+``--set`` that changes what a run computes) neither reads nor writes the archive.
+
 Invariants: every replication runs as a command of its own (``python -m evorobotpy2 es
 ...``), the same command a lone run, ``--print-commands`` or a SLURM task gets, so it writes
 the files a lone run would; re-running skips finished replications, resumes interrupted
@@ -36,6 +43,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from . import analysis, launch, runner
+from .archive import POSTEVAL, POSTEVAL_INIT, Archive, differences
 from .checkpoint import folder_ini
 from .config import Config, load_config
 from .errors import InputError
@@ -85,6 +93,7 @@ class Request:
     episodes: int | None = None  # post-evaluation episodes per agent (None: each figure's)
     videos: bool = False
     video_size: str = "640x480"
+    archive: str = ""  # the archive's root ("": none)
 
     def __post_init__(self) -> None:
         unknown = [n for n in self.figures if n not in EXPERIMENTS]
@@ -109,6 +118,9 @@ class Request:
                 continue
             if name == "video_size" and not self.videos:
                 continue
+            if name == "archive":
+                argv += [flag, value or "none"]
+                continue
             if value is True:
                 argv.append(flag)
             elif isinstance(value, tuple):
@@ -128,6 +140,7 @@ ANALYSIS_FLAGS: tuple[tuple[str, str], ...] = (
     ("-e", "episodes"),
     ("--videos", "videos"),
     ("--video-size", "video_size"),
+    ("--archive", "archive"),
 )
 
 
@@ -183,6 +196,9 @@ class Job:
     config: Config
     workers: int = 1  # its -w (the algorithm's rule for the cores it gets)
     done: bool = False
+    archive: Archive | None = None  # where it is kept once finished (None: not archived)
+    episodes: tuple[int, ...] = ()  # post-evaluations stored with it: its agent's
+    initial_episodes: tuple[int, ...] = ()  # and its initial network's
 
     @property
     def name(self) -> str:
@@ -204,6 +220,30 @@ class Job:
         args = ["-f", self.ini, "-s", self.seed, "-o", self.folder, "-w", self.workers]
         return launch.command("es", [*args, "--continue"], python)
 
+    @property
+    def archived(self) -> bool:
+        return self.archive is not None and self.archive.holds(
+            self.config, self.condition.name, self.seed
+        )
+
+    def finished(self) -> bool:
+        """Trained: held by the archive, or its budget spent in its run folder."""
+        return self.archived or finished(self.config, self.folder, self.seed)
+
+    def store(self) -> bool:
+        """Keep the finished replication in the archive (False: not archived, or already
+        there)."""
+        if self.archive is None or self.archived:
+            return False
+        return self.archive.store(
+            self.config,
+            self.condition.name,
+            self.folder,
+            self.seed,
+            episodes=self.episodes,
+            initial_episodes=self.initial_episodes,
+        )
+
 
 @dataclass
 class Plan:
@@ -211,7 +251,9 @@ class Plan:
 
     request: Request
     jobs: list[Job]
-    folders: dict[str, str] = field(default_factory=dict)  # condition -> folder
+    # condition -> the folder its replications are read from (the archive's, when used)
+    folders: dict[str, str] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)  # what the archive does, for the user
 
     @property
     def outdir(self) -> str:
@@ -242,9 +284,22 @@ class Plan:
         return [j for j in self.jobs if not j.done]
 
 
+def stored_episodes(condition: str) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """The post-evaluations archived with a replication of ``condition``: (its agent's,
+    its initial network's) numbers of episodes, those of every figure that shows it."""
+    best, initial = set(), set()
+    for e in EXPERIMENTS.values():
+        if any(c.name == condition for c in e.conditions):
+            best.add(e.episodes)
+            if e.learning:
+                initial.add(e.episodes)
+    return tuple(sorted(best)), tuple(sorted(initial))
+
+
 def plan(request: Request, write: bool = True) -> Plan:
     """The jobs of the request's figures (their conditions, or those in ``only``), one per
-    seed; ``write`` prepares the condition folders (the full ini in each)."""
+    seed; ``write`` prepares the condition folders (the full ini in each) and looks in the
+    archive for the replications it holds."""
     experiments = request.experiments
     known = {c.name for e in experiments for c in e.conditions}
     unknown = sorted(set(request.only) - known)
@@ -254,7 +309,8 @@ def plan(request: Request, write: bool = True) -> Plan:
             f"{', '.join(e.name for e in experiments)}; conditions: {', '.join(sorted(known))}"
         )
     overrides = parse_overrides(request.settings)
-    jobs, folders = [], {}
+    archive = Archive(request.archive) if request.archive and write else None
+    jobs, folders, notes, apart = [], {}, [], []
     for e in experiments:
         for c in e.conditions:
             if c.name in folders or (request.only and c.name not in request.only):
@@ -266,13 +322,31 @@ def plan(request: Request, write: bool = True) -> Plan:
                 if write
                 else os.path.join(folder, os.path.basename(config.path))
             )
-            folders[c.name] = folder
+            kept = None
+            if archive is not None:
+                if differences(config, condition_config(c)):
+                    apart.append(c.name)
+                else:
+                    archive.check(config, c.name)
+                    kept = archive
+            folders[c.name] = archive.folder(c.name) if kept else folder
             workers = config.algorithm.workers_rule.for_cpus(config, request.cpus)
+            episodes, initial = stored_episodes(c.name)
             for seed in request.seeds or range(1, e.replications + 1):
-                job = Job(c, seed, ini, folder, config, workers)
-                job.done = write and finished(config, folder, seed)
+                job = Job(c, seed, ini, folder, config, workers, False, kept, episodes, initial)
+                job.done = write and job.finished()
                 jobs.append(job)
-    return Plan(request, jobs, folders)
+    if archive is not None:
+        held = sum(j.archived for j in jobs)
+        notes.append(
+            f"archive {archive.root}: holds {held} of these {len(jobs)} replications; "
+            "each one that finishes is stored there"
+        )
+        if apart:
+            notes.append(
+                f"archive: not used for {', '.join(apart)} (settings other than the study's)"
+            )
+    return Plan(request, jobs, folders, notes)
 
 
 # ---------------------------------------------------------------------- running here
@@ -286,13 +360,40 @@ def reproduce(
     """Run a plan on this machine: its replications ``parallel`` at a time (unless
     ``analysis_only``), then its analysis (post-evaluation, comparisons, learning tables,
     position maps and videos where the figures and the request ask for them)."""
+    for note in the_plan.notes:
+        echo(note)
     if not analysis_only:
-        runner.run_jobs(the_plan.jobs, parallel, echo=echo)
+        store_finished(the_plan, echo)
+        runner.run_jobs(the_plan.jobs, parallel, echo=echo, on_finish=_store_now(echo))
     reports = analyse(the_plan, parallel, echo)
     _positions(the_plan, echo)
     if the_plan.request.videos:
         _videos(the_plan, echo)
     return reports
+
+
+def store_finished(the_plan: Plan, echo: Callable[[str], None] = print) -> int:
+    """Store in the archive every replication trained in its run folder and not archived
+    yet (a SLURM array's, one run before the archive existed); returns how many."""
+    stored = 0
+    for job in the_plan.jobs:
+        if (
+            job.archive is not None
+            and not job.archived
+            and finished(job.config, job.folder, job.seed)
+        ):
+            job.store()
+            stored += 1
+            echo(f"archived {job.name} in {job.archive.folder(job.condition.name)}")
+    return stored
+
+
+def _store_now(echo: Callable[[str], None]) -> Callable[[Job], None]:
+    def store(job: Job) -> None:
+        if job.store():
+            echo(f"archived {job.name} in {job.archive.folder(job.condition.name)}")
+
+    return store
 
 
 def _positions(the_plan: Plan, echo: Callable[[str], None]) -> None:
@@ -372,7 +473,8 @@ def analyse(
     learning table (``PANEL_learning.csv``); with ``judged``, the choice among its panels
     (``choice.csv``). Returns the reports by (experiment, panel)."""
     episodes = the_plan.request.episodes
-    missing = [j.name for j in the_plan.jobs if not finished(j.config, j.folder, j.seed)]
+    store_finished(the_plan, echo)
+    missing = [j.name for j in the_plan.jobs if not j.finished()]
     if missing:
         raise InputError(
             f"{len(missing)} replication(s) are not trained yet ({', '.join(missing[:4])}"
@@ -385,7 +487,7 @@ def analyse(
         k = episodes or e.episodes
         for c in conditions:
             folder = the_plan.folders[c.name]
-            csv_path = os.path.join(folder, f"posteval_e{k}.csv")
+            csv_path = _csv(the_plan, c, POSTEVAL, k)
             got = analysis.postevaluate(
                 [folder], csv_path, k, [c.name], echo, workers=parallel
             ).rows
@@ -414,6 +516,15 @@ def analyse(
     return reports
 
 
+def _csv(the_plan: Plan, c: Condition, pattern: str, episodes: int) -> str:
+    """Where a condition's post-evaluation over ``episodes`` is kept: in its archive folder
+    for the numbers the archive stores, in its run folder otherwise."""
+    job = next(j for j in the_plan.jobs if j.condition.name == c.name)
+    stored = job.initial_episodes if pattern == POSTEVAL_INIT else job.episodes
+    keep = job.archive is not None and episodes in stored
+    return os.path.join(the_plan.folders[c.name] if keep else job.folder, pattern.format(episodes))
+
+
 def _learning(
     the_plan: Plan,
     e: Experiment,
@@ -433,7 +544,7 @@ def _learning(
         if analysis.save_initial_agents(folder, seeds):
             got = analysis.postevaluate(
                 [folder],
-                os.path.join(folder, f"posteval_init_e{episodes}.csv"),
+                _csv(the_plan, c, POSTEVAL_INIT, episodes),
                 episodes,
                 [c.name],
                 echo,

@@ -609,6 +609,8 @@ class Dataset:
     episodes: int
     conditions: tuple[tuple[str, str], ...]  # (label on the page, condition folder name)
     learning: bool = False
+    column: str = "fitness"  # the post-evaluation column its box plot shows
+    curves: tuple[str, ...] = ("bestgfit",)  # the statS columns its curves show
 
 
 def _pairs(**labels: str) -> tuple[tuple[str, str], ...]:
@@ -662,9 +664,12 @@ def datasets(slime_suffix: str | None = None) -> dict[str, Dataset]:
                 ("PPO v5", "hopper_v5_ppo"),
                 ("PPO v0", "hopper_v0_ppo"),
             ),
+            column="distance",
         ),
         "figures34_walker2d": Dataset(
-            5, (("OpenAI-ES v5", "walker2d_v5"), ("OpenAI-ES v0", "walker2d_v0"))
+            5,
+            (("OpenAI-ES v5", "walker2d_v5"), ("OpenAI-ES v0", "walker2d_v0")),
+            column="distance",
         ),
         "figure2_hopper": Dataset(
             5,
@@ -695,6 +700,7 @@ def datasets(slime_suffix: str | None = None) -> dict[str, Dataset]:
                 ("super-symmetric", f"slimevolley_symmetric_supersymmetric_es{suffix}"),
             ),
             learning=True,
+            curves=("bestgfit", "avgfit"),
         )
     if slime_suffix is not None:
         out.update(_slime(slime_suffix))
@@ -706,11 +712,13 @@ def collect(
     data: str,
     slime_suffix: str | None = None,
     seeds: dict[str, Sequence[int]] | None = None,
+    figures: str | None = None,
 ) -> list[str]:
-    """Write docs/data's CSVs from the run folders under ``roots`` (the conditions of a
-    dataset that are post-evaluated; a dataset with none is skipped); ``seeds`` keeps
-    those replications of a dataset only (the readings sweep: seeds 1-3 of folders a
-    figure may extend). Returns the files."""
+    """Write docs/data's CSVs from the run folders under ``roots`` (the archive, or
+    reproduce.py's output folders: the conditions of a dataset that are post-evaluated; a
+    dataset with none is skipped), and with ``figures`` each dataset's pictures there
+    (:func:`draw`); ``seeds`` keeps those replications of a dataset only (the readings
+    sweep: seeds 1-3 of folders a figure may extend). Returns the files."""
     from .analysis import CSV_FIELDS, LEARNING_FIELDS, learning_rows, write_csv
 
     def find(name: str) -> str | None:
@@ -754,7 +762,39 @@ def collect(
             path = os.path.join(data, file)
             write_csv(path, rows, fields)
             written.append(path)
+        if figures is not None:
+            written += draw(name, ds, folders, best, figures, keep)
     return written
+
+
+def figure_names(name: str, ds: Dataset) -> list[str]:
+    """The pictures of dataset ``name`` (:func:`draw`), in the order the page shows them."""
+    curves = [f"{name}_curves.png"] + [f"{name}_curves_{c}.png" for c in ds.curves[1:]]
+    return [*curves, f"{name}_box_{ds.column}.png"]
+
+
+def draw(
+    name: str,
+    ds: Dataset,
+    folders: Sequence[tuple[str, str]],
+    rows: Sequence[dict],
+    out: str,
+    seeds: set[int] | None = None,
+) -> list[str]:
+    """Dataset ``name``'s pictures in ``out``, from its (label, folder) pairs and their
+    post-evaluation ``rows``: the training curves of each of its statS columns (mean over
+    replications, 90% bootstrap interval) and the box plot of its column (one value per
+    replication)."""
+    from .analysis import load_curves, plot_boxes, plot_curves
+
+    os.makedirs(out, exist_ok=True)
+    paths = [os.path.join(out, n) for n in figure_names(name, ds)]
+    for path, column in zip(paths, ds.curves, strict=False):
+        curves = {label: load_curves(folder, column, seeds) for label, folder in folders}
+        plot_curves(curves, path, ylabel=column)
+    groups = per_replication(rows, ds.column)
+    plot_boxes(groups, paths[-1], ylabel=f"post-evaluated {ds.column} (mean over episodes)")
+    return paths
 
 
 MARKER = re.compile(r"<!-- generated: (\S+) -->\n.*?<!-- end: \1 -->", re.S)
@@ -776,30 +816,61 @@ def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(
         prog="python -m evorobotpy2.resultspage", description=__doc__.splitlines()[0]
     )
-    p.add_argument("page", help="the Markdown page (docs/results.md)")
+    p.add_argument("page", nargs="?", help="the Markdown page (docs/results.md)")
     p.add_argument("--data", default=None, help="the data folder (default: data/ beside the page)")
     p.add_argument("--check", action="store_true", help="fail when the page is not current")
     p.add_argument(
         "--collect",
         nargs="+",
         metavar="ROOT",
-        help="first rewrite the data folder from these run roots",
+        help="first rewrite the data folder and the figures (figures/ beside the page) from "
+        "these roots of condition folders (the archive: docs/runs)",
     )
     p.add_argument(
         "--slime",
         default=None,
         help="folder suffix of the reading figures 5-6 ran under (none given: not run)",
     )
+    p.add_argument(
+        "--verify",
+        metavar="ARCHIVE",
+        help="replay the archived agents with the archived settings and check that each "
+        "reproduces its archived post-evaluation rows exactly (exit 1 on a mismatch)",
+    )
+    p.add_argument(
+        "--sample", type=int, metavar="K", help="with --verify: K replications drawn at random"
+    )
     args = p.parse_args(argv)
-    data = args.data or os.path.join(os.path.dirname(os.path.abspath(args.page)), "data")
+    from .cli import guarded
+
+    return guarded("resultspage", lambda: _main(args))
+
+
+def _main(args: argparse.Namespace) -> int:
+    if args.verify:
+        from .archive import verify
+
+        problems = verify(args.verify, args.sample, echo=lambda line: print(line, flush=True))
+        for problem in problems:
+            print(f"MISMATCH {problem}", flush=True)
+        print(f"{len(problems)} mismatch(es)")
+        return 1 if problems else 0
+    if args.sample is not None:
+        raise InputError("--sample applies to --verify")
+    if not args.page:
+        raise InputError("give the page (docs/results.md), or --verify ARCHIVE")
+    where = os.path.dirname(os.path.abspath(args.page))
+    data = args.data or os.path.join(where, "data")
     if args.collect:
         for path in collect(
             args.collect,
             data,
             args.slime,
             {f"readings_{r}": (1, 2, 3) for r in ("game_lives", "survival_lives", "game_time")},
+            figures=os.path.join(where, "figures"),
         ):
             print(f"wrote {path}")
+        archive_readme(args.collect[0])
     with open(args.page) as fh:
         page = fh.read()
     new = render(page, data)
@@ -814,6 +885,40 @@ def main(argv: Sequence[str] | None = None) -> int:
     with open(args.page, "w") as fh:
         fh.write(new)
     return 0
+
+
+def archive_table(root: str) -> str:
+    """The archive's conditions: replications, weight, weight per replication; the total."""
+    from .archive import weight
+
+    sizes = weight(root)
+    if not sizes:
+        return "(empty)"
+    rows = [
+        [name, n, f"{size / 1024:.0f} KB", f"{size / 1024 / max(n, 1):.0f} KB"]
+        for name, (n, size) in sizes.items()
+    ]
+    total = sum(size for _, size in sizes.values())
+    count = sum(n for n, _ in sizes.values())
+    rows.append(["all", count, f"{total / 2**20:.1f} MB", ""])
+    return markdown(["condition", "replications", "on disk", "per replication"], rows)
+
+
+def archive_readme(root: str) -> None:
+    """Rewrite the archive table of ``ROOT/README.md`` (when the root has one)."""
+    path = os.path.join(root, "README.md")
+    if not os.path.exists(path):
+        return
+    with open(path) as fh:
+        text = fh.read()
+    block = f"<!-- generated: archive -->\n{archive_table(root)}\n<!-- end: archive -->"
+    new = re.sub(
+        r"<!-- generated: archive -->\n.*?<!-- end: archive -->", lambda _: block, text, flags=re.S
+    )
+    if new != text:
+        from .results import save_text
+
+        save_text(path, new)
 
 
 if __name__ == "__main__":

@@ -88,11 +88,13 @@ def run_jobs(
     echo: Callable[[str], None] = print,
     poll: float = 1.0,
     report_every: float = 60.0,
+    on_finish: Callable[[Runnable], None] | None = None,
 ) -> None:
     """Run the jobs that are not done, ``parallel`` at a time, each as its own process (its
     output in its log); a progress line whenever a job starts or ends, and every
-    ``report_every`` seconds. A job that fails does not stop the others; the failures are
-    reported at the end."""
+    ``report_every`` seconds; ``on_finish(job)`` as soon as a job succeeds (the pipeline
+    archives it). A job that fails, or whose ``on_finish`` fails, does not stop the others;
+    the failures are reported at the end."""
     if parallel < 1:
         raise InputError(f"-j {parallel}: at least one replication at a time")
     for job in jobs:
@@ -119,6 +121,12 @@ def run_jobs(
                 if proc.returncode == 0:
                     job.done = True
                     say(f"finished {job.name}")
+                    if on_finish is not None:
+                        try:
+                            on_finish(job)
+                        except EvorobotError as exc:
+                            failed.append(f"{job.name} (trained, but: {exc})")
+                            say(f"FAILED to keep {job.name}")
                 else:
                     failed.append(f"{job.name} (exit {proc.returncode}, see {job.log})")
                     say(f"FAILED {job.name}")

@@ -141,7 +141,7 @@ def test_analysis_flags_are_forwarded_to_another_schedulers_analysis():
         video_size="320x240",
     )
     argv = request.analysis_argv()
-    assert len(experiments.ANALYSIS_FLAGS) == 7
+    assert len(experiments.ANALYSIS_FLAGS) == 8
     for flag, _ in experiments.ANALYSIS_FLAGS:
         assert flag in argv, flag
     assert argv[argv.index("--seeds") + 1] == "2,5"
@@ -150,7 +150,9 @@ def test_analysis_flags_are_forwarded_to_another_schedulers_analysis():
         "POLICY.episodes=2",
     ]
     assert argv[argv.index("-e") + 1] == "7" and argv[argv.index("--video-size") + 1] == "320x240"
-    assert experiments.Request(("figure6",)).analysis_argv() == []
+    # The archive is always said: the analysis must read and store where the tasks do.
+    assert experiments.Request(("figure6",)).analysis_argv() == ["--archive", "none"]
+    assert experiments.Request(("figure6",), archive="/a").analysis_argv() == ["--archive", "/a"]
 
 
 def fake_sbatch(tmp_path):

@@ -1,0 +1,368 @@
+"""The study's archive: every finished replication of the study's conditions, kept in the
+repository (``docs/runs``) so that none is trained twice, on any machine, and anyone can
+replay, film or audit the agent behind a number of docs/results.md.
+
+``ROOT/CONDITION/`` is a run folder without the training's working files:
+
+- ``CONDITION.ini``: the condition's full ini as it ran (every key written out);
+- per replication ``seed``: ``bestgS{seed}`` and ``bestS{seed}`` (``.npy`` genotypes, or
+  ``.zip`` models with their ``_vecnormalize.pkl``), ``statS{seed}.npy``, ``S{seed}.fit``,
+  and, for OpenAI-ES, ``initS{seed}.npy`` (the network before training);
+- ``posteval_e{K}.csv`` (and ``posteval_init_e{K}.csv``): the post-evaluation rows of its
+  agents (of its initial networks), K episodes each, sorted by seed and episode, exactly as
+  the pipeline computes them (:func:`evorobotpy2.analysis.postevaluate`).
+
+Invariants:
+
+- A folder holds the replications of one configuration, its ini's: storing or reading a
+  condition whose settings differ in anything but ``saveeach`` is refused
+  (:class:`InputError`, with the differences).
+- A replication is held when its ``statS`` has spent the ini's budget. ``statS`` is stored
+  last, after the agents and their post-evaluation rows, so a replication held is whole;
+  a store interrupted before it leaves the replication not held, and the next store
+  redoes it.
+- Only finished replications' small files: no checkpoints, logs, status or lock files but
+  the folder's own ``.archive.lock``; an agent file over :data:`MAX_AGENT_BYTES` is left
+  out (its post-evaluation rows are kept; :func:`verify` says it cannot replay it).
+- Every file is written atomically; what a held replication's files say never changes
+  (a post-evaluation over another number of episodes adds a file).
+"""
+
+from __future__ import annotations
+
+import glob
+import os
+import random
+import re
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from .config import Config, load_config
+from .errors import EvorobotError, InputError
+from .results import FolderLock, read_stat, save_text, write_atomic
+
+# A replication's agent files larger than this are not archived (RL models of large
+# networks, Atari's convolutional genotypes): the archive stays a few MB per condition.
+MAX_AGENT_BYTES = 2 * 1024 * 1024
+
+# Settings that do not change what a run computes.
+IGNORED = {("ALGO", "saveeach")}
+
+POSTEVAL = "posteval_e{}.csv"
+LEFT_OUT = "left_out.txt"  # the agent files not archived for their size, one per line
+POSTEVAL_INIT = "posteval_init_e{}.csv"
+
+
+def checkout_root() -> str | None:
+    """The archive of the checkout this package runs from (``docs/runs`` beside the
+    package), or None when there is none (an installed wheel)."""
+    from .launch import PACKAGE_PARENT
+
+    root = os.path.join(PACKAGE_PARENT, "docs", "runs")
+    return root if os.path.isdir(root) else None
+
+
+def differences(config: Config, other: Config) -> list[str]:
+    """The settings in which two configurations differ (``saveeach`` aside), as
+    ``[SECTION] key: A vs B``."""
+    mine, theirs = config.as_dict(), other.as_dict()
+    out = []
+    for section in mine:
+        for key, value in mine[section].items():
+            if (section, key) in IGNORED:
+                continue
+            if theirs.get(section, {}).get(key) != value:
+                out.append(f"[{section}] {key}: {value!r} vs {theirs[section].get(key)!r}")
+    return out
+
+
+def left_out(folder: str) -> set[str]:
+    """The names of the agent files left out of an archive folder for their size."""
+    path = os.path.join(folder, LEFT_OUT)
+    if not os.path.exists(path):
+        return set()
+    with open(path) as fh:
+        return {line.strip() for line in fh if line.strip()}
+
+
+def _copy(source: str, target: str) -> None:
+    with open(source, "rb") as fh:
+        data = fh.read()
+    write_atomic(target, lambda out: out.write(data))
+
+
+def replication_files(folder: str, seed: int, agent_suffix: str) -> list[str]:
+    """The names of replication ``seed``'s files in a run folder that the archive keeps,
+    ``statS`` last (the agents with the files beside them, the summary, the initial
+    network, the statistics)."""
+    names = []
+    for prefix in ("bestgS", "bestS", "initS"):
+        stem = f"{prefix}{seed}"
+        names.append(stem + agent_suffix)
+        beside = glob.glob(os.path.join(folder, glob.escape(stem) + "_*"))
+        names += sorted(os.path.basename(p) for p in beside)
+    names += [f"S{seed}.fit", f"statS{seed}.npy"]
+    return names
+
+
+@dataclass(frozen=True)
+class Archive:
+    """The archive under ``root``: one folder per condition."""
+
+    root: str
+
+    def folder(self, condition: str) -> str:
+        return os.path.join(self.root, condition)
+
+    def ini(self, condition: str) -> str | None:
+        """The condition's ini in the archive, None when it holds no folder for it."""
+        inis = sorted(glob.glob(os.path.join(self.folder(condition), "*.ini")))
+        if len(inis) > 1:
+            raise InputError(
+                f"{self.folder(condition)}: {len(inis)} .ini files; an archive folder holds "
+                "the replications of one configuration"
+            )
+        return inis[0] if inis else None
+
+    def check(self, config: Config, condition: str) -> None:
+        """Refuse ``config`` for ``condition`` when the archive's folder holds runs of
+        other settings."""
+        path = self.ini(condition)
+        if path is None:
+            return
+        diff = differences(config, load_config(path))
+        if diff:
+            raise InputError(
+                f"the archive's {condition} ({path}) holds replications of other settings "
+                f"than {config.path} ({'; '.join(diff)}): give another --archive DIR, or "
+                "--archive none"
+            )
+
+    def holds(self, config: Config, condition: str, seed: int) -> bool:
+        """Whether replication ``seed`` of ``condition`` is in the archive, finished."""
+        stat = config.run_paths(self.folder(condition), seed).stat
+        if not os.path.exists(stat):
+            return False
+        steps = read_stat(stat)[:, 0]
+        return bool(len(steps)) and steps[-1] >= config.maxsteps_budget
+
+    def seeds(self, condition: str) -> list[int]:
+        """The seeds with a statS file in the condition's folder (held or being stored)."""
+        stats = glob.glob(os.path.join(self.folder(condition), "statS*.npy"))
+        found = (re.fullmatch(r"statS(\d+)\.npy", os.path.basename(p)) for p in stats)
+        return sorted(int(m.group(1)) for m in found if m)
+
+    def store(
+        self,
+        config: Config,
+        condition: str,
+        run_folder: str,
+        seed: int,
+        *,
+        episodes: Sequence[int] = (),
+        initial_episodes: Sequence[int] = (),
+    ) -> bool:
+        """Keep finished replication ``seed`` of ``run_folder`` (a run of ``config``) as
+        the archive's ``condition``, with its agent's post-evaluation over each of
+        ``episodes`` and its initial network's over each of ``initial_episodes``. False
+        when the archive holds it already."""
+        from .checkpoint import folder_ini
+
+        self.check(config, condition)
+        if self.holds(config, condition, seed):
+            return False
+        stat = config.run_paths(run_folder, seed).stat
+        if not os.path.exists(stat) or read_stat(stat)[-1, 0] < config.maxsteps_budget:
+            raise EvorobotError(
+                f"{run_folder} seed {seed}: not finished (its statS has not spent the "
+                "budget), so not archived"
+            )
+        folder = self.folder(condition)
+        os.makedirs(folder, exist_ok=True)
+        with FolderLock(folder, "archive", f"the archive's {condition}"):
+            if self.ini(condition) is None:
+                source = folder_ini(config, run_folder)
+                if os.path.exists(source):
+                    _copy(source, os.path.join(folder, f"{condition}.ini"))
+                else:
+                    save_text(
+                        os.path.join(folder, f"{condition}.ini"),
+                        f"# {os.path.basename(config.path)}, as it ran\n{config.ini_text()}",
+                    )
+            self._store_files(config, condition, run_folder, seed, episodes, initial_episodes)
+        return True
+
+    def _store_files(
+        self,
+        config: Config,
+        condition: str,
+        run_folder: str,
+        seed: int,
+        episodes: Sequence[int],
+        initial_episodes: Sequence[int],
+    ) -> None:
+        folder = self.folder(condition)
+        suffix = config.algorithm.agent_suffix
+        names = replication_files(run_folder, seed, suffix)
+        for name in names[:-1]:  # statS last: what makes the replication held
+            source = os.path.join(run_folder, name)
+            if name.startswith(("bestgS", "bestS")) and not os.path.exists(source):
+                raise EvorobotError(f"{source}: missing, so {run_folder} seed {seed} is not whole")
+            if not os.path.exists(source):
+                continue
+            if os.path.getsize(source) <= MAX_AGENT_BYTES:
+                _copy(source, os.path.join(folder, name))
+            else:
+                left = left_out(folder) | {name}
+                save_text(os.path.join(folder, LEFT_OUT), "".join(f"{n}\n" for n in sorted(left)))
+        initial = os.path.join(folder, f"initS{seed}{suffix}")
+        if not os.path.exists(initial):
+            config.algorithm.implementation().save_initial_agent(config, seed, initial)
+        best = os.path.join(folder, f"bestgS{seed}{suffix}")
+        if not os.path.exists(best):  # too large to keep: evaluated where it is
+            best = os.path.join(run_folder, f"bestgS{seed}{suffix}")
+        ini = self.ini(condition)
+        for k in episodes:
+            add_rows(os.path.join(folder, POSTEVAL.format(k)), condition, ini, best, k)
+        if os.path.exists(initial):
+            for k in initial_episodes:
+                add_rows(os.path.join(folder, POSTEVAL_INIT.format(k)), condition, ini, initial, k)
+        _copy(os.path.join(run_folder, names[-1]), os.path.join(folder, names[-1]))
+
+
+def evaluate(condition: str, ini: str, agent: str, episodes: int) -> list[dict]:
+    """The post-evaluation rows of one agent file (the pipeline's episodes and seeds)."""
+    from .analysis import _evaluate_agent
+
+    return _evaluate_agent(((condition, ini, agent), episodes))[1]
+
+
+def add_rows(csv_path: str, condition: str, ini: str, agent: str, episodes: int) -> None:
+    """Put one agent's post-evaluation rows in ``csv_path`` (replacing that seed's rows, if
+    any), sorted by seed and episode."""
+    from .analysis import CSV_FIELDS, read_csv, seed_of, write_csv
+
+    seed = seed_of(agent)
+    rows = [r for r in read_csv(csv_path) if int(r["seed"]) != seed]
+    rows += evaluate(condition, ini, agent, episodes)
+    rows.sort(key=lambda r: (int(r["seed"]), int(r["episode"])))
+    write_csv(csv_path, rows, CSV_FIELDS)
+
+
+# ---------------------------------------------------------------------- the audit
+@dataclass(frozen=True)
+class Problem:
+    """Something in the archive that does not hold: a row that does not reproduce, or a
+    replication that is not whole."""
+
+    folder: str
+    seed: int
+    what: str
+
+    def __str__(self) -> str:
+        return f"{self.folder} seed {self.seed}: {self.what}"
+
+
+def conditions(root: str) -> list[str]:
+    """The condition folders under ``root`` (those holding an ini)."""
+    if not os.path.isdir(root):
+        raise InputError(f"{root}: no such folder (an archive: one folder per condition)")
+    return sorted(name for name in os.listdir(root) if glob.glob(os.path.join(root, name, "*.ini")))
+
+
+def verify(
+    root: str,
+    sample: int | None = None,
+    echo: Callable[[str], None] = print,
+    seed: int = 0,
+) -> list[Problem]:
+    """Replay the archived agents with the archived settings and compare their
+    post-evaluation rows with the archived ones, to the last digit; check that every
+    replication is whole (its files, its budget spent, its rows). ``sample``: that many
+    replications, drawn with a generator seeded by ``seed``. Returns the problems."""
+    from .analysis import read_csv
+
+    archive = Archive(root)
+    replications = [(c, s) for c in conditions(root) for s in archive.seeds(c)]
+    if not replications:
+        raise InputError(f"{root}: no archived replications (statS*.npy) in any condition folder")
+    chosen = replications
+    if sample is not None:
+        if sample < 1:
+            raise InputError(f"--sample {sample}: at least one replication")
+        chosen = sorted(random.Random(seed).sample(replications, min(sample, len(replications))))
+    problems: list[Problem] = []
+    for n, (condition, s) in enumerate(chosen, start=1):
+        folder = archive.folder(condition)
+        ini = archive.ini(condition)
+        config = load_config(ini)
+        found = _whole(archive, config, condition, s)
+        for kind, pattern, prefix in (
+            ("best", POSTEVAL, "bestgS"),
+            ("initial", POSTEVAL_INIT, "initS"),
+        ):
+            for csv_path in sorted(glob.glob(os.path.join(folder, pattern.format("*")))):
+                rows = [r for r in read_csv(csv_path) if int(r["seed"]) == s]
+                agent = os.path.join(folder, f"{prefix}{s}{config.algorithm.agent_suffix}")
+                name = os.path.basename(csv_path)
+                if not rows:
+                    if kind == "best":
+                        found.append(f"no rows in {name}")
+                    continue
+                if not os.path.exists(agent):
+                    echo(
+                        f"{folder} seed {s}: {name} not replayed ({os.path.basename(agent)} "
+                        f"is not archived: over {MAX_AGENT_BYTES // 2**20} MB)"
+                    )
+                    continue
+                found += _compare(rows, evaluate(condition, ini, agent, len(rows)), name)
+        problems += [Problem(folder, s, what) for what in found]
+        echo(
+            f"verified {n}/{len(chosen)}: {condition} seed {s}: "
+            + (f"{len(found)} problem(s)" if found else "reproduces")
+        )
+    return problems
+
+
+def _whole(archive: Archive, config: Config, condition: str, seed: int) -> list[str]:
+    folder = archive.folder(condition)
+    suffix = config.algorithm.agent_suffix
+    expected = [f"bestgS{seed}{suffix}", f"bestS{seed}{suffix}", f"S{seed}.fit", f"statS{seed}.npy"]
+    missing = [
+        name
+        for name in expected
+        if not os.path.exists(os.path.join(folder, name)) and name not in left_out(folder)
+    ]
+    out = [f"{name} missing" for name in missing]
+    if not missing and not archive.holds(config, condition, seed):
+        out.append(f"statS{seed}.npy has not spent the budget of {config.maxsteps_budget} steps")
+    return out
+
+
+def _compare(archived: Sequence[dict], replayed: Sequence[dict], name: str) -> list[str]:
+    """Each archived row against the replay's, column by column, as the CSV writes them."""
+    out = []
+    by_episode = {int(r["episode"]): r for r in replayed}
+    for row in archived:
+        again = by_episode.get(int(row["episode"]))
+        for column in ("fitness", "steps", "distance"):
+            now = str(again[column]) if again is not None else "(none)"
+            if row[column] != now:
+                out.append(
+                    f"{name} episode {row['episode']} {column}: archived {row[column]}, "
+                    f"replayed {now}"
+                )
+    return out
+
+
+def weight(root: str) -> dict[str, tuple[int, int]]:
+    """Per condition: (replications held or stored, bytes on disk)."""
+    archive = Archive(root)
+    out = {}
+    for condition in conditions(root):
+        folder = archive.folder(condition)
+        size = sum(
+            os.path.getsize(p) for p in glob.glob(os.path.join(folder, "*")) if os.path.isfile(p)
+        )
+        out[condition] = (len(archive.seeds(condition)), size)
+    return out

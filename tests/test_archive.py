@@ -1,0 +1,227 @@
+"""The study's archive (:mod:`evorobotpy2.archive`): a reproduction stores each replication
+as it finishes, a later one trains nothing and draws from it, a stored replication is whole
+or not held, other settings are refused, the audit finds a changed digit, and the agents in
+it replay, post-evaluate and load like a run folder's.
+
+The figure here is a tiny CartPole one, added to the registry for the test: the pipeline
+is the real one (real es.py processes, real files)."""
+
+import csv
+import subprocess
+import sys
+
+import pytest
+
+from evorobotpy2 import archive as ar
+from evorobotpy2 import experiments as ex
+from evorobotpy2 import figures
+from evorobotpy2.errors import InputError
+
+TINY = figures.Experiment(
+    "tiny",
+    "a CartPole figure for the tests",
+    {
+        "pole": (
+            figures.Condition("cartpole", "cartpole.ini", "CartPole", (("maxmsteps", "0.003"),)),
+        )
+    },
+    column="fitness",
+    replications=2,
+    episodes=3,
+)
+
+
+@pytest.fixture
+def tiny(monkeypatch):
+    monkeypatch.setitem(figures.EXPERIMENTS, "tiny", TINY)
+    # The episodes stored with a replication: those of every figure that shows it.
+    assert ex.stored_episodes("cartpole") == ((3,), ())
+    return TINY
+
+
+@pytest.fixture(scope="module")
+def archived(tmp_path_factory):
+    """A reproduction of the tiny figure into an archive: (archive root, work folder, the
+    lines it printed)."""
+    mp = pytest.MonkeyPatch()
+    mp.setitem(figures.EXPERIMENTS, "tiny", TINY)
+    base = tmp_path_factory.mktemp("archived")
+    lines = []
+    request = ex.Request(("tiny",), str(base / "work"), archive=str(base / "archive"))
+    ex.reproduce(ex.plan(request), parallel=1, echo=lines.append)
+    mp.undo()
+    return base / "archive", base / "work", lines
+
+
+def test_each_replication_is_stored_as_it_finishes(archived):
+    root, work, lines = archived
+    folder = root / "cartpole"
+    # Stored before the next replication started: a reproduction stopped halfway keeps it.
+    assert lines.index("archived cartpole seed 1 in " + str(folder)) < next(
+        i for i, line in enumerate(lines) if "started cartpole seed 2" in line
+    )
+    names = {p.name for p in folder.iterdir()} - {".archive.lock"}
+    per_seed = {f"{p}{s}.npy" for p in ("bestgS", "bestS", "initS", "statS") for s in (1, 2)}
+    assert names == per_seed | {"S1.fit", "S2.fit", "cartpole.ini", "posteval_e3.csv"}
+    # The ini as it ran, the files as the run wrote them, no checkpoints or logs.
+    assert (folder / "cartpole.ini").read_bytes() == (
+        work / "cartpole" / "cartpole.ini"
+    ).read_bytes()
+    for name in ("bestgS1.npy", "statS2.npy", "S1.fit"):
+        assert (folder / name).read_bytes() == (work / "cartpole" / name).read_bytes()
+    rows = list(csv.DictReader((folder / "posteval_e3.csv").open()))
+    assert [(r["seed"], r["episode"]) for r in rows] == [
+        (str(s), str(k)) for s in (1, 2) for k in range(3)
+    ]
+
+
+def test_a_later_reproduction_trains_nothing_and_draws_from_the_archive(archived, tiny, tmp_path):
+    root, _, _ = archived
+    lines = []
+    request = ex.Request(("tiny",), str(tmp_path / "work"), archive=str(root))
+    the_plan = ex.plan(request)
+    assert all(j.done for j in the_plan.jobs) and not the_plan.left()
+    assert the_plan.folders["cartpole"] == str(root / "cartpole")
+    reports = ex.reproduce(the_plan, parallel=1, echo=lines.append)
+    assert sum("already trained" in line for line in lines) == 2
+    assert not any("post-evaluated" in line or "started" in line for line in lines)
+    assert not list((tmp_path / "work" / "cartpole").glob("statS*"))
+    assert (tmp_path / "work" / "tiny" / "pole_box_fitness.png").stat().st_size > 1000
+    assert reports[("tiny", "pole")].comparison.summary[0]["n"] == 2
+
+
+def test_a_replication_whose_store_was_interrupted_is_stored_again(archived, tiny, tmp_path):
+    root, work, _ = archived
+    copy = tmp_path / "archive"
+    copy.mkdir()
+    (copy / "cartpole").mkdir()
+    for p in (root / "cartpole").iterdir():
+        if p.name != "statS2.npy":  # statS comes last: stopped just before it
+            (copy / "cartpole" / p.name).write_bytes(p.read_bytes())
+    request = ex.Request(("tiny",), str(work), archive=str(copy))
+    the_plan = ex.plan(request)
+    assert [j.archived for j in the_plan.jobs] == [True, False]
+    assert the_plan.jobs[1].done  # its run folder still holds it: not trained again
+    assert ex.store_finished(the_plan, echo=lambda _: None) == 1
+    for p in (root / "cartpole").glob("*S2*"):
+        assert (copy / "cartpole" / p.name).read_bytes() == p.read_bytes()
+
+
+def test_other_settings_are_refused_and_smoke_runs_leave_the_archive_alone(
+    archived, tiny, tmp_path
+):
+    root, _, _ = archived
+    copy = tmp_path / "archive"
+    (copy / "cartpole").mkdir(parents=True)
+    text = (root / "cartpole" / "cartpole.ini").read_text()
+    (copy / "cartpole" / "cartpole.ini").write_text(
+        text.replace("stepsize = 0.05", "stepsize = 0.02")
+    )
+    request = ex.Request(("tiny",), str(tmp_path / "work"), archive=str(copy))
+    with pytest.raises(InputError, match=r"holds replications of other settings.*stepsize"):
+        ex.plan(request)
+    smoke = ex.Request(("tiny",), str(tmp_path / "smoke"), smoke=True, archive=str(copy))
+    the_plan = ex.plan(smoke)
+    assert all(j.archive is None for j in the_plan.jobs)
+    assert the_plan.folders["cartpole"] == str(tmp_path / "smoke" / "cartpole")
+    assert "not used for cartpole" in the_plan.notes[-1]
+    assert ex.Request(("tiny",), archive="").analysis_argv()[-2:] == ["--archive", "none"]
+
+
+def test_the_audit_replays_every_agent_and_finds_a_changed_digit(archived, run_bin, tmp_path):
+    root, _, _ = archived
+    ok = _resultspage(run_bin, "--verify", root)
+    assert ok.returncode == 0, ok.stderr
+    assert "verified 2/2: cartpole seed 2: reproduces" in ok.stdout
+    assert "0 mismatch(es)" in ok.stdout
+    copy = tmp_path / "archive"
+    (copy / "cartpole").mkdir(parents=True)
+    for p in (root / "cartpole").iterdir():
+        (copy / "cartpole" / p.name).write_bytes(p.read_bytes())
+    posteval = copy / "cartpole" / "posteval_e3.csv"
+    rows = list(csv.DictReader(posteval.open()))
+    was = rows[4]["fitness"]
+    rows[4]["fitness"] = str(float(was) + 1)
+    with posteval.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]), lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+    (copy / "cartpole" / "S1.fit").unlink()
+    bad = _resultspage(run_bin, "--verify", copy)
+    assert bad.returncode == 1
+    assert f"posteval_e3.csv episode 1 fitness: archived {rows[4]['fitness']}, replayed {was}" in (
+        bad.stdout
+    )
+    assert "seed 1: S1.fit missing" in bad.stdout
+    assert "2 mismatch(es)" in bad.stdout
+    one = _resultspage(run_bin, "--verify", copy, "--sample", 1)
+    assert one.stdout.count("verified ") == 1
+    empty = _resultspage(run_bin, "--verify", tmp_path / "nothere")
+    assert empty.returncode == 2 and "no such folder" in empty.stderr
+
+
+def _resultspage(run_bin, *args):
+    return subprocess.run(
+        [sys.executable, "-m", "evorobotpy2.resultspage", *map(str, args)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+
+
+def test_archived_agents_replay_post_evaluate_and_load_like_a_run_folders(
+    archived, es, run_bin, tmp_path
+):
+    import evorobotpy2 as er
+
+    root, _, _ = archived
+    folder = root / "cartpole"
+    replay = es("-t", folder / "bestgS2.npy")
+    assert replay.returncode == 0, replay.stderr
+    assert f"using {folder / 'cartpole.ini'}" in replay.stdout
+    assert "Average Fitness" in replay.stdout
+    out = tmp_path / "posteval.csv"
+    post = run_bin("postevaluate.py", folder, "-e", 3, "-o", out)
+    assert post.returncode == 0, post.stderr
+    # The same rows as the archive's, computed again from its agents.
+    assert out.read_text() == (folder / "posteval_e3.csv").read_text()
+    agent = er.load_agent(folder / "bestgS1.npy")
+    try:
+        first = list(csv.DictReader((folder / "posteval_e3.csv").open()))[0]
+        from evorobotpy2.rollout import analysis_seed
+
+        assert str(agent.episode(analysis_seed(1, 0)).reward) == first["fitness"]
+    finally:
+        agent.close()
+
+
+def test_the_archive_table_weighs_each_condition(archived):
+    from evorobotpy2 import resultspage as rp
+
+    root, _, _ = archived
+    sizes = ar.weight(str(root))
+    n, size = sizes["cartpole"]
+    assert n == 2 and size == sum(
+        p.stat().st_size for p in (root / "cartpole").iterdir() if p.is_file()
+    )
+    table = rp.archive_table(str(root))
+    assert table.splitlines()[2].startswith("cartpole | 2 | ")
+    assert table.splitlines()[-1].startswith("all | 2 | ")
+
+
+def test_the_repository_archive_is_whole(root):
+    """docs/runs holds finished replications only: each one's files, no working files."""
+    archive = root / "docs" / "runs"
+    for name in ar.conditions(str(archive)):
+        folder = archive / name
+        junk = [
+            p.name
+            for p in folder.iterdir()
+            if p.name.startswith(("checkpoint", "log", ".status"))
+            or (p.suffix == ".txt" and p.name != ar.LEFT_OUT)
+        ]
+        assert not junk, f"{folder}: working files {junk}"
+        config = ar.load_config(ar.Archive(str(archive)).ini(name))
+        for seed in ar.Archive(str(archive)).seeds(name):
+            assert ar._whole(ar.Archive(str(archive)), config, name, seed) == [], (name, seed)
+        assert list(folder.glob("posteval_e*.csv")), f"{folder}: no post-evaluation rows"
