@@ -599,6 +599,34 @@ def register_tables() -> None:
 
 register_tables()
 
+# What each picture of a dataset shows (figure_names' order: curves, then the box plot).
+CURVE_CAPTIONS = {
+    "bestgfit": "best post-evaluated fitness so far during training",
+    "avgfit": "population mean fitness during training",
+}
+
+
+def pictures(data: str, name: str) -> str:
+    """The Markdown images of dataset ``name`` that ``figures/`` (beside ``data``) holds."""
+    ds = datasets("")[name]
+    folder = os.path.join(os.path.dirname(os.path.abspath(data)), "figures")
+    captions = [
+        f"{name}: {CURVE_CAPTIONS.get(c, c)} (mean over replications, shaded: 90% bootstrap "
+        "interval)"
+        for c in ds.curves
+    ] + [f"{name}: post-evaluated {ds.column}, one value per replication"]
+    shown = [
+        f"![{caption}](figures/{file})"
+        for file, caption in zip(figure_names(name, ds), captions, strict=True)
+        if os.path.exists(os.path.join(folder, file))
+    ]
+    return "\n".join(shown) or "(no pictures yet)"
+
+
+def register_pictures() -> None:
+    for name in datasets(""):
+        BLOCKS[f"{name}_pictures"] = lambda d, name=name: pictures(d, name)
+
 
 # ---------------------------------------------------------------------- the data
 @dataclass(frozen=True)
@@ -796,6 +824,8 @@ def draw(
     plot_boxes(groups, paths[-1], ylabel=f"post-evaluated {ds.column} (mean over episodes)")
     return paths
 
+
+register_pictures()
 
 MARKER = re.compile(r"<!-- generated: (\S+) -->\n.*?<!-- end: \1 -->", re.S)
 

@@ -225,3 +225,44 @@ def test_the_repository_archive_is_whole(root):
         for seed in ar.Archive(str(archive)).seeds(name):
             assert ar._whole(ar.Archive(str(archive)), config, name, seed) == [], (name, seed)
         assert list(folder.glob("posteval_e*.csv")), f"{folder}: no post-evaluation rows"
+
+
+@pytest.mark.video
+def test_video_py_films_an_archive_folders_typical_agent(archived, run_bin, tmp_path):
+    root, _, _ = archived
+    before = sorted(p.name for p in (root / "cartpole").iterdir())
+    proc = run_bin(
+        "video.py",
+        root / "cartpole",
+        "--metric",
+        "fitness",
+        "--post-episodes",
+        3,
+        "--video-size",
+        "160x120",
+        "-o",
+        tmp_path / "videos",
+    )
+    assert proc.returncode == 0, proc.stderr
+    # The archived rows choose the median replication: nothing is post-evaluated again.
+    assert "post-evaluated" not in proc.stdout
+    (video,) = (tmp_path / "videos").glob("cartpole_median-fitness-S*.mp4")
+    assert video.stat().st_size > 1000
+    assert sorted(p.name for p in (root / "cartpole").iterdir()) == before
+
+
+def test_the_readmes_study_agents_example_runs_as_written(root, tmp_path):
+    """The README's "The study's agents" Python block, on the repository's archive."""
+    import re
+
+    section = (root / "README.md").read_text().split("## The study's agents", 1)[1]
+    (code,) = re.findall(r"```python\n(.*?)```", section.split("\n## ", 1)[0], re.S)
+    if not (root / "docs" / "runs" / "hopper_v5" / "bestgS3.npy").exists():
+        pytest.skip("the archive holds no hopper_v5 seed 3 yet")
+    rows = list(csv.DictReader((root / "docs/runs/hopper_v5/posteval_e5.csv").open()))
+    first = next(r for r in rows if r["seed"] == "3" and r["episode"] == "0")
+    proc = subprocess.run(
+        [sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=300
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.split()[-1] == first["distance"]

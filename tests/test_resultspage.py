@@ -98,3 +98,38 @@ def test_render_rewrites_only_the_generated_blocks(tmp_path):
 
 def test_the_results_page_is_current_with_its_data(root):
     assert rp.main([str(root / "docs" / "results.md"), "--check"]) == 0
+
+
+def test_every_picture_the_page_shows_exists_and_every_picture_is_shown(root):
+    import re
+
+    docs = root / "docs"
+    shown = set(re.findall(r"!\[[^\]]*\]\((figures/[^)]+)\)", (docs / "results.md").read_text()))
+    on_disk = {str(p.relative_to(docs)) for p in (docs / "figures").rglob("*") if p.is_file()}
+    assert shown <= on_disk, f"shown but missing: {sorted(shown - on_disk)}"
+    assert on_disk <= shown, f"under docs/figures but not shown: {sorted(on_disk - shown)}"
+
+
+def test_collect_draws_each_datasets_pictures_from_run_folders(two_conditions, tmp_path):
+    from evorobotpy2 import analysis
+
+    # Two CartPole conditions standing in for figure 2's Hopper ones, post-evaluated.
+    for name in ("sym", "std"):
+        folder = two_conditions / name
+        analysis.postevaluate([folder], str(folder / "posteval_e5.csv"), 5, [name])
+    root = tmp_path / "runs"
+    root.mkdir()
+    for name, condition in (("sym", "hopper_v5"), ("std", "hopper_noise1")):
+        (root / condition).symlink_to(two_conditions / name)
+    written = rp.collect([str(root)], str(tmp_path / "data"), figures=str(tmp_path / "figures"))
+    pictures = sorted(p.name for p in (tmp_path / "figures").iterdir())
+    # hopper_v5 is in figures 3-4's dataset too: its pictures show the one condition found.
+    assert pictures == [
+        f"{name}_{kind}.png"
+        for name, column in (("figure2_hopper", "fitness"), ("figures34_hopper", "distance"))
+        for kind in (f"box_{column}", "curves")
+    ]
+    assert str(tmp_path / "data" / "figure2_hopper_posteval.csv") in written
+    shown = rp.pictures(str(tmp_path / "data"), "figure2_hopper")
+    assert shown.splitlines()[0].startswith("![figure2_hopper: best post-evaluated fitness")
+    assert shown.splitlines()[1].endswith("(figures/figure2_hopper_box_fitness.png)")
