@@ -198,3 +198,37 @@ def test_bad_actions_are_refused():
             env.step(np.array([0.0, np.nan, 0.0], np.float32))
     finally:
         env.close()
+
+
+# Keys of ``info`` that gymnasium's wrappers and vector environments and stable-baselines3
+# give a meaning of their own (a finished episode's statistics, the observation before an
+# automatic reset, the time limit's flag): an environment that reports one breaks them.
+RESERVED_INFO_KEYS = {
+    "episode",
+    "_episode",
+    "terminal_observation",
+    "TimeLimit.truncated",
+    "final_observation",
+    "_final_observation",
+    "final_obs",
+    "_final_obs",
+    "final_info",
+    "_final_info",
+}
+
+
+@pytest.mark.parametrize("env_id", xenvs.IDS)
+def test_no_environment_reports_a_key_that_wrappers_reserve(env_id):
+    env = make(env_id)
+    try:
+        _, info = env.reset(seed=3)
+        keys = set(info)
+        env.action_space.seed(3)
+        for _ in range(30):
+            _, _, terminated, truncated, info = env.step(env.action_space.sample())
+            keys |= set(info)
+            if terminated or truncated:
+                break
+    finally:
+        env.close()
+    assert not keys & RESERVED_INFO_KEYS, f"{env_id} reports {sorted(keys & RESERVED_INFO_KEYS)}"

@@ -148,7 +148,7 @@ def test_episode_pairing_mirrors_the_previous_episode():
         _, fourth, _ = play(env)
     finally:
         env.close()
-    assert (first["episode"], second["episode"], third["episode"]) == (0, 1, 2)
+    assert (first["episode_index"], second["episode_index"], third["episode_index"]) == (0, 1, 2)
     a, b = first["launches"], second["launches"]
     n = min(len(a), len(b))
     assert n >= 5
@@ -184,7 +184,7 @@ def test_the_stale_launch_defect_is_gone():
         _, after, _ = play(env)
     finally:
         env.close()
-    assert after["episode"] == 1
+    assert after["episode_index"] == 1
     assert after["launches"][0] == mirrored(two["launches"])[0]
     assert after["launches"][0] != mirrored(one["launches"])[0]
 
@@ -198,7 +198,7 @@ def test_a_seeded_reset_in_the_middle_of_a_pair_starts_a_new_pair():
         _, alone, _ = play(env, seed=8)
     finally:
         env.close()
-    assert fresh["episode"] == 0 and partner["episode"] == 1
+    assert fresh["episode_index"] == 0 and partner["episode_index"] == 1
     assert fresh["launches"][0] != mirrored(first["launches"])[0]
     assert fresh["launches"] == alone["launches"]  # as if seed 7 had never been played
     n = min(len(fresh["launches"]), len(partner["launches"]))

@@ -80,4 +80,4 @@ def register_others() -> list[str]:
 
 
 LOCOMOTOR_IDS = register_all()
-register_others()
+IDS = LOCOMOTOR_IDS + register_others()  # every id this package registers

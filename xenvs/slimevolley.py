@@ -45,15 +45,18 @@ are given from each agent's own point of view), so nothing depends on the side.
     however that one ended (lost lives, the time limit, or a reset before its end);
     launches beyond those are random. Needs two episodes per evaluation.
 - ``info``: ``launches`` (the (vx, vy) launches of this episode so far, the one in play
-  last), ``episode`` (index since the last seeded reset), ``lives`` and ``opponent_lives``,
-  ``points_won`` and ``points_lost`` (this episode's, over all its games), ``games`` (the
-  games finished in this episode: 0 or 1, more with ``ending = "time"``).
+  last), ``episode_index`` (the episode's index since the last seeded reset), ``lives``
+  and ``opponent_lives``, ``points_won`` and ``points_lost`` (this episode's, over all its
+  games), ``games`` (the games finished in this episode: 0 or 1, more with ``ending =
+  "time"``). No key is one that gymnasium's wrappers or stable-baselines3 reserve.
 - Rendering: ``rgb_array`` (drawn with the package's pixel renderer, no display needed) and
   ``human`` (the same frames in a pygame window).
 - Versions: v0. (Before the serve pairing existed, ``SlimeVolleySymmetric-v0`` paired
   episodes only, and an episode cut by the time limit was not recorded for its pair. The
   ``reward`` and ``ending`` options and the ``evaluation`` reset option came later; their
-  defaults are the game as it was.)
+  defaults are the game as it was. ``info["episode_index"]`` was ``info["episode"]``, the
+  key stable-baselines3 and gymnasium's ``RecordEpisodeStatistics`` reserve for a finished
+  episode's statistics: SB3 read the index as statistics and failed.)
 
 The package needs the old ``gym`` at import time: it is imported when an environment is
 first made, with gym's import-time notices kept out of the user's output.
@@ -231,7 +234,7 @@ class SlimeVolleyEnv(gym.Env):
         game = self._game_env.game
         return {
             "launches": list(self._launcher.launches),
-            "episode": self._episode,
+            "episode_index": self._episode,
             "lives": game.agent_right.life,
             "opponent_lives": game.agent_left.life,
             "points_won": self._won,
