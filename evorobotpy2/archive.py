@@ -24,16 +24,23 @@ Invariants:
 - Only finished replications' small files: no checkpoints, logs, status or lock files but
   the folder's own ``.archive.lock``; an agent file over :data:`MAX_AGENT_BYTES` is left
   out (its post-evaluation rows are kept; :func:`verify` says it cannot replay it).
+- The one exception, so that a long replication survives the machine that runs it:
+  ``unfinished/S{seed}/`` holds an unfinished replication's latest checkpoint and the best
+  agent so far (:meth:`Archive.keep_unfinished`), from which a run on another machine
+  resumes (:meth:`Archive.restore_unfinished`); storing the finished replication removes
+  it.
 - Every file is written atomically; what a held replication's files say never changes
   (a post-evaluation over another number of episodes adds a file).
 """
 
 from __future__ import annotations
 
+import contextlib
 import glob
 import os
 import random
 import re
+import shutil
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -83,6 +90,11 @@ def left_out(folder: str) -> set[str]:
         return set()
     with open(path) as fh:
         return {line.strip() for line in fh if line.strip()}
+
+
+def _same(a: str, b: str) -> bool:
+    with open(a, "rb") as fa, open(b, "rb") as fb:
+        return fa.read() == fb.read()
 
 
 def _copy(source: str, target: str) -> None:
@@ -152,6 +164,58 @@ class Archive:
         found = (re.fullmatch(r"statS(\d+)\.npy", os.path.basename(p)) for p in stats)
         return sorted(int(m.group(1)) for m in found if m)
 
+    def unfinished(self, condition: str, seed: int) -> str:
+        """Where an unfinished replication's checkpoint is kept."""
+        return os.path.join(self.folder(condition), "unfinished", f"S{seed}")
+
+    def keep_unfinished(self, config: Config, condition: str, run_folder: str, seed: int) -> bool:
+        """Keep the latest checkpoint of unfinished replication ``seed`` of ``run_folder``
+        and its best agent so far (False: no checkpoint yet, or the one kept is the
+        latest)."""
+        source = config.run_paths(run_folder, seed).checkpoint
+        if not os.path.exists(source) or self.holds(config, condition, seed):
+            return False
+        self.check(config, condition)
+        kept = os.path.join(self.unfinished(condition, seed), os.path.basename(source))
+        if os.path.exists(kept) and _same(source, kept):
+            return False
+        os.makedirs(os.path.dirname(kept), exist_ok=True)
+        if self.ini(condition) is None:
+            self._write_ini(config, condition, run_folder)
+        best = replication_files(run_folder, seed, config.algorithm.agent_suffix)[:1]
+        best += [n for n in os.listdir(run_folder) if n.startswith(f"bestgS{seed}_")]
+        for name in best:  # the checkpoint last: it says what the agents belong to
+            if os.path.exists(os.path.join(run_folder, name)):
+                _copy(os.path.join(run_folder, name), os.path.join(os.path.dirname(kept), name))
+        _copy(source, kept)
+        return True
+
+    def restore_unfinished(
+        self, config: Config, condition: str, run_folder: str, seed: int
+    ) -> bool:
+        """Put the kept checkpoint of replication ``seed`` (and its best agent so far) in
+        ``run_folder`` when that has none, so that ``--continue`` resumes it there."""
+        target = config.run_paths(run_folder, seed).checkpoint
+        kept = os.path.join(self.unfinished(condition, seed), os.path.basename(target))
+        if os.path.exists(target) or not os.path.exists(kept):
+            return False
+        os.makedirs(run_folder, exist_ok=True)
+        for name in sorted(os.listdir(os.path.dirname(kept))):
+            if name != os.path.basename(kept):
+                _copy(os.path.join(os.path.dirname(kept), name), os.path.join(run_folder, name))
+        _copy(kept, target)
+        return True
+
+    def _write_ini(self, config: Config, condition: str, run_folder: str) -> None:
+        from .checkpoint import folder_ini
+
+        source = folder_ini(config, run_folder)
+        target = os.path.join(self.folder(condition), f"{condition}.ini")
+        if os.path.exists(source):
+            _copy(source, target)
+        else:
+            save_text(target, f"# {os.path.basename(config.path)}, as it ran\n{config.ini_text()}")
+
     def store(
         self,
         config: Config,
@@ -166,8 +230,6 @@ class Archive:
         the archive's ``condition``, with its agent's post-evaluation over each of
         ``episodes`` and its initial network's over each of ``initial_episodes``. False
         when the archive holds it already."""
-        from .checkpoint import folder_ini
-
         self.check(config, condition)
         if self.holds(config, condition, seed):
             return False
@@ -181,15 +243,13 @@ class Archive:
         os.makedirs(folder, exist_ok=True)
         with FolderLock(folder, "archive", f"the archive's {condition}"):
             if self.ini(condition) is None:
-                source = folder_ini(config, run_folder)
-                if os.path.exists(source):
-                    _copy(source, os.path.join(folder, f"{condition}.ini"))
-                else:
-                    save_text(
-                        os.path.join(folder, f"{condition}.ini"),
-                        f"# {os.path.basename(config.path)}, as it ran\n{config.ini_text()}",
-                    )
+                self._write_ini(config, condition, run_folder)
             self._store_files(config, condition, run_folder, seed, episodes, initial_episodes)
+        unfinished = self.unfinished(condition, seed)
+        if os.path.isdir(unfinished):
+            shutil.rmtree(unfinished)
+            with contextlib.suppress(OSError):  # the last one: no empty folder left
+                os.rmdir(os.path.dirname(unfinished))
         return True
 
     def _store_files(

@@ -230,6 +230,14 @@ class Job:
         """Trained: held by the archive, or its budget spent in its run folder."""
         return self.archived or finished(self.config, self.folder, self.seed)
 
+    def keep_unfinished(self) -> bool:
+        """Keep the replication's latest checkpoint in the archive while it trains."""
+        if self.archive is None:
+            return False
+        return self.archive.keep_unfinished(
+            self.config, self.condition.name, self.folder, self.seed
+        )
+
     def store(self) -> bool:
         """Keep the finished replication in the archive (False: not archived, or already
         there)."""
@@ -335,6 +343,8 @@ def plan(request: Request, write: bool = True) -> Plan:
             for seed in request.seeds or range(1, e.replications + 1):
                 job = Job(c, seed, ini, folder, config, workers, False, kept, episodes, initial)
                 job.done = write and job.finished()
+                if kept and not job.done:  # another machine's unfinished run resumes here
+                    kept.restore_unfinished(config, c.name, folder, seed)
                 jobs.append(job)
     if archive is not None:
         held = sum(j.archived for j in jobs)
@@ -364,7 +374,13 @@ def reproduce(
         echo(note)
     if not analysis_only:
         store_finished(the_plan, echo)
-        runner.run_jobs(the_plan.jobs, parallel, echo=echo, on_finish=_store_now(echo))
+        runner.run_jobs(
+            the_plan.jobs,
+            parallel,
+            echo=echo,
+            on_finish=_store_now(echo),
+            on_running=lambda job: job.keep_unfinished(),
+        )
     reports = analyse(the_plan, parallel, echo)
     _positions(the_plan, echo)
     if the_plan.request.videos:

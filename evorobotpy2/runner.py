@@ -89,12 +89,15 @@ def run_jobs(
     poll: float = 1.0,
     report_every: float = 60.0,
     on_finish: Callable[[Runnable], None] | None = None,
+    on_running: Callable[[Runnable], None] | None = None,
 ) -> None:
     """Run the jobs that are not done, ``parallel`` at a time, each as its own process (its
     output in its log); a progress line whenever a job starts or ends, and every
     ``report_every`` seconds; ``on_finish(job)`` as soon as a job succeeds (the pipeline
-    archives it). A job that fails, or whose ``on_finish`` fails, does not stop the others;
-    the failures are reported at the end."""
+    archives it), ``on_running(job)`` for each running job every ``report_every`` seconds
+    and when the run is stopped (the pipeline keeps its latest checkpoint). A job that
+    fails, or whose ``on_finish`` fails, does not stop the others; the failures are
+    reported at the end."""
     if parallel < 1:
         raise InputError(f"-j {parallel}: at least one replication at a time")
     for job in jobs:
@@ -133,14 +136,26 @@ def run_jobs(
             if running and time.monotonic() - last_report > report_every:
                 last_report = time.monotonic()
                 say("running")
+                _each(on_running, running.values(), failed)
     finally:
         for proc in running:
             proc.terminate()
             proc.wait()
+        _each(on_running, running.values(), failed)
     if failed:
         raise EvorobotError(
             f"{len(failed)} replication(s) failed: {'; '.join(failed)}; re-run to resume them"
         )
+
+
+def _each(
+    call: Callable[[Runnable], None] | None, jobs: Sequence[Runnable], failed: list[str]
+) -> None:
+    for job in list(jobs) if call is not None else ():
+        try:
+            call(job)
+        except EvorobotError as exc:
+            failed.append(f"{job.name} (while running: {exc})")
 
 
 def _start(job: Runnable) -> subprocess.Popen:

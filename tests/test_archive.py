@@ -266,3 +266,49 @@ def test_the_readmes_study_agents_example_runs_as_written(root, tmp_path):
     )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.split()[-1] == first["distance"]
+
+
+def test_an_unfinished_replication_resumes_on_another_machine_from_the_archive(
+    monkeypatch, es, tmp_path
+):
+    """The checkpoint kept in the archive while a replication trains lets a run elsewhere
+    (another work folder) resume it, to the files an uninterrupted run writes."""
+    from evorobotpy2 import runner
+
+    settings = (("maxmsteps", "0.02"), ("saveeach", "0.0001"))
+    long = figures.Experiment(
+        "tinylong",
+        "a longer CartPole figure",
+        {"pole": (figures.Condition("cartpole", "cartpole.ini", "CartPole", settings),)},
+        column="fitness",
+        replications=1,
+        episodes=3,
+    )
+    monkeypatch.setitem(figures.EXPERIMENTS, "tinylong", long)
+    root = tmp_path / "archive"
+    request = ex.Request(("tinylong",), str(tmp_path / "machine1"), archive=str(root))
+    (job,) = ex.plan(request).jobs
+    proc = subprocess.Popen(job.command(), stdout=subprocess.DEVNULL)
+    try:
+        while runner.steps_done(job) < 2000:
+            assert proc.poll() is None
+        assert job.keep_unfinished()
+    finally:
+        proc.kill()
+        proc.wait()
+    kept = root / "cartpole" / "unfinished" / "S1"
+    assert sorted(p.name for p in kept.iterdir()) == ["bestgS1.npy", "checkpointS1.npz"]
+    assert not job.archived
+    # Another machine: a fresh work folder; the plan puts the checkpoint there, it resumes.
+    elsewhere = ex.Request(("tinylong",), str(tmp_path / "machine2"), archive=str(root))
+    the_plan = ex.plan(elsewhere)
+    assert (tmp_path / "machine2" / "cartpole" / "checkpointS1.npz").exists()
+    lines = []
+    ex.reproduce(the_plan, echo=lines.append)
+    log = (tmp_path / "machine2" / "cartpole" / "logS1.txt").read_text()
+    assert " gen 1 " not in log and " gen " in log  # it went on from the kept generation
+    assert the_plan.jobs[0].archived and not (root / "cartpole" / "unfinished").exists()
+    lone = es("-f", the_plan.jobs[0].ini, "-s", 1, "-o", tmp_path / "lone")
+    assert lone.returncode == 0, lone.stderr
+    for name in ("bestgS1.npy", "statS1.npy"):
+        assert (root / "cartpole" / name).read_bytes() == (tmp_path / "lone" / name).read_bytes()
