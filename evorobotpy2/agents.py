@@ -33,12 +33,31 @@ def load_agent(
 ) -> Agent:
     """The agent saved at ``path``, trained with the ini ``config`` (``render_kwargs``: the
     environment's frame size, where it takes one)."""
+    require_file(path)
     return config.algorithm.implementation().load_agent(config, path, render_mode, render_kwargs)
+
+
+def require_file(path: str) -> None:
+    """A path that must be an existing file: said first, before anything about what is
+    beside it."""
+    if not os.path.exists(path):
+        raise InputError(f"{path}: no such file")
+    if not os.path.isfile(path):
+        raise InputError(f"{path}: not a file")
+
+
+def require_folder(path: str) -> None:
+    """A path that must be an existing folder (a run folder)."""
+    if not os.path.exists(path):
+        raise InputError(f"{path}: no such folder")
+    if not os.path.isdir(path):
+        raise InputError(f"{path}: not a folder (a run folder: the files of a condition)")
 
 
 def ini_in_folder(folder: str, what: str | None = None) -> str:
     """The one ini in ``folder`` (es.py leaves a copy of its ini beside the runs); ``what``
     names what asked (an agent file) in the error when there is none, or several."""
+    require_folder(folder or ".")
     inis = sorted(glob.glob(os.path.join(folder, "*.ini")))
     if len(inis) == 1:
         return inis[0]
@@ -56,4 +75,5 @@ def ini_in_folder(folder: str, what: str | None = None) -> str:
 
 def ini_beside(path: str) -> str:
     """The ini in the folder of an agent file."""
+    require_file(path)
     return ini_in_folder(os.path.dirname(path) or ".", path)

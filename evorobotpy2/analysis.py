@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .agents import ini_in_folder
+from .agents import ini_in_folder, require_folder
 from .config import load_config
 from .errors import InputError
 from .formatting import format_duration
@@ -127,6 +127,7 @@ def load_curves(
 ) -> list[tuple[np.ndarray, np.ndarray]]:
     """(steps, values of ``column``) of each replication in ``folder`` (of ``seeds`` only,
     when given)."""
+    require_folder(folder)
     col = column_index(column)
     curves = []
     for path in stat_files(folder):
@@ -220,6 +221,7 @@ def postevaluate(
     done = {(r["condition"], int(r["seed"])) for r in rows}
     jobs = []
     for folder, label in zip(folders, labels, strict=True):
+        require_folder(folder)
         files = agent_files(folder, prefix)
         if not files:
             raise InputError(f"{folder}: no {prefix}*.npy (or .zip) files")

@@ -18,7 +18,7 @@ if TYPE_CHECKING:
     from .agents import Agent
     from .analysis import ComparisonReport, PostEvaluation
     from .config import Config
-    from .replay import ReplayResult
+    from .replaying import ReplayResult
     from .results import RunResult
 
 PathLike = str | os.PathLike
@@ -95,7 +95,7 @@ def replay(
     ``seed + 100000``, the next ones continuing; ``episodes`` default: the ini's
     ``pepisodes``); ``echo`` gets es.py's ``Trial ...`` lines."""
     from .agents import ini_beside
-    from .replay import replay as run
+    from .replaying import replay as run
 
     path = os.fspath(path)
     chosen = _config(config if config is not None else ini_beside(path))

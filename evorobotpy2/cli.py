@@ -180,7 +180,7 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
 def _replay(args: argparse.Namespace, path: str) -> int:
     from .agents import ini_beside
     from .config import load_config
-    from .replay import replay
+    from .replaying import replay
 
     if not _speaks():
         return EXIT_OK  # a replay runs on one process

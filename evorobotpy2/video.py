@@ -1,6 +1,6 @@
 """Videos of behaviour, headless: a replay's frames written as an H.264 MP4 or a GIF.
 
-A video is a replay (:func:`evorobotpy2.replay.replay`, the same episodes, seeds and printed
+A video is a replay (:func:`evorobotpy2.replaying.replay`, the same episodes, seeds and printed
 lines) whose environment renders ``rgb_array`` frames: one frame after every step (so a
 video has as many frames as the replay has steps), at the environment's ``render_fps``,
 with a small overlay (episode, step, reward so far). Frames are ``--video-size`` (640 x 480
@@ -211,7 +211,7 @@ def record(
 ):
     """Replay the agent at ``agent_path`` (evorobotpy2's replay protocol, seed ``seed``)
     and write its frames to ``video_path``; returns the replay's result."""
-    from .replay import replay
+    from .replaying import replay
 
     check_target(video_path)
     check_renders(config)

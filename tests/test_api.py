@@ -63,3 +63,50 @@ def test_train_and_load_agent_from_python(write_ini, cartpole_ini, tmp_path):
     # The replay's first episode is that one (seed + 100000), through the same loader.
     replayed = er.replay(tmp_path / "bestgS4.npy", seed=4, episodes=1)
     assert replayed.episodes[0] == episode and episode.steps > 0
+
+
+def test_no_submodule_hides_an_exported_function():
+    """A package's submodule binds over the package attribute of its name when imported:
+    none may be named like an exported function."""
+    import importlib
+    import pkgutil
+
+    for _, name, _ in pkgutil.walk_packages(er.__path__, "evorobotpy2."):
+        if name.endswith("__main__"):
+            continue
+        try:
+            importlib.import_module(name)
+        except ModuleNotFoundError as exc:  # a module of a missing extra
+            if exc.name.split(".")[0] not in ("torch", "stable_baselines3", "ale_py", "imageio"):
+                raise
+    for name in er.__all__:
+        assert callable(getattr(er, name)) and not isinstance(getattr(er, name), type(importlib)), (
+            f"evorobotpy2.{name} is {getattr(er, name)!r} after importing every submodule"
+        )
+
+
+def test_replay_twice_in_a_row(write_ini, cartpole_ini, tmp_path):
+    er.train(write_ini(cartpole_ini(0.004)), seed=1, outdir=tmp_path)
+    first = er.replay(tmp_path / "bestgS1.npy", episodes=1, echo=None)
+    second = er.replay(tmp_path / "bestgS1.npy", episodes=1, echo=None)
+    assert first.episodes == second.episodes
+
+
+def test_a_missing_path_is_said_first(tmp_path, es, run_bin):
+    import pytest
+
+    from evorobotpy2.errors import InputError
+
+    gone = tmp_path / "runs" / "nothere.npy"
+    with pytest.raises(InputError, match=r"nothere\.npy: no such file$"):
+        er.replay(gone)
+    with pytest.raises(InputError, match=r"nothere\.npy: no such file$"):
+        er.load_agent(gone)
+    with pytest.raises(InputError, match=r"nowhere: no such folder$"):
+        er.postevaluate([tmp_path / "nowhere"], tmp_path / "p.csv")
+    with pytest.raises(InputError, match=r"nowhere: no such folder$"):
+        er.compare([tmp_path / "nowhere"], tmp_path / "c")
+    proc = es("-t", gone)
+    assert proc.returncode == 2 and proc.stderr.strip().endswith("nothere.npy: no such file")
+    proc = run_bin("postevaluate.py", tmp_path / "nowhere")
+    assert proc.returncode == 2 and "nowhere: no such folder" in proc.stderr
