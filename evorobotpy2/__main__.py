@@ -1,6 +1,7 @@
 """``python -m evorobotpy2 COMMAND ARGS``: the commands of bin/ (es, plotstat, plotave,
 postevaluate, compare, reproduce, video, heatmap) without depending on where the scripts
-were installed; the reproduction pipeline starts its replications this way."""
+were installed, and ``ini`` (the shipped ini files: list, copy one out); the reproduction
+pipeline starts its replications this way."""
 
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ COMMANDS = {
     "reproduce": "evorobotpy2.cli_analysis:reproduce_main",
     "video": "evorobotpy2.cli_analysis:video_main",
     "heatmap": "evorobotpy2.cli_analysis:heatmap_main",
+    "ini": "evorobotpy2.cli:ini_main",
 }
 
 

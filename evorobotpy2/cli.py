@@ -209,3 +209,30 @@ def header(config, seed: int) -> str:
     a = config.algo
     fields = " ".join(f"{ini_name(f)} {getattr(a, f.name)}" for f in dataclasses.fields(a))
     return f"{config.exp.algo}: seed {seed} environment {config.exp.environment} {fields}"
+
+
+def ini_main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(
+        prog="python -m evorobotpy2 ini",
+        description="The ini files the package ships (the examples, and the study's "
+        "conditions under study/): without NAME, list them; with NAME, copy that one into "
+        "DIR (default .) to edit and train.",
+    )
+    p.add_argument("name", nargs="?", metavar="NAME", help="e.g. hopper.ini, study/hopper_v5.ini")
+    p.add_argument("folder", nargs="?", default=".", metavar="DIR", help="where to copy it (.)")
+    args = p.parse_args(list(sys.argv[1:] if argv is None else argv))
+    return guarded("ini", lambda: _ini(args))
+
+
+def _ini(args: argparse.Namespace) -> int:
+    from . import shipped
+
+    if args.name is None:
+        for rel in shipped.names():
+            what = shipped.describe(rel)
+            print(f"{rel:40s} {what}" if what else rel)
+        return EXIT_OK
+    output_folder(args.folder, "DIR")
+    target = shipped.copy_out(args.name, args.folder)
+    print(f"wrote {target} (train with: es.py -f {target} -s 1)")
+    return EXIT_OK

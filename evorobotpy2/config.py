@@ -146,7 +146,9 @@ class Config:
 
 def _read_ini(path: str) -> dict[str, dict[str, str]]:
     if not os.path.exists(path):
-        raise ConfigError("configuration file not found", file=path)
+        from .shipped import hint
+
+        raise ConfigError("configuration file not found" + hint(path), file=path)
     if not os.path.isfile(path):
         raise ConfigError("not a file", file=path)
     parser = configparser.ConfigParser(

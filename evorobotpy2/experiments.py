@@ -35,7 +35,6 @@ from the CSVs.
 
 from __future__ import annotations
 
-import importlib.resources
 import os
 import shlex
 import sys
@@ -49,9 +48,7 @@ from .config import Config, load_config
 from .errors import InputError
 from .figures import EXPERIMENTS, SMOKE, Condition, Experiment, steps_per_second
 from .results import read_stat, save_text, status_path
-
-# The study's ini files, package data: a checkout's ini/ folder, installed as evorobotpy2/ini.
-INI_ROOT = str(importlib.resources.files("evorobotpy2") / "ini")
+from .shipped import INI_ROOT
 
 
 # ---------------------------------------------------------------------- requests

@@ -277,12 +277,33 @@ def test_reproduce_with_w_2_on_an_rl_condition(run_bin, tmp_path):
 
 
 @pytest.mark.slow
+def running_site_packages() -> list[str]:
+    """The site-packages folders of the interpreter running the suite (a venv's, a conda
+    env's or the system's), where the project's dependencies are installed."""
+    import sysconfig
+
+    paths = {sysconfig.get_paths()[k] for k in ("purelib", "platlib")}
+    paths |= {p for p in sys.path if p.endswith(("site-packages", "dist-packages"))}
+    return sorted(p for p in paths if os.path.isdir(p))
+
+
 def test_an_installed_wheel_finds_its_inis_from_an_empty_folder(root, tmp_path):
-    """pip install . (not editable) into a fresh environment, then reproduce.py list and a
-    smoke figure from an empty folder: the study's inis come with the package."""
+    """pip install . (not editable) into a fresh environment, then reproduce.py list, a smoke
+    figure, and a shipped ini copied out and trained, from an empty folder: the inis come
+    with the package. The fresh environment sees the running interpreter's dependencies
+    through a path file naming its site-packages (wherever the suite runs: a venv made
+    inside a venv is based on the base interpreter, which may have none of them); none of
+    their path files run there, so the checkout's editable install stays out of it."""
     env_dir = tmp_path / "venv"
-    venv.create(env_dir, system_site_packages=True, with_pip=True)
+    venv.create(env_dir, with_pip=True)
     python = str(env_dir / "bin" / "python")
+    site = subprocess.run(
+        [python, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+        capture_output=True,
+        text=True,
+    ).stdout.strip()
+    with open(os.path.join(site, "suite_dependencies.pth"), "w") as fh:
+        fh.write("".join(p + "\n" for p in running_site_packages()))
     install = subprocess.run(
         [python, "-m", "pip", "install", "-q", "--no-deps", str(root)],
         capture_output=True,
@@ -297,7 +318,7 @@ def test_an_installed_wheel_finds_its_inis_from_an_empty_folder(root, tmp_path):
         capture_output=True,
         text=True,
     )
-    assert where.stdout.startswith(str(env_dir)), where.stdout  # not the checkout
+    assert where.stdout.startswith(str(env_dir)), where.stdout + where.stderr  # not the checkout
     reproduce = str(env_dir / "bin" / "reproduce.py")
     listing = subprocess.run([python, reproduce, "list"], cwd=empty, capture_output=True, text=True)
     assert listing.returncode == 0 and "figure2: " in listing.stdout, listing.stderr
@@ -324,3 +345,30 @@ def test_an_installed_wheel_finds_its_inis_from_an_empty_folder(root, tmp_path):
     assert smoke.returncode == 0, smoke.stderr
     assert (empty / "reproduce" / "figure2" / "hopper_tests_fitness.csv").exists()
     assert "[2/2 done" in smoke.stdout
+    assert "archive" not in smoke.stdout  # an installed package has no docs/runs
+    # The shipped inis, from anywhere: listed, copied out, trained; a missing one says how.
+    es = str(env_dir / "bin" / "es.py")
+    ini = [python, "-m", "evorobotpy2", "ini"]
+    listed = subprocess.run(ini, cwd=empty, capture_output=True, text=True)
+    assert "study/hopper_v5.ini" in listed.stdout, listed.stderr
+    missing = subprocess.run(
+        [python, es, "-f", "hopper.ini"], cwd=empty, capture_output=True, text=True
+    )
+    assert missing.returncode == 2
+    assert "python -m evorobotpy2 ini hopper.ini . copies it there" in missing.stderr
+    nothere = subprocess.run(
+        [python, es, "-f", "nothere.ini"], cwd=empty, capture_output=True, text=True
+    )
+    assert nothere.returncode == 2 and "python -m evorobotpy2 ini lists" in nothere.stderr
+    copied = subprocess.run([*ini, "hopper.ini", "."], cwd=empty, capture_output=True, text=True)
+    assert copied.returncode == 0 and (empty / "hopper.ini").exists(), copied.stderr
+    train = subprocess.Popen(
+        [python, es, "-f", "hopper.ini", "-s", "1"], cwd=empty, stdout=subprocess.PIPE, text=True
+    )
+    try:
+        first = [train.stdout.readline() for _ in range(2)]
+    finally:
+        train.kill()
+        train.wait()
+    assert first[0].startswith("OpenAI-ES: seed 1 environment HopperBulletEnv-v5"), first
+    assert first[1].startswith("Seed 1 (") and " gen 1 " in first[1], first
