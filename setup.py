@@ -70,6 +70,9 @@ setup(
         # Atari: ale-py ships the ROMs; the convolutional policy runs in torch (its CPU build
         # first, as for the rl extra).
         "atari": ["ale-py>=0.9", "torch"],
+        # TensorBoard events of every run: tensorboardX writes them (no torch or TensorFlow
+        # needed), tensorboard shows them (and is stable-baselines3's writer).
+        "tensorboard": ["tensorboardX>=2.6", "tensorboard>=2.10"],
     },
     zip_safe=False,
 )

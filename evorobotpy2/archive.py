@@ -53,7 +53,7 @@ from .results import FolderLock, read_stat, save_text, write_atomic
 MAX_AGENT_BYTES = 2 * 1024 * 1024
 
 # Settings that do not change what a run computes.
-IGNORED = {("ALGO", "saveeach")}
+IGNORED = {("ALGO", "saveeach"), ("EXP", "tensorboard")}
 
 POSTEVAL = "posteval_e{}.csv"
 LEFT_OUT = "left_out.txt"  # the agent files not archived for their size, one per line

@@ -27,8 +27,8 @@ from .errors import CheckpointError
 from .results import write_atomic
 
 FORMAT = 2
-# Settings a resumed run may change: the budget and how often it saves.
-MAY_CHANGE = {("ALGO", "maxmsteps"), ("ALGO", "saveeach")}
+# Settings a resumed run may change: the budget, how often it saves, where it logs.
+MAY_CHANGE = {("ALGO", "maxmsteps"), ("ALGO", "saveeach"), ("EXP", "tensorboard")}
 
 
 def settings(config: Any) -> dict[str, dict[str, Any]]:

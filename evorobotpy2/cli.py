@@ -116,6 +116,12 @@ def es_parser() -> argparse.ArgumentParser:
         help="continue each replication from its checkpoint in -o DIR",
     )
     p.add_argument(
+        "--tensorboard",
+        metavar="DIR",
+        help="also write TensorBoard events of every replication to DIR/OUTDIR-NAME/S{seed} "
+        "(as [EXP] tensorboard = DIR; the tensorboard extra)",
+    )
+    p.add_argument(
         "--continue",
         dest="continue_",
         action="store_true",
@@ -153,6 +159,12 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
     if args.render or args.video:
         raise InputError("--render and --video apply to a replay (-t FILE)")
     config = load_config(args.fileini)
+    if args.tensorboard:
+        config.exp.tensorboard = output_folder(args.tensorboard, "--tensorboard")
+    if config.exp.tensorboard:
+        from .runlog import check_extra
+
+        check_extra()  # a missing extra is bad input before any work
     output_folder(args.outdir)
     implementation = config.algorithm.implementation()
     with implementation.workers(config, args.workers, argv) as role:

@@ -380,6 +380,12 @@ def reproduce_main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--account", help="SLURM account")
     p.add_argument("--mem", help="SLURM memory per task, e.g. 4G")
     p.add_argument(
+        "--tensorboard",
+        metavar="DIR",
+        help="TensorBoard events of every replication in DIR (one run per condition and "
+        "seed: tensorboard --logdir DIR shows the figure live; the tensorboard extra)",
+    )
+    p.add_argument(
         "--archive",
         metavar="DIR",
         default=None,
@@ -456,7 +462,13 @@ def _reproduce(args) -> int:
         videos=args.videos,
         video_size=args.video_size,
         archive=os.path.abspath(archive) if archive and elsewhere else archive,
+        tensorboard=os.path.abspath(args.tensorboard) if args.tensorboard else "",
     )
+    if args.tensorboard:
+        from .runlog import check_extra
+
+        check_extra()
+        output_folder(args.tensorboard, "--tensorboard")
     output_folder(args.outdir)
     if args.videos:
         from . import video

@@ -88,6 +88,12 @@ class ExpConfig:
         "(e.g. pairing=episodes); numbers and true/false are converted",
         check=_check_env_kwargs,
     )
+    tensorboard: str = key(
+        "",
+        "a folder for TensorBoard events of every run (one per condition and seed: "
+        "DIR/RUNFOLDER/S{seed}; the tensorboard extra); the same as es.py --tensorboard DIR. "
+        "Logging only: a run with or without it computes the same",
+    )
     preprocessing: str = key(
         "none",
         "none, or atari: Mnih et al.'s preprocessing of ALE games (no-op starts, 4 frames "

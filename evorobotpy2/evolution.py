@@ -94,7 +94,9 @@ class EvolutionRun:
         self.policy = policy if policy is not None else make_policy(config)
         self.evaluator = evaluator if evaluator is not None else SerialEvaluator(self.policy)
         self.paths = config.run_paths(outdir, seed)
-        self.recorder = Recorder(self.paths, config.maxsteps_budget, progress)
+        self.recorder = Recorder(
+            self.paths, config.maxsteps_budget, progress, config.exp.tensorboard
+        )
         center = self.policy.init_genotype(seed)
         self.es = OpenAIES(config.algo, center, seed)
         self.state = EvolutionState(norm_sums=self.policy.initial_normalization_sums())
@@ -293,6 +295,7 @@ class EvolutionRun:
         self.flush()
         self.save()
         self.save_checkpoint()
+        self.recorder.close()
         total, outside = self.state.timing
         return self.recorder.result(outside / total if total > 0 else 0.0)
 

@@ -91,6 +91,7 @@ class Request:
     videos: bool = False
     video_size: str = "640x480"
     archive: str = ""  # the archive's root ("": none)
+    tensorboard: str = ""  # TensorBoard folder of every replication ("": none)
 
     def __post_init__(self) -> None:
         unknown = [n for n in self.figures if n not in EXPERIMENTS]
@@ -196,6 +197,7 @@ class Job:
     archive: Archive | None = None  # where it is kept once finished (None: not archived)
     episodes: tuple[int, ...] = ()  # post-evaluations stored with it: its agent's
     initial_episodes: tuple[int, ...] = ()  # and its initial network's
+    tensorboard: str = ""  # its es.py --tensorboard
 
     @property
     def name(self) -> str:
@@ -215,6 +217,7 @@ class Job:
 
     def command(self, python: str = sys.executable) -> list[str]:
         args = ["-f", self.ini, "-s", self.seed, "-o", self.folder, "-w", self.workers]
+        args += ["--tensorboard", self.tensorboard] if self.tensorboard else []
         return launch.command("es", [*args, "--continue"], python)
 
     @property
@@ -339,6 +342,7 @@ def plan(request: Request, write: bool = True) -> Plan:
             episodes, initial = stored_episodes(c.name)
             for seed in request.seeds or range(1, e.replications + 1):
                 job = Job(c, seed, ini, folder, config, workers, False, kept, episodes, initial)
+                job.tensorboard = request.tensorboard
                 job.done = write and job.finished()
                 if kept and not job.done:  # another machine's unfinished run resumes here
                     kept.restore_unfinished(config, c.name, folder, seed)

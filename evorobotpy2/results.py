@@ -11,7 +11,9 @@ Files of replication ``seed`` in its output folder:
 - ``S{seed}.fit``: a one-line summary, worded as evorobotpy2 words it;
 - ``checkpointS{seed}`` (``.npz`` or ``.zip``): everything ``--resume`` needs;
 - ``.statusS{seed}`` (hidden): the steps done and the budget, rewritten at every record
-  (what a reproduction's progress line reads).
+  (what a reproduction's progress line reads);
+- ``progressS{seed}.csv``: one row per record, flushed as it is made, for watching a run
+  live (with TensorBoard events when asked: :mod:`evorobotpy2.runlog`).
 
 Every file is written to a temporary name in the same folder, flushed to disk and renamed
 over the old one, so a run killed while saving leaves the previous version whole.
@@ -242,8 +244,12 @@ class Recorder:
         paths: RunPaths,
         maxsteps: int,
         progress: Callable[[str], None] | None = None,
+        tensorboard: str = "",
     ) -> None:
+        from .runlog import RunLog
+
         self.paths = paths
+        self.log = RunLog(paths, tensorboard)  # progressS{seed}.csv, TensorBoard events
         self.maxsteps = maxsteps
         self.progress = progress
         self.steps = 0
@@ -285,15 +291,30 @@ class Recorder:
         self.stat.extend([self.steps, self.bestfit, self.bestgfit, *self.last])
         os.makedirs(self.paths.outdir, exist_ok=True)
         write_status(self.paths.status, self.steps, self.maxsteps)
+        self.log.write(
+            generation=self.records,
+            steps=self.steps,
+            stat=(self.bestfit, self.bestgfit, *self.last),
+            postevaluation=float(postevaluation),
+            steps_per_s=self.rate(),
+        )
         if self.progress is not None:
             self.progress(self.line())
         return improved
 
-    def line(self) -> str:
-        """The progress line, the same for every algorithm."""
+    def rate(self) -> float:
+        """Environment steps per second of this process's part of the run."""
         elapsed = time.monotonic() - self._start
         here = self.steps - self._steps_at_start
-        rate = here / elapsed if elapsed > 0 else 0.0
+        return here / elapsed if elapsed > 0 else 0.0
+
+    def close(self) -> None:
+        """Close the run's live logs (at the end of a run)."""
+        self.log.close()
+
+    def line(self) -> str:
+        """The progress line, the same for every algorithm."""
+        rate = self.rate()
         left = (self.maxsteps - self.steps) / rate if rate > 0 else math.inf
         bestsam, avgfit, weightsize = self.last
         text = (
@@ -356,3 +377,4 @@ class Recorder:
         self.nonfinite = int(state["nonfinite"])
         self._start = time.monotonic()
         self._steps_at_start = self.steps
+        self.log.resume(self.records, self.steps)

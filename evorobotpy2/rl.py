@@ -214,12 +214,15 @@ class RLRun:
         self.config, self.seed, self.outdir = config, seed, outdir
         self.name, self.a = config.exp.algo, config.algo
         self.paths = config.run_paths(outdir, seed)
-        self.recorder = Recorder(self.paths, config.maxsteps_budget, progress)
+        self.recorder = Recorder(
+            self.paths, config.maxsteps_budget, progress, config.exp.tensorboard
+        )
         rl_env(config).close()  # a bad id is an ini error, before any process starts
         set_random_seed(seed)
         self.venv = self._make_venv(processes)
         self.venv.seed(seed)
         self.model = self._make_model()
+        self._attach_logger()
         self.next_eval = self.a.evaleach
         self.eval_agent = RLAgent(config, self.model)
         self.last_checkpoint = -math.inf
@@ -256,6 +259,25 @@ class RLRun:
             raise InputError(
                 f"{self.config.path} [ALGO]: stable-baselines3 refused these settings: {exc}"
             ) from exc
+
+    def _attach_logger(self) -> None:
+        """With a TensorBoard folder, stable-baselines3's own scalars (rollout/, train/,
+        time/) go to the replication's run there, beside the recorder's."""
+        folder = self.config.exp.tensorboard
+        if not folder:
+            return
+        from stable_baselines3.common.logger import configure
+
+        from .runlog import tensorboard_run
+
+        try:
+            logger = configure(tensorboard_run(folder, self.paths), ["tensorboard"])
+        except (ImportError, AssertionError) as exc:
+            raise InputError(
+                "--tensorboard needs the tensorboard extra (tensorboard is not installed): "
+                "pip install -e '.[tensorboard]'"
+            ) from exc
+        self.model.set_logger(logger)
 
     # ------------------------------------------------------------ post-evaluation
     def post_evaluate(self) -> None:
@@ -341,6 +363,7 @@ class RLRun:
         if "replay_buffer.pkl" in parts:
             model.load_replay_buffer(io.BytesIO(parts["replay_buffer.pkl"]))
         self.model = self.eval_agent.model = model
+        self._attach_logger()
         self.recorder.load_state(state["recorder"])
         self.next_eval = int(state["next_eval"])
         _set_rng_state(pickle.loads(parts["rng.pkl"]))
@@ -386,6 +409,8 @@ class RLRun:
             self.save_checkpoint()
         except (RuntimeError, ValueError) as exc:
             raise EvorobotError(f"{self.name} training failed: {exc}") from exc
+        finally:
+            self.recorder.close()
         return self.recorder.result()
 
     def close(self) -> None:

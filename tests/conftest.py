@@ -5,7 +5,8 @@ that each is trained once).
 Markers (``pytest -m "not slow"`` is the one-minute inner loop; the README's command runs
 everything): ``slow`` (a test that trains for more than a few seconds), ``mpi`` (real MPI
 processes), and the extras a test needs: ``rl`` (stable-baselines3 and torch), ``atari``
-(ale-py and torch), ``video`` (imageio and imageio-ffmpeg). A test marked with an extra
+(ale-py and torch), ``video`` (imageio and imageio-ffmpeg), ``tensorboard`` (tensorboardX
+and tensorboard). A test marked with an extra
 that is not installed is skipped, saying which extra to install, so that the README's
 ``pip install -e '.[test]'`` followed by ``python -m pytest -q`` passes on a fresh machine.
 """
@@ -83,6 +84,7 @@ EXTRAS = {
     "rl": ("stable_baselines3", "torch"),
     "atari": ("ale_py", "torch"),
     "video": ("imageio", "imageio_ffmpeg"),
+    "tensorboard": ("tensorboardX", "tensorboard"),
 }
 
 
