@@ -97,21 +97,43 @@ def fit(frame: np.ndarray, size: tuple[int, int]) -> np.ndarray:
     return np.asarray(Image.fromarray(frame).resize(new, resample))
 
 
+def _font(height: int):
+    """The overlay's font for frames ``height`` pixels high."""
+    from PIL import ImageFont
+
+    try:
+        return ImageFont.load_default(size=max(10, height // 28))
+    except TypeError:  # Pillow without FreeType
+        return ImageFont.load_default()
+
+
 def overlay(frame: np.ndarray, text: str) -> np.ndarray:
     """``text`` in a dark box at the top left of ``frame``."""
-    from PIL import Image, ImageDraw, ImageFont
+    from PIL import Image, ImageDraw
 
     image = Image.fromarray(frame)
     draw = ImageDraw.Draw(image)
-    size = max(10, frame.shape[0] // 28)
-    try:
-        font = ImageFont.load_default(size=size)
-    except TypeError:  # Pillow without FreeType
-        font = ImageFont.load_default()
+    font = _font(frame.shape[0])
     box = draw.textbbox((6, 4), text, font=font)
     draw.rectangle((box[0] - 4, box[1] - 3, box[2] + 4, box[3] + 3), fill=(0, 0, 0))
     draw.text((6, 4), text, fill=(255, 255, 255), font=font)
     return np.asarray(image)
+
+
+def caption(frame: np.ndarray, title: str) -> np.ndarray:
+    """``frame`` under a band of its own holding ``title``: a side-by-side video's caption
+    never covers what its panels draw (their overlay is at their top left)."""
+    from PIL import Image, ImageDraw
+
+    font = _font(frame.shape[0])
+    probe = ImageDraw.Draw(Image.new("RGB", (1, 1)))
+    # The band's height from the font, not the title: every panel's band is as high.
+    top, bottom = probe.textbbox((0, 0), "Ag|jy", font=font)[1::2]
+    band_height = bottom + 2 * 4 + (bottom - top) // 4
+    band_height += band_height % 2  # H.264 frames have even sides
+    band = Image.new("RGB", (frame.shape[1], band_height), (0, 0, 0))
+    ImageDraw.Draw(band).text((6, 4), title, fill=(255, 255, 255), font=font)
+    return np.concatenate([np.asarray(band), frame[..., :3]], axis=0)
 
 
 class VideoFile:
@@ -240,8 +262,8 @@ def _fps(config: Any) -> float:
 
 
 def montage(inputs: Sequence[str], titles: Sequence[str], out: str, fps: float) -> int:
-    """The videos ``inputs`` side by side in one file (titled; a shorter one holds its last
-    frame); returns the number of frames."""
+    """The videos ``inputs`` side by side in one file, each under a band with its title
+    (:func:`caption`; a shorter one holds its last frame); returns the number of frames."""
     imageio = import_imageio()
     check_target(out)
     readers = [imageio.get_reader(path) for path in inputs]
@@ -253,7 +275,7 @@ def montage(inputs: Sequence[str], titles: Sequence[str], out: str, fps: float) 
                 alive = False
                 for k, stream in enumerate(streams):
                     try:
-                        last[k] = overlay(np.asarray(next(stream)), titles[k])
+                        last[k] = caption(np.asarray(next(stream)), titles[k])
                         alive = True
                     except StopIteration:
                         pass

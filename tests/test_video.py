@@ -173,3 +173,33 @@ def test_study_videos_pick_the_median_replication_and_make_a_montage(
     a, b = video.read_frames(str(single)), video.read_frames(str(both))
     assert b[0].shape[1] > a[0].shape[1]  # side by side
     assert len(b) >= len(a)
+
+
+@pytest.mark.video
+def test_a_montages_captions_never_cover_its_panels_overlays(tmp_path):
+    """Two panels, each with the replay overlay at its top left, side by side: each title
+    sits in a band above its panel, and each panel is its own frame, untouched."""
+    size = (160, 120)
+    panels = []
+    for k, (title, colour) in enumerate((("standard", 90), ("super-symmetric", 160))):
+        path = str(tmp_path / f"panel{k}.mp4")
+        frame = np.full((size[1], size[0], 3), colour, dtype=np.uint8)
+        frame = video.overlay(frame, "episode 1  step 10  reward 0.0")
+        with video.VideoFile(path, 10) as out:
+            for _ in range(3):
+                out.add(frame)
+        panels.append((path, title, frame))
+    both = str(tmp_path / "both.mp4")
+    video.montage([p for p, _, _ in panels], [t for _, t, _ in panels], both, 10)
+    (first, *_) = video.read_frames(both)
+    band = first.shape[0] - size[1]
+    assert band > 0 and band % 2 == 0 and first.shape[1] == 2 * size[0]
+    for k, (_, title, frame) in enumerate(panels):
+        cell = first[:, k * size[0] : (k + 1) * size[0]].astype(int)
+        # The panel below the band is the panel's frame (up to the codec's rounding) ...
+        assert np.abs(cell[band:] - frame.astype(int)).mean() < 4
+        # ... and the band holds the title: light pixels of text on black, nowhere else.
+        caption = cell[:band]
+        assert (caption > 200).any() and np.median(caption) < 30
+        expected = video.caption(frame, title)[:band].astype(int)
+        assert np.abs(caption - expected).mean() < 8
