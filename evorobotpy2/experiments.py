@@ -36,6 +36,7 @@ from the CSVs.
 from __future__ import annotations
 
 import os
+import re
 import shlex
 import sys
 from collections.abc import Callable, Mapping, Sequence
@@ -491,11 +492,14 @@ def analyse(
     (``choice.csv``). Returns the reports by (experiment, panel)."""
     episodes = the_plan.request.episodes
     store_finished(the_plan, echo)
-    missing = [j.name for j in the_plan.jobs if not j.finished()]
+    missing = [j for j in the_plan.jobs if not j.finished()]
     if missing:
+        failed = [why for why in map(_failure, missing, [the_plan] * len(missing)) if why]
+        names = ", ".join(j.name for j in missing[:4]) + (", ..." if len(missing) > 4 else "")
         raise InputError(
-            f"{len(missing)} replication(s) are not trained yet ({', '.join(missing[:4])}"
-            f"{', ...' if len(missing) > 4 else ''}): run without --analysis-only first"
+            f"{len(missing)} replication(s) are not trained yet ({names})"
+            + (f"; {len(failed)} failed: " + "; ".join(failed) if failed else "")
+            + ": run without --analysis-only first (a SLURM task: resubmit it)"
         )
     reports = {}
     seeds = {j.seed for j in the_plan.jobs}
@@ -531,6 +535,25 @@ def analyse(
         if e.judged:
             _choose(e, the_plan.outdir, reports)
     return reports
+
+
+def _failure(job: Job, the_plan: Plan) -> str:
+    """How an unfinished replication failed, from the last log it wrote (its SLURM task's,
+    or the one a run here keeps): the error line and the log; "" when no log says it
+    failed (not started, or stopped without an error)."""
+    from .schedulers import tasks
+
+    task = tasks(the_plan.outdir).get((job.condition.name, job.seed))
+    logs = task.logs() if task is not None else []
+    logs = logs or ([job.log] if os.path.exists(job.log) else [])
+    if not logs:
+        return ""
+    with open(logs[-1], errors="replace") as fh:
+        errors = [line.strip() for line in fh if re.match(r"\S+: (error|failed): ", line)]
+    if not errors:
+        return ""
+    where = f"SLURM task {task.task} of {task.script}, " if task is not None and task.logs() else ""
+    return f"{job.name} ({where}log {logs[-1]}): {errors[-1]}"
 
 
 def _csv(the_plan: Plan, c: Condition, pattern: str, episodes: int) -> str:

@@ -1,6 +1,7 @@
 """A reproduction plan as SLURM job arrays: one task per replication left (each with
 ``--continue``, so that a pre-empted or requeued task resumes), an analysis job that waits
-for every array (``afterok``), and the script that submits them.
+for every array (``afterok``), the script that submits them, and ``tasks.tsv`` (which task
+trains which replication, and its log: what a report of a failed task names).
 
 Replications get the cores their algorithm's rule gives them
 (:meth:`evorobotpy2.algorithms.WorkersRule.for_cpus`: OpenAI-ES all of
@@ -78,14 +79,20 @@ def slurm_scripts(the_plan: Plan, options: SlurmOptions) -> dict[str, str]:
     for job in left:
         groups.setdefault(job.workers, []).append(job)
     scripts: dict[str, str] = {}
+    tasks = ["script\ttask\tcondition\tseed\tlog"]
     for cpus, jobs in sorted(groups.items()):
+        script = os.path.join(folder, f"{name}_train_{cpus}cpu.sbatch")
         lines = _header(
             f"{name}-train",
             cpus,
             options,
-            f"{logs}/train_%A_%a.out",
+            f"{logs}/train_{cpus}cpu_%A_%a.out",
             f"--array=0-{len(jobs) - 1}",
         )
+        tasks += [
+            f"{script}\t{k}\t{j.condition.name}\t{j.seed}\t{logs}/train_{cpus}cpu_*_{k}.out"
+            for k, j in enumerate(jobs)
+        ]
         lines += [
             "# One task per replication; --continue resumes a pre-empted task.",
             'case "$SLURM_ARRAY_TASK_ID" in',
@@ -94,7 +101,7 @@ def slurm_scripts(the_plan: Plan, options: SlurmOptions) -> dict[str, str]:
             "esac",
             "",
         ]
-        scripts[os.path.join(folder, f"{name}_train_{cpus}cpu.sbatch")] = "\n".join(lines)
+        scripts[script] = "\n".join(lines)
     cpus = options.cpus_per_task
     analysis = _header(f"{name}-analysis", cpus, options, f"{logs}/analysis_%j.out")
     analysis += ["exec " + shell_command(analysis_command(the_plan, cpus)), ""]
@@ -117,12 +124,54 @@ def slurm_scripts(the_plan: Plan, options: SlurmOptions) -> dict[str, str]:
         "",
     ]
     scripts[os.path.join(folder, f"{name}_submit.sh")] = "\n".join(submit)
+    scripts[os.path.join(folder, TASKS)] = "\n".join(tasks) + "\n"
     return scripts
 
 
+# Which array task trains which replication, and where its log goes (for reports).
+TASKS = "tasks.tsv"
+
+
+@dataclass(frozen=True)
+class Task:
+    script: str
+    task: int
+    condition: str
+    seed: int
+    log_pattern: str
+
+    def logs(self) -> list[str]:
+        """Its logs, oldest first (a task resubmitted after a failure has several)."""
+        import glob
+
+        return sorted(glob.glob(self.log_pattern), key=os.path.getmtime)
+
+
+def tasks(outdir: str) -> dict[tuple[str, int], Task]:
+    """The SLURM tasks written for ``outdir`` (none: {}), by (condition, seed); the latest
+    scripts' when several were written."""
+    import csv
+    import glob
+
+    out: dict[tuple[str, int], Task] = {}
+    for path in sorted(glob.glob(os.path.join(outdir, "slurm", TASKS)), key=os.path.getmtime):
+        with open(path, newline="") as fh:
+            for row in csv.DictReader(fh, delimiter="\t"):
+                task = Task(
+                    row["script"], int(row["task"]), row["condition"], int(row["seed"]), row["log"]
+                )
+                out[(task.condition, task.seed)] = task
+    return out
+
+
 def write_scripts(scripts: Mapping[str, str]) -> list[str]:
+    """Write the scripts, and the logs folder their ``--output`` names (SLURM fails a task
+    whose log folder does not exist: a script submitted alone must find it too)."""
+    for path in scripts:
+        os.makedirs(os.path.join(os.path.dirname(path), "logs"), exist_ok=True)
     for path, text in scripts.items():
         os.makedirs(os.path.dirname(path), exist_ok=True)
         save_text(path, text)
-        os.chmod(path, 0o755)
-    return list(scripts)
+        if not path.endswith(TASKS):
+            os.chmod(path, 0o755)
+    return [p for p in scripts if not p.endswith(TASKS)]
