@@ -579,6 +579,7 @@ def register_tables() -> None:
         ("figure6", "figure6_symmetrical_posteval.csv", "fitness", ""),
         ("figure5_games", "figure5_games_posteval.csv", "fitness", ""),
         ("figure5_ppo", "figure5_ppo_posteval.csv", "fitness", ""),
+        ("slime_ppo_standard", "slime_ppo_standard_posteval.csv", "fitness", ""),
     ):
         BLOCKS[f"{name}_summary"] = lambda d, csv=csv, column=column, unit=unit: summary_table(
             d, csv, column, unit
@@ -716,6 +717,10 @@ def datasets(slime_suffix: str | None = None) -> dict[str, Dataset]:
             ),
         ),
     }
+    # Figure 5's control: PPO on the standard game (the package's), 50 standard games.
+    out["slime_ppo_standard"] = Dataset(
+        50, (("PPO, standard game", "slimevolley_ppo"),), curves=("bestgfit", "avgfit")
+    )
     for reading, suffix in (
         ("game_lives", ""),
         ("survival_lives", "_survival"),
