@@ -108,74 +108,63 @@ def test_an_rl_condition_runs_as_its_own_array(run_bin, tmp_path):
         assert (out / "hopper_v5_ppo" / f"bestgS{seed}.zip").exists()
 
 
-def cancel_halfway(job_id, status_path, budget):
-    """Cancel a running task once it has done a third of its budget (as a node failure
-    would stop it), and wait for SLURM to have stopped it."""
+def cancel_halfway_and_resubmit(run_bin, es, tmp_path, figure, condition, budget):
+    """A one-replication array of ``condition`` saving every generation or rollout,
+    cancelled once it has done a third of its ``budget`` (as a node failure would stop it),
+    then resubmitted as a user would after the failure; also the same replication run
+    alone and uninterrupted. Returns (its run folder, the uninterrupted run's folder, the
+    scripts' folder)."""
+    out = tmp_path / "runs"
+    settings = ["--set", f"maxmsteps={budget / 1e6}", "saveeach=0.0001"]
+    folder = scripts(
+        run_bin, out, figure, "--smoke", "--seeds", "1", "--only", condition, *settings
+    )
+    script = folder / f"{figure}_train_1cpu.sbatch"
+    run = out / condition
+    job = sbatch(script)
     start = time.monotonic()
     while True:
-        status = read_status(str(status_path))
+        status = read_status(str(run / ".statusS1"))
         if status and status[0] >= budget / 3:
             break
         assert time.monotonic() - start < 300, "the task never got a third of the way"
-        assert job_states(job_id) in (["PENDING"], ["RUNNING"]), job_states(job_id)
+        assert job_states(job) in (["PENDING"], ["RUNNING"]), job_states(job)
         time.sleep(0.2)
-    subprocess.run(["scancel", job_id], check=True)
-    wait([job_id])
-    status = read_status(str(status_path))
+    subprocess.run(["scancel", job], check=True)
+    wait([job])
+    status = read_status(str(run / ".statusS1"))
     assert status is not None and status[0] < budget  # stopped before the end
+    assert list(run.glob("checkpointS1.*"))
+    again = sbatch("--array=0", script)  # the task that died, resubmitted
+    assert wait([again]) == {again: ["COMPLETED"]}
+    lone = es("-f", next(run.glob("*.ini")), "-s", 1, "-o", tmp_path / "lone")
+    assert lone.returncode == 0, lone.stderr
+    logs = sorted((folder / "logs").glob("train_1cpu_*_0.out"))
+    assert len(logs) == 2  # the cancelled task's log and the resumed one's
+    return run, tmp_path / "lone", folder
 
 
 def test_tasks_cancelled_halfway_resume_from_their_checkpoints(run_bin, es, tmp_path):
-    out = tmp_path / "runs"
-    settings = ["--set", "maxmsteps=0.03", "saveeach=0.0001"]
-    folder = scripts(
-        run_bin, out, "figure2", "--smoke", "--seeds", "1", "--only", "hopper_v5", *settings
-    )
-    script = folder / "figure2_train_1cpu.sbatch"
-    run = out / "hopper_v5"
-    budget = 30000
-    job = sbatch(script)
-    cancel_halfway(job, run / ".statusS1", budget)
-    assert (run / "checkpointS1.npz").exists()
-    again = sbatch("--array=0", script)  # the user resubmits the task that died
-    assert wait([again]) == {again: ["COMPLETED"]}
+    run, lone, _ = cancel_halfway_and_resubmit(run_bin, es, tmp_path, "figure2", "hopper_v5", 30000)
     # The same files as an uninterrupted run, bit for bit.
-    ini = next(run.glob("*.ini"))
-    lone = es("-f", ini, "-s", 1, "-o", tmp_path / "lone")
-    assert lone.returncode == 0, lone.stderr
     for name in ("bestgS1.npy", "bestS1.npy", "statS1.npy"):
-        assert (run / name).read_bytes() == (tmp_path / "lone" / name).read_bytes(), name
-    logs = sorted((folder / "logs").glob("train_1cpu_*_0.out"))
-    assert len(logs) == 2  # the cancelled task's log and the resumed one's
+        assert (run / name).read_bytes() == (lone / name).read_bytes(), name
 
 
 @pytest.mark.rl
 def test_a_ppo_task_cancelled_halfway_resumes_from_its_checkpoint(run_bin, es, tmp_path):
-    out = tmp_path / "runs"
-    settings = ["--set", "maxmsteps=0.02", "saveeach=0.0001"]
-    folder = scripts(
-        run_bin, out, "figure3", "--smoke", "--seeds", "1", "--only", "hopper_v5_ppo", *settings
+    run, lone, _ = cancel_halfway_and_resubmit(
+        run_bin, es, tmp_path, "figure3", "hopper_v5_ppo", 20000
     )
-    script = folder / "figure3_train_1cpu.sbatch"
-    run = out / "hopper_v5_ppo"
-    job = sbatch(script)
-    cancel_halfway(job, run / ".statusS1", 20000)
-    assert (run / "checkpointS1.zip").exists()
-    again = sbatch("--array=0", script)
-    assert wait([again]) == {again: ["COMPLETED"]}
     # A resumed RL run is a faithful continuation (its environments restart their
     # episodes), not a bit-identical one: the same records at the same steps, the budget
     # spent, the same files.
-    lone = es("-f", next(run.glob("*.ini")), "-s", 1, "-o", tmp_path / "lone")
-    assert lone.returncode == 0, lone.stderr
-    resumed, uninterrupted = (
-        read_stat(str(run / "statS1.npy")),
-        read_stat(str(tmp_path / "lone" / "statS1.npy")),
-    )
+    resumed = read_stat(str(run / "statS1.npy"))
+    uninterrupted = read_stat(str(lone / "statS1.npy"))
     np.testing.assert_array_equal(resumed[:, 0], uninterrupted[:, 0])
     config = load_config(str(next(run.glob("*.ini"))))
     assert resumed[-1, 0] >= config.maxsteps_budget
-    names = {p.name for p in (tmp_path / "lone").iterdir()} - {"hopper_v5_ppo.ini"}
+    names = {p.name for p in lone.iterdir()} - {"hopper_v5_ppo.ini"}
     assert names <= {p.name for p in run.iterdir()}
 
 
