@@ -296,11 +296,15 @@ def test_an_installed_wheel_finds_its_inis_from_an_empty_folder(root, tmp_path):
     their path files run there, so the checkout's editable install stays out of it."""
     env_dir = tmp_path / "venv"
     venv.create(env_dir, with_pip=True)
+    # The environment a user's shell gives it: nothing on PYTHONPATH (a checkout there
+    # would be imported instead of the wheel).
+    clean = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     python = str(env_dir / "bin" / "python")
     site = subprocess.run(
         [python, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
         capture_output=True,
         text=True,
+        env=clean,
     ).stdout.strip()
     with open(os.path.join(site, "suite_dependencies.pth"), "w") as fh:
         fh.write("".join(p + "\n" for p in running_site_packages()))
@@ -308,6 +312,7 @@ def test_an_installed_wheel_finds_its_inis_from_an_empty_folder(root, tmp_path):
         [python, "-m", "pip", "install", "-q", "--no-deps", str(root)],
         capture_output=True,
         text=True,
+        env=clean,
     )
     assert install.returncode == 0, install.stderr
     empty = tmp_path / "empty"
@@ -317,10 +322,13 @@ def test_an_installed_wheel_finds_its_inis_from_an_empty_folder(root, tmp_path):
         cwd=empty,
         capture_output=True,
         text=True,
+        env=clean,
     )
     assert where.stdout.startswith(str(env_dir)), where.stdout + where.stderr  # not the checkout
     reproduce = str(env_dir / "bin" / "reproduce.py")
-    listing = subprocess.run([python, reproduce, "list"], cwd=empty, capture_output=True, text=True)
+    listing = subprocess.run(
+        [python, reproduce, "list"], cwd=empty, capture_output=True, text=True, env=clean
+    )
     assert listing.returncode == 0 and "figure2: " in listing.stdout, listing.stderr
     smoke = subprocess.run(
         [
@@ -341,6 +349,7 @@ def test_an_installed_wheel_finds_its_inis_from_an_empty_folder(root, tmp_path):
         cwd=empty,
         capture_output=True,
         text=True,
+        env=clean,
     )
     assert smoke.returncode == 0, smoke.stderr
     assert (empty / "reproduce" / "figure2" / "hopper_tests_fitness.csv").exists()
@@ -349,21 +358,27 @@ def test_an_installed_wheel_finds_its_inis_from_an_empty_folder(root, tmp_path):
     # The shipped inis, from anywhere: listed, copied out, trained; a missing one says how.
     es = str(env_dir / "bin" / "es.py")
     ini = [python, "-m", "evorobotpy2", "ini"]
-    listed = subprocess.run(ini, cwd=empty, capture_output=True, text=True)
+    listed = subprocess.run(ini, cwd=empty, capture_output=True, text=True, env=clean)
     assert "study/hopper_v5.ini" in listed.stdout, listed.stderr
     missing = subprocess.run(
-        [python, es, "-f", "hopper.ini"], cwd=empty, capture_output=True, text=True
+        [python, es, "-f", "hopper.ini"], cwd=empty, capture_output=True, text=True, env=clean
     )
     assert missing.returncode == 2
     assert "python -m evorobotpy2 ini hopper.ini . copies it there" in missing.stderr
     nothere = subprocess.run(
-        [python, es, "-f", "nothere.ini"], cwd=empty, capture_output=True, text=True
+        [python, es, "-f", "nothere.ini"], cwd=empty, capture_output=True, text=True, env=clean
     )
     assert nothere.returncode == 2 and "python -m evorobotpy2 ini lists" in nothere.stderr
-    copied = subprocess.run([*ini, "hopper.ini", "."], cwd=empty, capture_output=True, text=True)
+    copied = subprocess.run(
+        [*ini, "hopper.ini", "."], cwd=empty, capture_output=True, text=True, env=clean
+    )
     assert copied.returncode == 0 and (empty / "hopper.ini").exists(), copied.stderr
     train = subprocess.Popen(
-        [python, es, "-f", "hopper.ini", "-s", "1"], cwd=empty, stdout=subprocess.PIPE, text=True
+        [python, es, "-f", "hopper.ini", "-s", "1"],
+        cwd=empty,
+        stdout=subprocess.PIPE,
+        text=True,
+        env=clean,
     )
     try:
         first = [train.stdout.readline() for _ in range(2)]

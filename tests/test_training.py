@@ -156,7 +156,7 @@ def test_replay_of_a_genotype_that_does_not_fit(write_ini, cartpole_ini, es, tmp
     assert "holds 17 values" in proc.stderr and "needs 80" in proc.stderr
     assert "Traceback" not in proc.stderr
     missing = es("-f", ini, "-t", tmp_path / "absent.npy")
-    assert missing.returncode == 2 and "not found" in missing.stderr
+    assert missing.returncode == 2 and "absent.npy: no such file" in missing.stderr
 
 
 def test_render_without_display_exits_1(write_ini, cartpole_ini, es, tmp_path):
