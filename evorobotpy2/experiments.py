@@ -349,14 +349,17 @@ def plan(request: Request, write: bool = True) -> Plan:
                     kept.restore_unfinished(config, c.name, folder, seed)
                 jobs.append(job)
     if archive is not None:
-        held = sum(j.archived for j in jobs)
-        notes.append(
-            f"archive {archive.root}: holds {held} of these {len(jobs)} replications; "
-            "each one that finishes is stored there"
-        )
+        kept_jobs = [j for j in jobs if j.archive is not None]
+        if kept_jobs:
+            held = sum(j.archived for j in kept_jobs)
+            notes.append(
+                f"archive {archive.root}: holds {held} of these {len(kept_jobs)} "
+                "replications; each one that finishes is stored there"
+            )
         if apart:
             notes.append(
-                f"archive: not used for {', '.join(apart)} (settings other than the study's)"
+                f"archive {archive.root}: not used for {', '.join(apart)} (settings other "
+                "than the study's)"
             )
     return Plan(request, jobs, folders, notes)
 

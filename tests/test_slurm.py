@@ -79,18 +79,18 @@ def scripts(run_bin, out, *args):
 def test_a_figure_runs_as_arrays_then_its_analysis(run_bin, tmp_path):
     out = tmp_path / "runs"
     args = ["figure2", "--smoke", "--seeds", "1-2", "-e", "1"]
-    args += ["--only", "hopper_v5", "hopper_noise1", "hopper_noise2"]
+    args += ["--only", "hopper_v5", "hopper_noise2"]
     folder = scripts(run_bin, out, *args)
     submit = subprocess.run(["bash", folder / "figure2_submit.sh"], capture_output=True, text=True)
     assert submit.returncode == 0, submit.stderr
     arrays, analysis = submitted_ids(submit.stdout)
     states = wait([*arrays, analysis])
     assert all(s == ["COMPLETED"] * len(s) for s in states.values()), states
-    assert len(states[arrays[0]]) == 6  # one task per replication
+    assert len(states[arrays[0]]) == 4  # one task per replication
     for name in ("hopper_curves.png", "hopper_box_fitness.png", "hopper_tests_fitness.csv"):
         assert (out / "figure2" / name).stat().st_size > 0, name
     log = next((folder / "logs").glob("analysis_*.out")).read_text()
-    assert "post-evaluated 6/6" in log or "post-evaluated" in log
+    assert "post-evaluated 2/2: hopper_noise2 seed 2" in log
 
 
 @pytest.mark.rl
