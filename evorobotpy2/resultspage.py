@@ -263,14 +263,14 @@ CLAIMS: list[Claim] = [
         "Without the bonus, OpenAI-ES Hopper agents travel farther than PPO's",
         "PPO agents fall after a few steps without the incentive",
         rank_sum("figures34_hopper_posteval.csv", "OpenAI-ES v5", "PPO v5", "distance", " m"),
-        TWO_M,
+        TWO_M + ", PPO seeds 1-3",
     ),
     Claim(
         "3-4",
         "PPO Hopper agents travel farther with the bonus than without",
         "PPO benefits from the incentive",
         rank_sum("figures34_hopper_posteval.csv", "PPO v0", "PPO v5", "distance", " m"),
-        TWO_M,
+        TWO_M + ", seeds 1-3",
     ),
     Claim(
         "2",
