@@ -222,9 +222,11 @@ def test_the_repository_archive_is_whole(root):
         ]
         assert not junk, f"{folder}: working files {junk}"
         config = ar.load_config(ar.Archive(str(archive)).ini(name))
-        for seed in ar.Archive(str(archive)).seeds(name):
+        seeds = ar.Archive(str(archive)).seeds(name)
+        for seed in seeds:
             assert ar._whole(ar.Archive(str(archive)), config, name, seed) == [], (name, seed)
-        assert list(folder.glob("posteval_e*.csv")), f"{folder}: no post-evaluation rows"
+        # A folder may hold only unfinished replications' checkpoints (unfinished/) so far.
+        assert not seeds or list(folder.glob("posteval_e*.csv")), f"{folder}: no rows"
 
 
 @pytest.mark.video

@@ -215,8 +215,11 @@ def test_slurm_arrays_per_workers_rule_and_an_rl_task_that_trains(run_bin, tmp_p
         forwarded += ["--videos", "--video-size 320x240"]
     for flag in [*forwarded, "-e 2", "--analysis-only"]:
         assert flag in after, flag
-    for script in folder.glob("*"):
+    for script in [*folder.glob("*.sbatch"), *folder.glob("*.sh")]:
         assert subprocess.run(["bash", "-n", str(script)]).returncode == 0, script
+    assert (folder / "logs").is_dir()  # a script submitted alone finds its log folder
+    tasks = (folder / "tasks.tsv").read_text().splitlines()
+    assert tasks[0] == "script\ttask\tcondition\tseed\tlog" and len(tasks) == 5
     env, calls = fake_sbatch(tmp_path)
     submitted = subprocess.run(
         ["bash", str(folder / "figure3_submit.sh")], capture_output=True, text=True, env=env
