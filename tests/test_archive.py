@@ -314,3 +314,41 @@ def test_an_unfinished_replication_resumes_on_another_machine_from_the_archive(
     assert lone.returncode == 0, lone.stderr
     for name in ("bestgS1.npy", "statS1.npy"):
         assert (root / "cartpole" / name).read_bytes() == (tmp_path / "lone" / name).read_bytes()
+
+
+@pytest.mark.rl
+def test_an_rl_replication_is_archived_with_its_model_and_audited(monkeypatch, tmp_path):
+    """PPO's files in the archive: the models (with their normalisation) beside the rows,
+    no initial network; the audit replays the archived model to the archived rows."""
+    settings = (
+        ("maxmsteps", "0.003"),
+        ("n_steps", "256"),
+        ("batch_size", "64"),
+        ("evaleach", "1000"),
+        ("maxsteps", "200"),
+        ("net_arch", "16,16"),
+    )
+    ppo = figures.Experiment(
+        "tinyppo",
+        "a PPO figure for the tests",
+        {"hopper": (figures.Condition("ppo", "study/hopper_v5_ppo.ini", "PPO", settings),)},
+        column="distance",
+        replications=1,
+        episodes=2,
+    )
+    monkeypatch.setitem(figures.EXPERIMENTS, "tinyppo", ppo)
+    root = tmp_path / "archive"
+    request = ex.Request(("tinyppo",), str(tmp_path / "work"), archive=str(root))
+    ex.reproduce(ex.plan(request), echo=lambda _: None)
+    names = sorted(p.name for p in (root / "ppo").iterdir() if p.name != ".archive.lock")
+    assert names == [
+        "S1.fit",
+        "bestS1.zip",
+        "bestS1_vecnormalize.pkl",
+        "bestgS1.zip",
+        "bestgS1_vecnormalize.pkl",
+        "posteval_e2.csv",
+        "ppo.ini",
+        "statS1.npy",
+    ]
+    assert ar.verify(str(root), echo=lambda _: None) == []
