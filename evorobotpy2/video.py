@@ -23,6 +23,7 @@ import numpy as np
 
 from .envs import render_modes, render_size_kwargs
 from .errors import InputError
+from .results import file_mode
 
 FORMATS = {".mp4": "H.264 MP4", ".gif": "GIF"}
 DEFAULT_SIZE = (640, 480)
@@ -182,6 +183,7 @@ class VideoFile:
         if self.frames == 0:
             self.discard()
             raise InputError(f"{self.path}: no frames to write")
+        os.chmod(self._tmp, file_mode())  # a plain file's mode, not mkstemp's private 0600
         os.replace(self._tmp, self.path)
 
     def discard(self) -> None:

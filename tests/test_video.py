@@ -2,6 +2,7 @@
 robot, the study's videos from run folders, and the errors that come before any work."""
 
 import csv
+import os
 import re
 from pathlib import Path
 
@@ -191,6 +192,9 @@ def test_a_montages_captions_never_cover_its_panels_overlays(tmp_path):
         panels.append((path, title, frame))
     both = str(tmp_path / "both.mp4")
     video.montage([p for p, _, _ in panels], [t for _, t, _ in panels], both, 10)
+    from evorobotpy2.results import file_mode
+
+    assert os.stat(both).st_mode & 0o777 == file_mode()  # not mkstemp's private 0600
     (first, *_) = video.read_frames(both)
     band = first.shape[0] - size[1]
     assert band > 0 and band % 2 == 0 and first.shape[1] == 2 * size[0]
