@@ -48,9 +48,13 @@ def behaviour(distance: float, steps: float) -> str:
 def verdict(kind: str, direction: bool | None, p: float | None) -> str:
     """The page's one rule: a claim holds here when the measurement goes the study's way
     and its test gives p < 0.05; the same direction without significance is "direction
-    only". A cost measurement (no test) holds when its ratio goes the study's way."""
+    only". A cost measurement (no test) holds when its ratio goes the study's way. A claim
+    of no difference holds when the test finds none (p >= 0.05), which at n = 10 is the
+    absence of evidence of a difference, not a proof of equality."""
     if direction is None:
         return "not measured"
+    if kind == "same":
+        return "yes (no difference found)" if p is not None and p >= ALPHA else "no (they differ)"
     if not direction:
         return "no (the other way)"
     if kind == "cost":
@@ -92,7 +96,12 @@ class Claim:
         ]
 
 
+NO_DIFFERENCE = "rank-sum test (no difference expected)"
+
+
 def _kind(evidence: str) -> str:
+    if evidence == NO_DIFFERENCE:
+        return "same"
     return "cost" if evidence.startswith("cost") else "test"
 
 
@@ -133,6 +142,20 @@ def rank_sum(csv: str, higher: str, lower: str, column: str, unit: str = "") -> 
         # The direction of the test itself: U above its mean under no difference.
         direction = bool(test.statistic > len(a) * len(b) / 2)
         return Measurement(text, direction, float(test.pvalue), "rank-sum test")
+
+    return measure
+
+
+def no_difference(csv: str, a: str, b: str, column: str, unit: str = "") -> Callable:
+    """``a``'s replications and ``b``'s do not differ: the two-sided rank-sum test finds
+    no difference (the measurement has a direction only in the sense that data exists)."""
+    by_rank = rank_sum(csv, a, b, column, unit)
+
+    def measure(data: str) -> Measurement:
+        m = by_rank(data)
+        if m.direction is None:
+            return Measurement("not run", None, None, NO_DIFFERENCE)
+        return Measurement(m.text, True, m.p, NO_DIFFERENCE)
 
     return measure
 
@@ -290,7 +313,7 @@ CLAIMS: list[Claim] = [
         "2",
         "Small action noise (0.01) does as well as a deterministic policy, Walker2D",
         "p > 0.05 (no difference)",
-        rank_sum("figure2_walker2d_posteval.csv", "gaussian 0.01", "deterministic", "fitness"),
+        no_difference("figure2_walker2d_posteval.csv", "gaussian 0.01", "deterministic", "fitness"),
         TWO_M,
     ),
     Claim(

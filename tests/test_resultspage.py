@@ -17,6 +17,10 @@ def test_one_rule_turns_direction_and_p_into_a_verdict():
     assert rp.verdict("test", None, None) == "not measured"
     assert rp.verdict("cost", True, None) == "yes"
     assert rp.verdict("test", True, math.nan).startswith("direction only")
+    # A claim of no difference: holds when the test finds none.
+    assert rp.verdict("same", True, 0.4) == "yes (no difference found)"
+    assert rp.verdict("same", True, 0.01) == "no (they differ)"
+    assert rp.verdict("same", None, None) == "not measured"
 
 
 def test_behaviour_of_a_replication():
@@ -74,6 +78,11 @@ def test_claims_are_measured_from_the_data(tmp_path):
         "figures34_hopper_posteval.csv", "OpenAI-ES v0", "OpenAI-ES v5", "distance"
     )(str(tmp_path))
     assert not backwards.direction
+    same = rp.no_difference(
+        "figures34_hopper_posteval.csv", "OpenAI-ES v0", "OpenAI-ES v5", "distance"
+    )(str(tmp_path))
+    assert same.p == backwards.p
+    assert rp.verdict(rp._kind(same.evidence), same.direction, same.p) == "no (they differ)"
     table = rp.claims_table(str(tmp_path))
     lines = table.splitlines()
     assert len(lines) == 2 + len(rp.CLAIMS)
