@@ -250,6 +250,10 @@ READINGS = (
 TWO_M = "2·10⁶ steps"
 TEN_M = "10⁷ steps"
 
+# What the PPO rows say until their first replication is archived: the runs take more than
+# one session here, and resume from the checkpoints the archive keeps (docs/runs/*/unfinished).
+PPO_HOPPER_TRAINING = "training (about 1.8 core-hours a replication here; resumed from the archive)"
+
 CLAIMS: list[Claim] = [
     Claim(
         "3-4",
@@ -287,6 +291,7 @@ CLAIMS: list[Claim] = [
         "PPO agents fall after a few steps without the incentive",
         rank_sum("figures34_hopper_posteval.csv", "OpenAI-ES v5", "PPO v5", "distance", " m"),
         TWO_M + ", PPO seeds 1-3",
+        PPO_HOPPER_TRAINING,
     ),
     Claim(
         "3-4",
@@ -294,6 +299,7 @@ CLAIMS: list[Claim] = [
         "PPO benefits from the incentive",
         rank_sum("figures34_hopper_posteval.csv", "PPO v0", "PPO v5", "distance", " m"),
         TWO_M + ", seeds 1-3",
+        PPO_HOPPER_TRAINING,
     ),
     Claim(
         "2",
