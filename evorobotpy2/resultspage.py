@@ -252,7 +252,7 @@ TEN_M = "10⁷ steps"
 
 # What the PPO rows say until their first replication is archived: the runs take more than
 # one session here, and resume from the checkpoints the archive keeps (docs/runs/*/unfinished).
-PPO_HOPPER_TRAINING = "training (about 1.8 core-hours a replication here; resumed from the archive)"
+PPO_HOPPER_TRAINING = "training (about 0.8 core-hours a replication here; resumed from the archive)"
 
 CLAIMS: list[Claim] = [
     Claim(
