@@ -46,6 +46,7 @@ def test_every_id_is_registered_with_1000_steps():
 
 @pytest.mark.parametrize("env_id", xenvs.LOCOMOTOR_IDS)
 def test_gymnasium_check_env(env_id):
+    """gymnasium's checker raises on a spec violation (spaces, reset/step signatures, seeding)."""
     env = gym.make(env_id)
     try:
         check_env(env.unwrapped, skip_render_check=True)
