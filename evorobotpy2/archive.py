@@ -28,7 +28,9 @@ Invariants:
   ``unfinished/S{seed}/`` holds an unfinished replication's latest checkpoint and the best
   agent so far (:meth:`Archive.keep_unfinished`), from which a run on another machine
   resumes (:meth:`Archive.restore_unfinished`); storing the finished replication removes
-  it.
+  it. Beside them, ``posteval_e{K}.csv`` are the rows of that best agent
+  (:meth:`Archive.evaluate_unfinished`, for a page that reports a replication still
+  training): keeping a different best agent removes them.
 - Every file is written atomically; what a held replication's files say never changes
   (a post-evaluation over another number of episodes adds a file).
 """
@@ -43,6 +45,8 @@ import re
 import shutil
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+
+import numpy as np
 
 from .config import Config, load_config
 from .errors import EvorobotError, InputError
@@ -95,6 +99,11 @@ def left_out(folder: str) -> set[str]:
 def _same(a: str, b: str) -> bool:
     with open(a, "rb") as fa, open(b, "rb") as fb:
         return fa.read() == fb.read()
+
+
+def _same_file(a: str, b: str) -> bool:
+    """Both exist with the same bytes."""
+    return os.path.exists(a) and os.path.exists(b) and _same(a, b)
 
 
 def _copy(source: str, target: str) -> None:
@@ -182,13 +191,54 @@ class Archive:
         os.makedirs(os.path.dirname(kept), exist_ok=True)
         if self.ini(condition) is None:
             self._write_ini(config, condition, run_folder)
-        best = replication_files(run_folder, seed, config.algorithm.agent_suffix)[:1]
-        best += [n for n in os.listdir(run_folder) if n.startswith(f"bestgS{seed}_")]
+        here = os.path.dirname(kept)
+        agent = replication_files(run_folder, seed, config.algorithm.agent_suffix)[0]
+        best = [agent] + [n for n in os.listdir(run_folder) if n.startswith(f"bestgS{seed}_")]
+        if not _same_file(os.path.join(run_folder, agent), os.path.join(here, agent)):
+            for stale in glob.glob(os.path.join(here, POSTEVAL.format("*"))):
+                os.remove(stale)  # rows of the best agent kept before this one
         for name in best:  # the checkpoint last: it says what the agents belong to
             if os.path.exists(os.path.join(run_folder, name)):
-                _copy(os.path.join(run_folder, name), os.path.join(os.path.dirname(kept), name))
+                _copy(os.path.join(run_folder, name), os.path.join(here, name))
         _copy(source, kept)
         return True
+
+    def unfinished_seeds(self, condition: str) -> list[int]:
+        """The seeds of ``condition`` whose unfinished checkpoint the archive keeps."""
+        kept = glob.glob(os.path.join(self.folder(condition), "unfinished", "S*", "checkpointS*"))
+        found = (re.fullmatch(r"checkpointS(\d+)\.\w+", os.path.basename(p)) for p in kept)
+        return sorted(int(m.group(1)) for m in found if m)
+
+    def _kept_checkpoint(self, condition: str, seed: int) -> str:
+        kept = glob.glob(os.path.join(self.unfinished(condition, seed), f"checkpointS{seed}.*"))
+        if not kept:
+            raise InputError(f"{self.unfinished(condition, seed)}: no checkpoint kept")
+        return kept[0]
+
+    def progress(self, condition: str, seed: int) -> tuple[int, np.ndarray]:
+        """Unfinished replication ``seed``'s steps so far and its statS rows so far, as its
+        kept checkpoint holds them (what a resume continues from)."""
+        from .checkpoint import recorded
+
+        return recorded(self._kept_checkpoint(condition, seed))
+
+    def evaluate_unfinished(self, condition: str, seed: int, episodes: int) -> list[dict]:
+        """The post-evaluation rows (``episodes`` episodes, the pipeline's seeds) of
+        unfinished replication ``seed``'s best agent so far: computed once, kept beside it
+        as ``unfinished/S{seed}/posteval_e{K}.csv`` until a better agent replaces it; none
+        before its first post-evaluation during training made one."""
+        from .analysis import CSV_FIELDS, read_csv, write_csv
+
+        here = self.unfinished(condition, seed)
+        csv_path = os.path.join(here, POSTEVAL.format(episodes))
+        if not os.path.exists(csv_path):
+            config = load_config(self.ini(condition))
+            agent = os.path.join(here, f"bestgS{seed}{config.algorithm.agent_suffix}")
+            if not os.path.exists(agent):
+                return []
+            rows = evaluate(condition, self.ini(condition), agent, episodes)
+            write_csv(csv_path, rows, CSV_FIELDS)
+        return read_csv(csv_path)
 
     def restore_unfinished(
         self, config: Config, condition: str, run_folder: str, seed: int
@@ -201,7 +251,9 @@ class Archive:
             return False
         os.makedirs(run_folder, exist_ok=True)
         for name in sorted(os.listdir(os.path.dirname(kept))):
-            if name != os.path.basename(kept):
+            # The agents only: the rows beside them are of the best agent so far, not the
+            # finished run's (which the pipeline post-evaluates).
+            if name.startswith(f"bestgS{seed}"):
                 _copy(os.path.join(os.path.dirname(kept), name), os.path.join(run_folder, name))
         _copy(kept, target)
         return True
@@ -344,7 +396,7 @@ def verify(
 
     archive = Archive(root)
     replications = [(c, s) for c in conditions(root) for s in archive.seeds(c)]
-    if not replications:
+    if not replications and not any(archive.unfinished_seeds(c) for c in conditions(root)):
         raise InputError(f"{root}: no archived replications (statS*.npy) in any condition folder")
     chosen = replications
     if sample is not None:
@@ -381,6 +433,28 @@ def verify(
             f"verified {n}/{len(chosen)}: {condition} seed {s}: "
             + (f"{len(found)} problem(s)" if found else "reproduces")
         )
+    return problems + _verify_unfinished(archive, echo)
+
+
+def _verify_unfinished(archive: Archive, echo: Callable[[str], None]) -> list[Problem]:
+    """The rows kept beside unfinished replications' best agents, replayed (every one: a
+    page reports them)."""
+    from .analysis import read_csv
+
+    problems = []
+    for condition in conditions(archive.root):
+        ini = archive.ini(condition)
+        for s in archive.unfinished_seeds(condition):
+            here = archive.unfinished(condition, s)
+            agent = os.path.join(here, f"bestgS{s}{load_config(ini).algorithm.agent_suffix}")
+            for csv_path in sorted(glob.glob(os.path.join(here, POSTEVAL.format("*")))):
+                rows, name = read_csv(csv_path), os.path.basename(csv_path)
+                found = _compare(rows, evaluate(condition, ini, agent, len(rows)), name)
+                problems += [Problem(here, s, what) for what in found]
+                echo(
+                    f"verified unfinished {condition} seed {s} ({name}): "
+                    + (f"{len(found)} problem(s)" if found else "reproduces")
+                )
     return problems
 
 

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from .errors import CheckpointError
-from .results import write_atomic
+from .results import STAT_COLUMNS, write_atomic
 
 FORMAT = 2
 # Settings a resumed run may change: the budget, how often it saves, where it logs.
@@ -108,6 +108,25 @@ def check_metadata(path: str, meta: dict[str, Any], config: Any, seed: int) -> N
         raise CheckpointError(
             f"{path}: the ini no longer matches the checkpoint: " + "; ".join(differences)
         )
+
+
+def recorded(path: str) -> tuple[int, np.ndarray]:
+    """The environment steps a checkpoint (OpenAI-ES's ``.npz`` or an RL run's ``.zip``)
+    was taken at, and its statS rows so far as a (records, 6) array (the training curve up
+    to there), without loading the run."""
+    if not os.path.isfile(path):
+        raise missing(path)
+    try:
+        with zipfile.ZipFile(path) as z:
+            if "state.json" in z.namelist():  # an RL run's: the recorder's state as JSON
+                state = json.loads(z.read("state.json"))["recorder"]
+                steps, stat = int(state["steps"]), state["stat"]
+            else:
+                with np.load(path, allow_pickle=False) as data:
+                    steps, stat = int(data["steps"]), data["stat"]
+        return steps, np.asarray(stat, dtype=np.float64).reshape(-1, len(STAT_COLUMNS))
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile) as exc:
+        raise CheckpointError(f"{path}: not a readable checkpoint ({exc})") from exc
 
 
 def missing(path: str) -> CheckpointError:

@@ -16,6 +16,7 @@ behaviour; the readings protocol's learning test (docs/reproduce.md); a cost mea
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import os
 import re
@@ -26,7 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .analysis import describe, per_replication, read_csv
+from .config import load_config
 from .errors import InputError
+from .results import STAT_COLUMNS
 
 ALPHA = 0.05
 
@@ -656,6 +659,7 @@ def pictures(data: str, name: str) -> str:
 def register_pictures() -> None:
     for name in datasets(""):
         BLOCKS[f"{name}_pictures"] = lambda d, name=name: pictures(d, name)
+        BLOCKS[f"{name}_unfinished"] = lambda d, name=name: unfinished_table(d, name)
 
 
 # ---------------------------------------------------------------------- the data
@@ -790,6 +794,8 @@ def collect(
     os.makedirs(data, exist_ok=True)
     written = []
     for name, ds in datasets(slime_suffix).items():
+        found = [(label, f) for label, f in ((lb, find(c)) for lb, c in ds.conditions) if f]
+        written += _collect_unfinished(name, ds, found, data, figures)
         # The conditions post-evaluated so far (a dataset none of whose are is skipped).
         folders = [
             (label, f)
@@ -827,6 +833,101 @@ def collect(
         if figures is not None:
             written += draw(name, ds, folders, best, figures, keep)
     return written
+
+
+UNFINISHED_FIELDS = ("condition", "seed", "steps", "budget", "episodes", "mean", "training")
+
+
+def _collect_unfinished(
+    name: str,
+    ds: Dataset,
+    folders: Sequence[tuple[str, str]],
+    data: str,
+    figures: str | None,
+) -> list[str]:
+    """``NAME_unfinished.csv`` (and, with ``figures``, its curves so far): per replication
+    still training in an archive, the steps its kept checkpoint reached and its best agent
+    so far post-evaluated as the finished ones are (:meth:`Archive.evaluate_unfinished`:
+    computed once, kept in the archive). A dataset with none has neither file."""
+    from .analysis import plot_curves, write_csv
+    from .archive import Archive
+
+    rows, curves = [], {}
+    for label, folder in folders:
+        archive = Archive(os.path.dirname(os.path.abspath(folder)))
+        condition = os.path.basename(os.path.abspath(folder))
+        for seed in archive.unfinished_seeds(condition):
+            steps, stat = archive.progress(condition, seed)
+            got = archive.evaluate_unfinished(condition, seed, ds.episodes)
+            values = [float(r[ds.column]) for r in got]
+            config = load_config(archive.ini(condition))
+            rows.append(
+                {
+                    "condition": label,
+                    "seed": seed,
+                    "steps": steps,
+                    "budget": config.maxsteps_budget,
+                    "episodes": len(values),
+                    "mean": repr(float(np.mean(values))) if values else "",
+                    "training": repr(float(stat[-1, 2])) if len(stat) else "",
+                }
+            )
+            if len(stat):
+                column = STAT_COLUMNS.index(ds.curves[0])
+                curves.setdefault(f"{label} (still training)", []).append(
+                    (stat[:, 0], stat[:, column])
+                )
+    paths = [os.path.join(data, f"{name}_unfinished.csv")]
+    if figures is not None:
+        paths.append(os.path.join(figures, f"{name}_unfinished_curves.png"))
+    if not rows:
+        for stale in paths:
+            with contextlib.suppress(FileNotFoundError):
+                os.remove(stale)
+        return []
+    write_csv(paths[0], rows, UNFINISHED_FIELDS)
+    if figures is not None and curves:
+        os.makedirs(figures, exist_ok=True)
+        plot_curves(curves, paths[1], ylabel=f"{ds.curves[0]} so far")
+        return paths
+    return paths[:1]
+
+
+def unfinished_table(data: str, name: str) -> str:
+    """The replications of dataset ``name`` still training (``NAME_unfinished.csv``) and
+    their curves so far."""
+    rows = read_csv(os.path.join(data, f"{name}_unfinished.csv"))
+    if not rows:
+        return "(none training)"
+    ds = datasets("")[name]
+    table = markdown(
+        [
+            "condition",
+            "seed",
+            "its checkpoint: steps so far",
+            f"best agent so far: mean {ds.column} over its episodes",
+            "its training evaluation",
+        ],
+        [
+            [
+                r["condition"],
+                r["seed"],
+                f"{int(r['steps']):,} of {int(r['budget']):,} steps "
+                f"({int(r['steps']) / int(r['budget']):.0%})",
+                f"{_fmt(float(r['mean']))} ({r['episodes']} episodes)"
+                if r["mean"]
+                else "(none yet)",
+                _fmt(float(r["training"])) if r["training"] else "",
+            ]
+            for r in rows
+        ],
+    )
+    picture = os.path.join(os.path.dirname(os.path.abspath(data)), "figures")
+    file = f"{name}_unfinished_curves.png"
+    if os.path.exists(os.path.join(picture, file)):
+        caption = f"{name}: {CURVE_CAPTIONS.get(ds.curves[0], ds.curves[0])}, still training"
+        table += f"\n\n![{caption}](figures/{file})"
+    return table
 
 
 def figure_names(name: str, ds: Dataset) -> list[str]:
@@ -888,7 +989,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         nargs="+",
         metavar="ROOT",
         help="first rewrite the data folder and the figures (figures/ beside the page) from "
-        "these roots of condition folders (the archive: docs/runs)",
+        "these roots of condition folders (the archive: docs/runs); a replication still "
+        "training there is reported from its kept checkpoint, its best agent so far "
+        "post-evaluated once (the rows kept beside it)",
     )
     p.add_argument(
         "--slime",

@@ -301,6 +301,7 @@ def test_an_unfinished_replication_resumes_on_another_machine_from_the_archive(
     kept = root / "cartpole" / "unfinished" / "S1"
     assert sorted(p.name for p in kept.iterdir()) == ["bestgS1.npy", "checkpointS1.npz"]
     assert not job.archived
+    _report_the_unfinished_replication(monkeypatch, root, tmp_path)
     # Another machine: a fresh work folder; the plan puts the checkpoint there, it resumes.
     elsewhere = ex.Request(("tinylong",), str(tmp_path / "machine2"), archive=str(root))
     the_plan = ex.plan(elsewhere)
@@ -314,6 +315,73 @@ def test_an_unfinished_replication_resumes_on_another_machine_from_the_archive(
     assert lone.returncode == 0, lone.stderr
     for name in ("bestgS1.npy", "statS1.npy"):
         assert (root / "cartpole" / name).read_bytes() == (tmp_path / "lone" / name).read_bytes()
+
+
+def _report_the_unfinished_replication(monkeypatch, root, tmp_path):
+    """What a page says of a replication still training: the steps its kept checkpoint
+    reached, its curve so far, its best agent so far post-evaluated (once, kept beside it,
+    audited like a finished one's rows, and never restored into a work folder)."""
+    from evorobotpy2 import resultspage as rp
+
+    archive = ar.Archive(str(root))
+    assert archive.unfinished_seeds("cartpole") == [1]
+    steps, stat = archive.progress("cartpole", 1)
+    assert 0 < steps < 20000 and stat[-1, 0] == steps
+    rows = archive.evaluate_unfinished("cartpole", 1, 3)
+    assert [int(r["episode"]) for r in rows] == [0, 1, 2]
+    kept = root / "cartpole" / "unfinished" / "S1" / "posteval_e3.csv"
+    assert archive.evaluate_unfinished("cartpole", 1, 3) == rows  # read back, not redone
+    monkeypatch.setattr(
+        rp, "datasets", lambda suffix=None: {"pole": rp.Dataset(3, (("CartPole", "cartpole"),))}
+    )
+    page = tmp_path / "page"
+    written = rp.collect([str(root)], str(page / "data"), figures=str(page / "figures"))
+    assert {p.rsplit("/", 1)[-1] for p in written} >= {
+        "pole_unfinished.csv",
+        "pole_unfinished_curves.png",
+    }
+    table = rp.unfinished_table(str(page / "data"), "pole")
+    mean = sum(float(r["fitness"]) for r in rows) / 3
+    assert f"{steps:,} of 20,000 steps" in table and rp._fmt(mean) in table
+    assert "figures/pole_unfinished_curves.png" in table
+    assert ar.verify(str(root), echo=lambda _: None) == []
+    text = kept.read_text()
+    kept.write_text(text.replace(rows[0]["fitness"], rows[0]["fitness"] + "1", 1))
+    (problem,) = ar.verify(str(root), echo=lambda _: None)
+    assert "posteval_e3.csv episode 0 fitness" in problem.what
+    kept.write_text(text)
+
+
+def test_a_new_best_agent_so_far_drops_the_rows_of_the_one_before(
+    write_ini, cartpole_ini, tmp_path
+):
+    """The rows beside an unfinished replication's agent are that agent's: keeping a
+    checkpoint with the same best agent keeps them, with a new one drops them."""
+    from evorobotpy2.config import load_config
+
+    config = load_config(str(write_ini(cartpole_ini(0.01), "cartpole.ini")))
+    run = tmp_path / "run"
+    run.mkdir()
+    paths = config.run_paths(str(run), 1)
+    archive = ar.Archive(str(tmp_path / "archive"))
+    here = tmp_path / "archive" / "cartpole" / "unfinished" / "S1"
+    for checkpoint, agent, rows_left in ((b"c1", b"a1", True), (b"c2", b"a1", True)):
+        open(paths.checkpoint, "wb").write(checkpoint)
+        open(paths.bestg, "wb").write(agent)
+        assert archive.keep_unfinished(config, "cartpole", str(run), 1)
+        if checkpoint == b"c1":
+            (here / "posteval_e3.csv").write_text("rows of a1\n")
+        assert (here / "posteval_e3.csv").exists() == rows_left
+    open(paths.checkpoint, "wb").write(b"c3")
+    open(paths.bestg, "wb").write(b"a2")
+    assert archive.keep_unfinished(config, "cartpole", str(run), 1)
+    assert not (here / "posteval_e3.csv").exists()
+    assert (here / "bestgS1.npy").read_bytes() == b"a2"
+    # Restored elsewhere: the agent and the checkpoint, never rows of an agent so far.
+    (here / "posteval_e3.csv").write_text("rows of a2\n")
+    other = tmp_path / "other"
+    assert archive.restore_unfinished(config, "cartpole", str(other), 1)
+    assert sorted(p.name for p in other.iterdir()) == ["bestgS1.npy", "checkpointS1.npz"]
 
 
 @pytest.mark.rl

@@ -2,7 +2,6 @@
 like OpenAI-ES."""
 
 import csv
-import json
 import re
 import shutil
 import signal
@@ -15,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from evorobotpy2 import checkpoint
 from evorobotpy2.algorithms.sections import schedule
 from evorobotpy2.config import load_config
 from evorobotpy2.errors import ConfigError, InputError
@@ -280,13 +280,6 @@ def records(path):
         return 0
 
 
-def checkpoint_rows(path):
-    """The statS rows a checkpoint holds (what a resumed run continues from)."""
-    with zipfile.ZipFile(path) as z:
-        stat = json.loads(z.read("state.json"))["recorder"]["stat"]
-    return np.array(stat, dtype=np.float64).reshape(-1, 6)
-
-
 def assert_continues(saved, resumed, whole, budget):
     """The resumed statS starts with the rows of the checkpoint, which the uninterrupted
     run wrote too, and reaches the budget with steps that only grow."""
@@ -308,7 +301,9 @@ def test_ppo_killed_and_resumed_continues_to_the_budget(write_ini, ppo_ini, es, 
         [sys.executable, ES, "-f", str(ini), "-s", "2", "-o", str(out)],
         lambda: records(out / "statS2.npy") >= 3,
     )
-    saved = checkpoint_rows(out / "checkpointS2.zip")
+    # The statS rows the checkpoint holds: what a resumed run continues from.
+    steps, saved = checkpoint.recorded(str(out / "checkpointS2.zip"))
+    assert steps == saved[-1, 0]
     resumed = es("-f", ini, "-s", 2, "-o", out, "--resume")
     assert resumed.returncode == 0, resumed.stderr
     whole = read_stat(str(tmp_path / "whole" / "statS2.npy"))
