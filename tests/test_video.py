@@ -15,6 +15,7 @@ import xenvs  # noqa: F401  (registers the environments)
 from evorobotpy2 import video
 from evorobotpy2.config import load_config
 from evorobotpy2.errors import InputError
+from evorobotpy2.results import file_mode
 
 REPLAY = Path(__file__).resolve().parent / "data" / "replay"
 
@@ -192,8 +193,6 @@ def test_a_montages_captions_never_cover_its_panels_overlays(tmp_path):
         panels.append((path, title, frame))
     both = str(tmp_path / "both.mp4")
     video.montage([p for p, _, _ in panels], [t for _, t, _ in panels], both, 10)
-    from evorobotpy2.results import file_mode
-
     assert os.stat(both).st_mode & 0o777 == file_mode()  # not mkstemp's private 0600
     (first, *_) = video.read_frames(both)
     band = first.shape[0] - size[1]
