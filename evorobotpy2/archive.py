@@ -186,7 +186,7 @@ class Archive:
             return False
         self.check(config, condition)
         kept = os.path.join(self.unfinished(condition, seed), os.path.basename(source))
-        if os.path.exists(kept) and _same(source, kept):
+        if _same_file(source, kept):
             return False
         os.makedirs(os.path.dirname(kept), exist_ok=True)
         if self.ini(condition) is None:
@@ -215,6 +215,11 @@ class Archive:
             raise InputError(f"{self.unfinished(condition, seed)}: no checkpoint kept")
         return kept[0]
 
+    def unfinished_agent(self, condition: str, seed: int) -> str:
+        """Where unfinished replication ``seed``'s best agent so far is kept."""
+        suffix = load_config(self.ini(condition)).algorithm.agent_suffix
+        return os.path.join(self.unfinished(condition, seed), f"bestgS{seed}{suffix}")
+
     def progress(self, condition: str, seed: int) -> tuple[int, np.ndarray]:
         """Unfinished replication ``seed``'s steps so far and its statS rows so far, as its
         kept checkpoint holds them (what a resume continues from)."""
@@ -232,8 +237,7 @@ class Archive:
         here = self.unfinished(condition, seed)
         csv_path = os.path.join(here, POSTEVAL.format(episodes))
         if not os.path.exists(csv_path):
-            config = load_config(self.ini(condition))
-            agent = os.path.join(here, f"bestgS{seed}{config.algorithm.agent_suffix}")
+            agent = self.unfinished_agent(condition, seed)
             if not os.path.exists(agent):
                 return []
             rows = evaluate(condition, self.ini(condition), agent, episodes)
@@ -445,8 +449,7 @@ def _verify_unfinished(archive: Archive, echo: Callable[[str], None]) -> list[Pr
     for condition in conditions(archive.root):
         ini = archive.ini(condition)
         for s in archive.unfinished_seeds(condition):
-            here = archive.unfinished(condition, s)
-            agent = os.path.join(here, f"bestgS{s}{load_config(ini).algorithm.agent_suffix}")
+            here, agent = archive.unfinished(condition, s), archive.unfinished_agent(condition, s)
             for csv_path in sorted(glob.glob(os.path.join(here, POSTEVAL.format("*")))):
                 rows, name = read_csv(csv_path), os.path.basename(csv_path)
                 found = _compare(rows, evaluate(condition, ini, agent, len(rows)), name)

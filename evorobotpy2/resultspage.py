@@ -853,6 +853,7 @@ def _collect_unfinished(
     from .archive import Archive
 
     rows, curves = [], {}
+    bestgfit = STAT_COLUMNS.index("bestgfit")
     for label, folder in folders:
         archive = Archive(os.path.dirname(os.path.abspath(folder)))
         condition = os.path.basename(os.path.abspath(folder))
@@ -869,7 +870,7 @@ def _collect_unfinished(
                     "budget": config.maxsteps_budget,
                     "episodes": len(values),
                     "mean": repr(float(np.mean(values))) if values else "",
-                    "training": repr(float(stat[-1, 2])) if len(stat) else "",
+                    "training": repr(float(stat[-1, bestgfit])) if len(stat) else "",
                 }
             )
             if len(stat):
