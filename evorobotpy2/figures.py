@@ -107,6 +107,32 @@ def _slime_figures(reading: str) -> list[Experiment]:
     ]
 
 
+def _protocol2(reading: str) -> Experiment:
+    """Protocol 2 of docs/reproduce.md: figures 5 and 6's OpenAI-ES conditions under one
+    reading, in one panel (figure 6: the two variants on the symmetrical game; figure 5:
+    standard OpenAI-ES on either game)."""
+    return Experiment(
+        f"protocol2-{reading}",
+        "figures 5 and 6's OpenAI-ES conditions, protocol 2 of docs/reproduce.md (trained "
+        f"under the {reading} reading)",
+        {
+            reading.replace("-", "_"): (
+                _study("slimevolley_standard_es", "standard game, standard", reading),
+                _study("slimevolley_symmetric_standard_es", "symmetrical, standard", reading),
+                _study(
+                    "slimevolley_symmetric_supersymmetric_es",
+                    "symmetrical, super-symmetric",
+                    reading,
+                ),
+            )
+        },
+        **SLIME,
+    )
+
+
+PROTOCOL2_READINGS = ("survival-lives", "game-lives")
+
+
 def _algorithms(problem: str, version: str) -> tuple[Condition, ...]:
     es = problem + "_" + version
     return (
@@ -201,6 +227,7 @@ EXPERIMENTS: dict[str, Experiment] = {
             **SLIME,
         ),
         *(e for r in list(SLIME_READINGS)[1:] for e in _slime_figures(r)),
+        *(_protocol2(r) for r in PROTOCOL2_READINGS),
     )
 }
 
