@@ -59,6 +59,10 @@ MAX_AGENT_BYTES = 2 * 1024 * 1024
 # Settings that do not change what a run computes.
 IGNORED = {("ALGO", "saveeach"), ("EXP", "tensorboard")}
 
+# How long a store waits for another process's store into the same condition (a few
+# seconds at most: copying a replication's files) before it gives up, finished run intact.
+STORE_WAIT_SECONDS = 600.0
+
 POSTEVAL = "posteval_e{}.csv"
 LEFT_OUT = "left_out.txt"  # the agent files not archived for their size, one per line
 POSTEVAL_INIT = "posteval_init_e{}.csv"
@@ -281,11 +285,14 @@ class Archive:
         *,
         episodes: Sequence[int] = (),
         initial_episodes: Sequence[int] = (),
+        wait: float = STORE_WAIT_SECONDS,
+        echo: Callable[[str], None] | None = None,
     ) -> bool:
         """Keep finished replication ``seed`` of ``run_folder`` (a run of ``config``) as
         the archive's ``condition``, with its agent's post-evaluation over each of
         ``episodes`` and its initial network's over each of ``initial_episodes``. False
-        when the archive holds it already."""
+        when the archive holds it already. Another process storing into the condition
+        holds its lock: this one waits up to ``wait`` seconds for it (``echo`` says so)."""
         self.check(config, condition)
         if self.holds(config, condition, seed):
             return False
@@ -297,7 +304,10 @@ class Archive:
             )
         folder = self.folder(condition)
         os.makedirs(folder, exist_ok=True)
-        with FolderLock(folder, "archive", f"the archive's {condition}"):
+        lock = FolderLock(folder, "archive", f"the archive's {condition}", wait=wait, echo=echo)
+        with lock:
+            if self.holds(config, condition, seed):  # stored while this one waited
+                return False
             if self.ini(condition) is None:
                 self._write_ini(config, condition, run_folder)
             self._store_files(config, condition, run_folder, seed, episodes, initial_episodes)

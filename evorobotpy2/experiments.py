@@ -239,9 +239,9 @@ class Job:
             self.config, self.condition.name, self.folder, self.seed
         )
 
-    def store(self) -> bool:
+    def store(self, echo: Callable[[str], None] | None = None) -> bool:
         """Keep the finished replication in the archive (False: not archived, or already
-        there)."""
+        there); ``echo`` says when it waits for another process's store."""
         if self.archive is None or self.archived:
             return False
         return self.archive.store(
@@ -251,6 +251,7 @@ class Job:
             self.seed,
             episodes=self.episodes,
             initial_episodes=self.initial_episodes,
+            echo=echo,
         )
 
 
@@ -403,15 +404,15 @@ def store_finished(the_plan: Plan, echo: Callable[[str], None] = print) -> int:
             and not job.archived
             and finished(job.config, job.folder, job.seed)
         ):
-            job.store()
-            stored += 1
-            echo(f"archived {job.name} in {job.archive.folder(job.condition.name)}")
+            if job.store(echo):
+                stored += 1
+                echo(f"archived {job.name} in {job.archive.folder(job.condition.name)}")
     return stored
 
 
 def _store_now(echo: Callable[[str], None]) -> Callable[[Job], None]:
     def store(job: Job) -> None:
-        if job.store():
+        if job.store(echo):
             echo(f"archived {job.name} in {job.archive.folder(job.condition.name)}")
 
     return store

@@ -70,12 +70,26 @@ class FolderLock:
     """An exclusive lock on a name in a folder (``.NAME.lock``), held while a run writes
     there, so that two processes never write the same replication (or pipeline) at once.
 
-    Where the file system has no locks (some network mounts), nothing is locked.
+    With ``wait`` = 0 (the default) a lock held by another process is an error at once;
+    with ``wait`` > 0 seconds the lock is waited for that long, ``echo`` saying so every
+    ``every`` seconds, and only then is it an error (the archive's store: another
+    reproduction's store holds it for a moment). Where the file system has no locks (some
+    network mounts), nothing is locked.
     """
 
-    def __init__(self, folder: str, name: str, what: str) -> None:
+    def __init__(
+        self,
+        folder: str,
+        name: str,
+        what: str,
+        *,
+        wait: float = 0.0,
+        echo: Callable[[str], None] | None = None,
+        every: float = 10.0,
+    ) -> None:
         self.path = os.path.join(folder, f".{name}.lock")
         self.what = what
+        self.wait, self.echo, self.every = wait, echo, every
         self._fh: IO[bytes] | None = None
 
     def __enter__(self) -> FolderLock:
@@ -85,16 +99,30 @@ class FolderLock:
 
         os.makedirs(os.path.dirname(self.path), exist_ok=True)
         fh = open(self.path, "ab")  # noqa: SIM115 - held until __exit__
-        try:
-            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError as exc:
-            fh.close()
-            raise InputError(
-                f"{self.what} is being written by another process right now "
-                f"({self.path} is locked); wait for it, or use another -o DIR"
-            ) from exc
-        except OSError:
-            pass  # no locks on this file system
+        start = time.monotonic()
+        said = -math.inf
+        while True:
+            try:
+                fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError as exc:
+                waited = time.monotonic() - start
+                if waited >= self.wait:
+                    fh.close()
+                    after = f" after waiting {format_duration(waited)}" if self.wait else ""
+                    raise InputError(
+                        f"{self.what} is being written by another process right now "
+                        f"({self.path} is locked{after}); wait for it, or use another -o DIR"
+                    ) from exc
+                if self.echo is not None and waited - said >= self.every:
+                    said = waited
+                    self.echo(
+                        f"waiting for {self.what}: another process is writing it "
+                        f"({self.path} is locked; waiting up to {format_duration(self.wait)})"
+                    )
+                time.sleep(min(0.2, self.wait))
+            except OSError:
+                break  # no locks on this file system
         self._fh = fh
         return self
 

@@ -420,3 +420,74 @@ def test_an_rl_replication_is_archived_with_its_model_and_audited(monkeypatch, t
         "statS1.npy",
     ]
     assert ar.verify(str(root), echo=lambda _: None) == []
+
+
+def _reproduce_one_seed(seed, work, root, log):
+    """A user's reproduce.py of the tiny figure, seed ``seed`` only, into archive ``root``
+    (run in a process of its own); its lines go to ``log`` as they are printed."""
+    figures.EXPERIMENTS["tiny"] = TINY
+    with open(log, "w") as fh:
+
+        def echo(line):
+            fh.write(line + "\n")
+            fh.flush()
+
+        request = ex.Request(("tiny",), str(work), seeds=(seed,), archive=str(root))
+        ex.reproduce(ex.plan(request), parallel=1, echo=echo)
+
+
+HOLD_THE_LOCK = """
+import os, sys, time
+from evorobotpy2.results import FolderLock
+with FolderLock(sys.argv[1], "archive", "the test's hold"):
+    print("held", flush=True)
+    while not os.path.exists(sys.argv[2]):
+        time.sleep(0.05)
+"""
+
+
+def test_four_reproductions_storing_into_one_condition_at_once_all_land(tmp_path):
+    """Four reproductions of one condition (seeds 1-4) store into one archive while
+    another process holds the condition's lock: each waits, says so, and lands once the
+    lock is free."""
+    import multiprocessing
+    import time
+
+    root = tmp_path / "archive"
+    release = tmp_path / "release"
+    # The lock is held by a process of its own: forked children would inherit a lock the
+    # test itself held, and keep it.
+    holder = subprocess.Popen(
+        [sys.executable, "-c", HOLD_THE_LOCK, str(root / "cartpole"), str(release)],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    assert holder.stdout.readline().strip() == "held"
+    logs = [tmp_path / f"reproduce{seed}.log" for seed in range(1, 5)]
+    context = multiprocessing.get_context("fork")
+    runs = [
+        context.Process(
+            target=_reproduce_one_seed, args=(seed, tmp_path / f"work{seed}", root, log)
+        )
+        for seed, log in zip(range(1, 5), logs, strict=True)
+    ]
+    for run in runs:
+        run.start()
+    deadline = time.monotonic() + 300
+    waiting = "waiting for the archive's cartpole: another process is writing it"
+    while not all(log.exists() and waiting in log.read_text() for log in logs):
+        assert time.monotonic() < deadline, [log.read_text() for log in logs if log.exists()]
+        assert all(run.is_alive() for run in runs), "a reproduction ended without waiting"
+        time.sleep(0.2)
+    release.write_text("")
+    assert holder.wait(60) == 0
+    for run in runs:
+        run.join(300)
+    assert [run.exitcode for run in runs] == [0, 0, 0, 0], [log.read_text() for log in logs]
+    assert ar.Archive(str(root)).seeds("cartpole") == [1, 2, 3, 4]
+    for seed, log in zip(range(1, 5), logs, strict=True):
+        assert f"archived cartpole seed {seed} in {root / 'cartpole'}" in log.read_text()
+        stat = f"statS{seed}.npy"
+        assert (root / "cartpole" / stat).read_bytes() == (
+            tmp_path / f"work{seed}" / "cartpole" / stat
+        ).read_bytes()
