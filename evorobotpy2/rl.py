@@ -262,11 +262,15 @@ class RLRun:
 
     def _attach_logger(self) -> None:
         """With a TensorBoard folder, stable-baselines3's own scalars (rollout/, train/,
-        time/) go to the replication's run there, beside the recorder's."""
+        time/) go to the replication's run there, beside the recorder's. Without one, a
+        logger that writes nothing: left unset, stable-baselines3 makes an empty
+        ``SB3-<date>`` folder in the system's temporary folder at every ``learn``."""
+        from stable_baselines3.common.logger import Logger, configure
+
         folder = self.config.exp.tensorboard
         if not folder:
+            self.model.set_logger(Logger(folder=None, output_formats=[]))
             return
-        from stable_baselines3.common.logger import configure
 
         from .runlog import tensorboard_run
 

@@ -420,3 +420,23 @@ def test_an_error_inside_learn_keeps_its_cause_for_the_traceback(write_ini, ppo_
     assert shown.returncode == 1
     assert "Traceback" in shown.stderr and "broken_env.py" in shown.stderr
     assert "direct cause of the following exception" in shown.stderr
+
+
+@pytest.mark.parametrize("algo", ["PPO", "SAC"])
+def test_a_training_leaves_nothing_outside_its_run_folder(write_ini, ppo_ini, es, tmp_path, algo):
+    """stable-baselines3 makes an ``SB3-<date>`` folder in the temporary folder when no
+    logger is set; a run sets one, so nothing of the run's is left there (torch's own
+    compile cache, ``torchinductor_<user>``, one per user and reused, is not the run's)."""
+    text = (
+        ppo_ini(0.002)
+        if algo == "PPO"
+        else OFF_POLICY_INI.format(algo=algo, budget=0.0012, saveeach=60)
+    )
+    ini = write_ini(text)
+    temporary = tmp_path / "tmp"
+    temporary.mkdir()
+    proc = es("-f", ini, "-s", 1, "-o", tmp_path / "run", env_extra={"TMPDIR": str(temporary)})
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "run" / "statS1.npy").exists()
+    left = [p.name for p in temporary.iterdir() if not p.name.startswith("torchinductor_")]
+    assert left == []
