@@ -1,0 +1,128 @@
+"""Measurements made from the archive without training: two claims of the study that the
+archived agents and curves answer as they are. Each measure is defined here, and on the
+page, before it was first computed.
+
+- **Robustness to small action noise** (figure 2: "the addition of small perturbations to
+  the action vector permits to generate solutions which are robust with respect to this
+  form of perturbation"). The archived best agents of figure 2's deterministic condition
+  (``hopper_v5``, ``walker2d_v5``) are post-evaluated *with* gaussian action noise of
+  standard deviation 0.01, and those of its gaussian-0.01 condition (``*_noise1``)
+  *without* it, each over the same 5 analysis episodes as their archived rows (seeds
+  ``200000 + 1000·seed + k``), into ``robustness_posteval.csv``. A replication's
+  robustness is its mean fitness with the noise minus without it (paired by seed).
+- **Steps to a level** ("ES needs more steps"): on Hopper ``-v0``, where both OpenAI-ES
+  and PPO keep their agents up, the environment steps at which a replication's best
+  post-evaluated return (``bestgfit``, the ``-v0`` reward, the same units for both)
+  first reaches :data:`LEVEL` = 1000: what an agent earns by staying up for the whole
+  1000-step episode (the alive bonus, +1 per step) with no net cost. A replication that
+  never reaches it within the budget is censored at the budget (ranked above every one
+  that does), into ``steps_to_level.csv``. OpenAI-ES counts its post-evaluation steps
+  too (evorobotpy2's counter), PPO does not (stable-baselines3's): docs/reproduce.md.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+
+from ..agents import ini_in_folder, load_agent
+from ..analysis import CSV_FIELDS, agent_files, read_csv, seed_of, stat_files, write_csv
+from ..config import load_config
+from ..results import STAT_COLUMNS, read_stat
+from ..rollout import analysis_seed
+
+NOISE = {"action_noise": "1", "action_noise_range": "0.01"}
+NO_NOISE = {"action_noise": "0"}
+ROBUSTNESS = "robustness_posteval.csv"
+# (label, condition, the setting it is evaluated with)
+ROBUSTNESS_AGENTS = tuple(
+    (f"{robot} {label}", f"{robot}_{suffix}", setting)
+    for robot in ("hopper", "walker2d")
+    for label, suffix, setting in (
+        ("deterministic, with noise 0.01", "v5", NOISE),
+        ("gaussian 0.01, without noise", "noise1", NO_NOISE),
+    )
+)
+EPISODES = 5
+
+LEVEL = 1000.0
+STEPS_TO_LEVEL = "steps_to_level.csv"
+STEPS_FIELDS = ("condition", "seed", "level", "steps", "reached", "budget")
+LEVEL_CONDITIONS = (("OpenAI-ES v0", "hopper_v0"), ("PPO v0", "hopper_v0_ppo"))
+
+
+def collect(
+    find: Callable[[str], str | None], data: str, echo: Callable[[str], None] | None = None
+) -> list[str]:
+    written = []
+    if any(find(c) for _, c, _ in ROBUSTNESS_AGENTS):
+        written.append(robustness(find, os.path.join(data, ROBUSTNESS), echo))
+    if any(find(c) for _, c in LEVEL_CONDITIONS):
+        written.append(steps_to_level(find, os.path.join(data, STEPS_TO_LEVEL)))
+    return written
+
+
+def robustness(
+    find: Callable[[str], str | None], out: str, echo: Callable[[str], None] | None = None
+) -> str:
+    """``out``'s rows for every archived agent of :data:`ROBUSTNESS_AGENTS`; rows already
+    there are kept (each agent is evaluated once)."""
+    rows = read_csv(out)
+    done = {(r["condition"], int(r["seed"])) for r in rows}
+    for label, condition, setting in ROBUSTNESS_AGENTS:
+        folder = find(condition)
+        if folder is None:
+            continue
+        config = load_config(ini_in_folder(folder), setting)
+        for path in agent_files(folder):
+            seed = seed_of(path)
+            if (label, seed) in done:
+                continue
+            agent = load_agent(config, path)
+            try:
+                for k in range(EPISODES):
+                    ep = agent.episode(analysis_seed(seed, k))
+                    rows.append(
+                        {
+                            "condition": label,
+                            "seed": seed,
+                            "episode": k,
+                            "fitness": ep.reward,
+                            "steps": ep.steps,
+                            "distance": ep.distance,
+                        }
+                    )
+            finally:
+                agent.close()
+            write_csv(out, rows, CSV_FIELDS)
+            if echo is not None:
+                echo(f"robustness: {label} seed {seed} post-evaluated")
+    order = [label for label, _, _ in ROBUSTNESS_AGENTS]
+    rows.sort(key=lambda r: (order.index(r["condition"]), int(r["seed"]), int(r["episode"])))
+    write_csv(out, rows, CSV_FIELDS)
+    return out
+
+
+def steps_to_level(find: Callable[[str], str | None], out: str) -> str:
+    rows = []
+    column = STAT_COLUMNS.index("bestgfit")
+    for label, condition in LEVEL_CONDITIONS:
+        folder = find(condition)
+        if folder is None:
+            continue
+        budget = load_config(ini_in_folder(folder)).maxsteps_budget
+        for path in stat_files(folder):
+            stat = read_stat(path)
+            reached = stat[stat[:, column] >= LEVEL, 0]
+            rows.append(
+                {
+                    "condition": label,
+                    "seed": seed_of(path),
+                    "level": LEVEL,
+                    "steps": float(reached[0]) if len(reached) else budget,
+                    "reached": int(len(reached) > 0),
+                    "budget": budget,
+                }
+            )
+    write_csv(out, rows, STEPS_FIELDS)
+    return out

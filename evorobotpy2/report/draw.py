@@ -1,0 +1,139 @@
+"""The page's pictures, drawn from the archive into docs/figures: each dataset's training
+curves (mean over replications, shaded 90% bootstrap interval of the mean, as the study
+draws them) and its box plot (one value per replication), the curves of replications still
+training, and figure 5 of protocol 2 (one panel per game and reading).
+
+Every picture's file name is given by a function here, so that the page's Markdown
+(:func:`markdown_pictures`) and the drawing agree.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from ..analysis import (
+    align,
+    bootstrap_mean_ci,
+    load_curves,
+    per_replication,
+    plot_boxes,
+    plot_curves,
+    pyplot,
+    save_figure,
+)
+from .datasets import DATASETS, PROTOCOL2_LABELS, READINGS, Dataset
+
+CURVE_CAPTIONS = {
+    "bestgfit": "best post-evaluated fitness so far during training",
+    "avgfit": "population mean fitness during training (the training reward's units)",
+}
+CONFIDENCE = 0.9
+
+
+def figure_names(name: str, ds: Dataset) -> list[str]:
+    """The pictures of dataset ``name`` (:func:`draw`), in the order the page shows them."""
+    curves = [f"{name}_curves.png"] + [f"{name}_curves_{c}.png" for c in ds.curves[1:]]
+    return [*curves, f"{name}_box_{ds.column}.png"]
+
+
+def draw(
+    name: str,
+    ds: Dataset,
+    folders: Sequence[tuple[str, str]],
+    rows: Sequence[dict],
+    out: str,
+    seeds: set[int] | None = None,
+) -> list[str]:
+    """Dataset ``name``'s curves (each of its statS columns) and box plot, in ``out``."""
+    os.makedirs(out, exist_ok=True)
+    paths = [os.path.join(out, n) for n in figure_names(name, ds)]
+    for path, column in zip(paths, ds.curves, strict=False):
+        curves = {label: load_curves(folder, column, seeds) for label, folder in folders}
+        plot_curves(curves, path, ylabel=column)
+    groups = per_replication(rows, ds.column)
+    plot_boxes(groups, paths[-1], ylabel=f"post-evaluated {ds.column} (mean over episodes)")
+    return paths
+
+
+def markdown_pictures(figures: str, name: str) -> str:
+    """The Markdown images of dataset ``name`` that ``figures`` holds."""
+    ds = DATASETS[name]
+    captions = [
+        f"{name}: {CURVE_CAPTIONS.get(c, c)} (mean over replications, shaded: 90% bootstrap "
+        "interval)"
+        for c in ds.curves
+    ] + [f"{name}: post-evaluated {ds.column}, one value per replication"]
+    shown = [
+        f"![{caption}](figures/{file})"
+        for file, caption in zip(figure_names(name, ds), captions, strict=True)
+        if os.path.exists(os.path.join(figures, file))
+    ]
+    return "\n".join(shown) or "(no pictures yet)"
+
+
+def unfinished_picture(name: str, column: str) -> str:
+    suffix = "" if column == "bestgfit" else f"_{column}"
+    return f"{name}_unfinished_curves{suffix}.png"
+
+
+def unfinished_curves(
+    name: str, curves: dict[str, dict[str, list[tuple[np.ndarray, np.ndarray]]]], out: str
+) -> list[str]:
+    """The curves so far of a dataset's replications still training, one picture per
+    statS column."""
+    os.makedirs(out, exist_ok=True)
+    paths = []
+    for column, by_label in curves.items():
+        path = os.path.join(out, unfinished_picture(name, column))
+        plot_curves(by_label, path, ylabel=f"{column} so far")
+        paths.append(path)
+    return paths
+
+
+PROTOCOL2_FIGURE5 = "protocol2_figure5.png"
+
+
+def protocol2_figure5(find: Callable[[str], str | None], out: str) -> list[str]:
+    """Figure 5 as the study draws it, for OpenAI-ES under protocol 2: standard OpenAI-ES's
+    population mean during training (the training reward's units), one panel per game
+    (columns) and reading (rows), mean over replications with its 90% bootstrap interval.
+    Nothing is drawn until one reading has both games."""
+    readings = [(r, s) for r, s, _ in READINGS if r != "game_time"]
+    games = list(PROTOCOL2_LABELS[:2])  # standard OpenAI-ES on each game
+    panels = {
+        (r, label): find(folder + suffix) for r, suffix in readings for label, folder in games
+    }
+    if not any(all(panels[(r, g)] for g, _ in games) for r, _ in readings):
+        return []
+    plt = pyplot()
+    fig, axes = plt.subplots(len(readings), len(games), figsize=(10, 3.6 * len(readings)))
+    for i, (reading, _) in enumerate(readings):
+        for j, (label, _) in enumerate(games):
+            ax = axes[i][j]
+            folder = panels[(reading, label)]
+            ax.set_title(f"{label.split(',')[0]} game, trained under {reading}", fontsize="small")
+            ax.grid(alpha=0.3)
+            if folder is None:
+                ax.text(0.5, 0.5, "not run", ha="center", transform=ax.transAxes)
+                continue
+            curves = load_curves(folder, "avgfit")
+            grid, values = align(curves)
+            mean, low, high = bootstrap_mean_ci(values, CONFIDENCE)
+            line = ax.plot(grid, mean, label=f"standard OpenAI-ES (n={len(curves)})")[0]
+            ax.fill_between(grid, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
+            ax.set_xlabel("environment steps")
+            ax.set_ylabel("population mean (training units)")
+            ax.legend(fontsize="small")
+    fig.suptitle(
+        "Protocol 2, figure 5: mean over replications, shaded: 90% bootstrap CI of the mean",
+        fontsize="small",
+    )
+    fig.tight_layout()
+    path = os.path.join(out, PROTOCOL2_FIGURE5)
+    os.makedirs(out, exist_ok=True)
+    save_figure(fig, path)
+    plt.close(fig)
+    return [path]

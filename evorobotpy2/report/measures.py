@@ -1,0 +1,328 @@
+"""How each kind of claim is measured from docs/data: factories that return a function of
+the data folder giving a :class:`~evorobotpy2.report.verdicts.Measurement`.
+
+The replication is the unit everywhere: one value per replication (the mean of its best
+agent's post-evaluation episodes), paired with its own initial network or its own other
+evaluation by seed where a test is paired; games or episodes are never pooled across
+replications.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from ..analysis import describe, per_replication, read_csv
+from . import derived, stats
+from .verdicts import Measurement, behaviour, interval, number, p_value
+
+Measure = Callable[[str], Measurement]
+
+# slimevolleygym's random policy against its baseline, 1000 games (its TRAINING.md)
+RANDOM_SLIME_SCORE = -4.866
+
+
+def _groups(data: str, csv: str, column: str) -> dict[str, list[float]]:
+    rows = read_csv(os.path.join(data, csv))
+    return per_replication(rows, column) if rows else {}
+
+
+def by_seed(rows: Sequence[dict], condition: str, value: Callable[[dict], float]) -> dict:
+    """seed -> the mean of ``value`` over the condition's episodes of that replication."""
+    out: dict[int, list[float]] = {}
+    for r in rows:
+        if r["condition"] == condition:
+            out.setdefault(int(r["seed"]), []).append(value(r))
+    return {s: float(np.mean(v)) for s, v in sorted(out.items())}
+
+
+def rank_sum_text(test: stats.RankSum, unit: str = "") -> str:
+    return (
+        f"shift {number(test.shift)}{unit} {interval(test.interval.low, test.interval.high)}; "
+        f"P(superiority) {test.superiority:.2f}"
+    )
+
+
+def signed_rank_text(test: stats.SignedRank, unit: str = "") -> str:
+    return (
+        f"median paired difference {number(test.median_difference)}{unit} "
+        f"{interval(test.interval.low, test.interval.high)}"
+    )
+
+
+def share_text(s: stats.Share) -> str:
+    return f"{s.k} of {s.n} = {s.proportion:.0%} [{s.interval.low:.0%}, {s.interval.high:.0%}]"
+
+
+def rank_sum(
+    csv: str, higher: str, lower: str, column: str, unit: str = "", kind: str = "difference"
+) -> Measure:
+    """``higher``'s replications above ``lower``'s, two-sided rank-sum test (``kind``
+    "same": the claim is that they do not differ)."""
+
+    def measure(data: str) -> Measurement:
+        groups = _groups(data, csv, column)
+        if higher not in groups or lower not in groups:
+            return Measurement("", kind, None)
+        a, b = groups[higher], groups[lower]
+        test = stats.rank_sum(a, b)
+        da, db = describe(a), describe(b)
+        text = (
+            f"median {number(da['median'])}{unit} ({higher}) vs {number(db['median'])}{unit} "
+            f"({lower})"
+        )
+        return Measurement(
+            text,
+            kind,
+            test.shift > 0 or (test.shift == 0 and test.superiority > 0.5),
+            "rank-sum",
+            f"{len(a)} vs {len(b)}",
+            test.pvalue,
+            effect=rank_sum_text(test, unit),
+            smallest_p=test.smallest_p,
+        )
+
+    return measure
+
+
+def replications(data: str, csv: str) -> dict[str, list[tuple[int, float, float]]]:
+    """condition -> [(seed, mean distance, mean steps)] of a locomotor dataset."""
+    rows = read_csv(os.path.join(data, csv))
+    conditions = dict.fromkeys(r["condition"] for r in rows)
+    out = {}
+    for c in conditions:
+        distance = by_seed(rows, c, lambda r: float(r["distance"]))
+        steps = by_seed(rows, c, lambda r: float(r["steps"]))
+        out[c] = [(s, distance[s], steps[s]) for s in distance]
+    return out
+
+
+def count(data: str, csv: str, condition: str, what: str, full: int) -> tuple[int, int] | None:
+    reps = replications(data, csv).get(condition)
+    if not reps:
+        return None
+    return sum(behaviour(d, n, full) == what for _, d, n in reps), len(reps)
+
+
+def share(csv: str, condition: str, what: str, full: int = 1000) -> Measure:
+    """Most of ``condition``'s replications show behaviour ``what``: the proportion with
+    its Wilson interval, binomial test against ½."""
+
+    def measure(data: str) -> Measurement:
+        got = count(data, csv, condition, what, full)
+        if got is None:
+            return Measurement("", "share", None)
+        s = stats.share(*got)
+        return Measurement(
+            f"{what}: {got[0]} of {got[1]} ({condition})",
+            "share",
+            s.proportion > 0.5,
+            "binomial vs ½",
+            str(s.n),
+            s.pvalue,
+            effect=share_text(s),
+            smallest_p=s.smallest_p,
+        )
+
+    return measure
+
+
+def two_shares(csv: str, more: str, fewer: str, what: str, full: int = 1000) -> Measure:
+    """``more``'s replications show ``what`` more often than ``fewer``'s: Fisher's exact
+    test; effect: the difference of the proportions (Newcombe's interval)."""
+
+    def measure(data: str) -> Measurement:
+        a, b = count(data, csv, more, what, full), count(data, csv, fewer, what, full)
+        if a is None or b is None:
+            return Measurement("", "difference", None)
+        t = stats.two_shares(a[0], a[1], b[0], b[1])
+        return Measurement(
+            f"{what}: {a[0]} of {a[1]} ({more}) vs {b[0]} of {b[1]} ({fewer})",
+            "difference",
+            t.difference > 0,
+            "Fisher exact",
+            f"{a[1]} vs {b[1]}",
+            t.pvalue,
+            effect=f"difference {t.difference:+.0%} "
+            f"[{t.interval.low:+.0%}, {t.interval.high:+.0%}]",
+            smallest_p=t.smallest_p,
+        )
+
+    return measure
+
+
+def robust(robot: str) -> Measure:
+    """Agents trained with 0.01 action noise are robust to it: each replication's mean
+    fitness with the noise (its archived rows) and without it (``robustness_posteval.csv``)
+    do not differ (paired by seed, signed-rank). Beside it, the same for the deterministic
+    agents (evaluated with the noise they never met)."""
+
+    def measure(data: str) -> Measurement:
+        figure2 = read_csv(os.path.join(data, f"figure2_{robot}_posteval.csv"))
+        swapped = read_csv(os.path.join(data, derived.ROBUSTNESS))
+        fitness = lambda r: float(r["fitness"])  # noqa: E731
+        noisy_with = by_seed(figure2, "gaussian 0.01", fitness)
+        noisy_without = by_seed(swapped, f"{robot} gaussian 0.01, without noise", fitness)
+        seeds = sorted(set(noisy_with) & set(noisy_without))
+        if not seeds:
+            return Measurement("", "same", None)
+        test = stats.signed_rank([noisy_with[s] for s in seeds], [noisy_without[s] for s in seeds])
+        with_noise = float(np.mean([noisy_with[s] for s in seeds]))
+        without = float(np.mean([noisy_without[s] for s in seeds]))
+        text = (
+            f"gaussian-0.01 agents, mean fitness with the noise {number(with_noise)} vs "
+            f"without {number(without)}"
+        )
+        beside = ""
+        det_without = by_seed(figure2, "deterministic", fitness)
+        det_with = by_seed(swapped, f"{robot} deterministic, with noise 0.01", fitness)
+        both = sorted(set(det_with) & set(det_without))
+        if both:
+            d = stats.signed_rank([det_with[s] for s in both], [det_without[s] for s in both])
+            beside = (
+                f"deterministic agents with the noise minus without: {signed_rank_text(d)}, "
+                f"signed-rank p = {p_value(d.pvalue)} (n = {d.n})"
+            )
+        return Measurement(
+            text,
+            "same",
+            True,
+            "signed-rank (paired by seed)",
+            f"{test.n} pairs",
+            test.pvalue,
+            effect="with minus without: " + signed_rank_text(test),
+            smallest_p=test.smallest_p,
+            beside=beside,
+        )
+
+    return measure
+
+
+def more_steps() -> Measure:
+    """OpenAI-ES needs more environment steps than PPO to reach :data:`derived.LEVEL` on
+    Hopper v0 (rank-sum on the steps, censored replications at the budget)."""
+
+    def measure(data: str) -> Measurement:
+        rows = read_csv(os.path.join(data, derived.STEPS_TO_LEVEL))
+        es = [r for r in rows if r["condition"] == "OpenAI-ES v0"]
+        ppo = [r for r in rows if r["condition"] == "PPO v0"]
+        if not es or not ppo:
+            return Measurement("", "difference", None)
+        a = [float(r["steps"]) + (0 if int(r["reached"]) else 1) for r in es]
+        b = [float(r["steps"]) + (0 if int(r["reached"]) else 1) for r in ppo]
+        test = stats.rank_sum(a, b)
+        reached = lambda rs: sum(int(r["reached"]) for r in rs)  # noqa: E731
+        text = (
+            f"steps to a best return of {derived.LEVEL:.0f}, Hopper v0: median "
+            f"{np.median(a):,.0f} (OpenAI-ES, reached {reached(es)} of {len(es)}) vs "
+            f"{np.median(b):,.0f} (PPO, reached {reached(ppo)} of {len(ppo)})"
+        )
+        return Measurement(
+            text,
+            "difference",
+            test.shift > 0,
+            "rank-sum",
+            f"{len(a)} vs {len(b)}",
+            test.pvalue,
+            effect=rank_sum_text(test, " steps"),
+            smallest_p=test.smallest_p,
+        )
+
+    return measure
+
+
+def cost(csv: str, cheaper: str, dearer: Sequence[str]) -> Measure:
+    """Seconds per million steps from bench_costs (a CSV: algorithm, seconds)."""
+
+    def measure(data: str) -> Measurement:
+        rows = {
+            r["algorithm"]: float(r["seconds_per_million_steps"])
+            for r in read_csv(os.path.join(data, csv))
+        }
+        if cheaper not in rows or not all(d in rows for d in dearer):
+            return Measurement("", "cost", None)
+        ratios = ", ".join(f"{d} {rows[d] / rows[cheaper]:.0f}x" for d in dearer)
+        return Measurement(
+            f"seconds per million Hopper steps, one core: {ratios} those of {cheaper}",
+            "cost",
+            all(rows[d] > rows[cheaper] for d in dearer),
+            "cost measurement",
+        )
+
+    return measure
+
+
+def slime_control() -> Measure:
+    """PPO learns the standard game: its 50-game score against the package's random
+    policy's (n = 1: no test can hold)."""
+
+    def measure(data: str) -> Measurement:
+        groups = _groups(data, "slime_ppo_standard_posteval.csv", "fitness")
+        scores = groups.get("PPO, standard game")
+        if not scores:
+            return Measurement("", "difference", None)
+        return Measurement(
+            f"{number(scores[0])} points per game over 50 games at 10⁷ steps, against "
+            f"{RANDOM_SLIME_SCORE} for slimevolleygym's random policy",
+            "difference",
+            scores[0] > RANDOM_SLIME_SCORE,
+            "none (n = 1)",
+            str(len(scores)),
+            None,
+            smallest_p=1.0,
+        )
+
+    return measure
+
+
+# The (algorithm, problem) cells of figures 3-4 and their datasets, for the synthesis.
+CELLS = (
+    ("OpenAI-ES", "Hopper", "figures34_hopper", "OpenAI-ES v5", "OpenAI-ES v0", 1000),
+    ("OpenAI-ES", "Walker2D", "figures34_walker2d", "OpenAI-ES v5", "OpenAI-ES v0", 1000),
+    (
+        "OpenAI-ES",
+        "BipedalWalkerHardcore",
+        "figures34_bipedal",
+        "OpenAI-ES v5",
+        "OpenAI-ES v3",
+        2000,
+    ),
+    ("PPO", "Hopper", "figures34_hopper", "PPO v5", "PPO v0", 1000),
+    ("PPO", "Walker2D", "figures34_walker2d", "PPO v5", "PPO v0", 1000),
+)
+
+
+def incentive_helps_where_it_cannot_walk() -> Measure:
+    """Across the cells measured here: the incentive raises the median distance exactly
+    in the cells where most replications do not move without it (a synthesis of the
+    rows above, no test)."""
+
+    def measure(data: str) -> Measurement:
+        parts, agree = [], []
+        for algo, problem, name, without, with_, full in CELLS:
+            csv = f"{name}_posteval.csv"
+            groups = _groups(data, csv, "distance")
+            moves = count(data, csv, without, "moves", full)
+            if without not in groups or with_ not in groups or moves is None:
+                continue
+            walks = moves[0] > moves[1] / 2
+            helps = float(np.median(groups[with_])) > float(np.median(groups[without]))
+            agree.append(helps != walks)
+            parts.append(
+                f"{algo} {problem}: {'walks' if walks else 'does not walk'} without "
+                f"({moves[0]} of {moves[1]} move), the incentive "
+                f"{'raises' if helps else 'lowers'} the median distance"
+            )
+        if not parts:
+            return Measurement("", "synthesis", None)
+        return Measurement(
+            f"{sum(agree)} of {len(agree)} cells agree: " + "; ".join(parts),
+            "synthesis",
+            all(agree),
+            "synthesis of the rows above",
+            f"{len(agree)} cells",
+        )
+
+    return measure

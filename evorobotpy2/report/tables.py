@@ -1,0 +1,359 @@
+"""The page's per-figure tables, each a function of the data folder: per condition its
+replications (summary, behaviour), the pairwise tests, protocol 1's sweep and learning
+tables, protocol 2's tests and replications, the archive-only measurements, the costs and
+the CPU-hour estimates, and the archive's own table.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..analysis import describe, per_replication, read_csv
+from . import derived, measures, protocol2, stats
+from .datasets import DATASETS, READING_NAMES
+from .verdicts import behaviour, number, p_value, verdict
+
+
+def markdown(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
+    lines = [" | ".join(header), " | ".join("---" for _ in header)]
+    lines += [" | ".join(str(c).replace("|", "\\|") for c in row) for row in rows]
+    return "\n".join(lines)
+
+
+def _seeds(seeds: Sequence[int]) -> str:
+    if list(seeds) == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}-{seeds[-1]}"
+    return ",".join(map(str, seeds))
+
+
+def summary(data: str, name: str, unit: str = "") -> str:
+    """Per condition: n, median, IQR, mean and every replication's value (seed order)."""
+    ds = DATASETS[name]
+    rows = read_csv(os.path.join(data, f"{name}_posteval.csv"))
+    if not rows:
+        return "(not run)"
+    groups = per_replication(rows, ds.column)
+    out = []
+    for c, values in groups.items():
+        d = describe(values)
+        seeds = sorted({int(r["seed"]) for r in rows if r["condition"] == c})
+        each = ", ".join(f"{v:.1f}" for v in values)
+        out.append(
+            [
+                c,
+                d["n"],
+                number(d["median"]) + unit,
+                number(d["iqr"]),
+                number(d["mean"]),
+                f"{_seeds(seeds)}: {each}",
+            ]
+        )
+    return markdown(["condition", "n", "median", "IQR", "mean", "per replication (seeds)"], out)
+
+
+def pairwise(data: str, name: str) -> str:
+    """Every pair of conditions: the rank-sum test with its effect (descriptive: the claims
+    table is where a pair is a claim, corrected within its family)."""
+    ds = DATASETS[name]
+    rows = read_csv(os.path.join(data, f"{name}_posteval.csv"))
+    if not rows:
+        return "(not run)"
+    groups = per_replication(rows, ds.column)
+    names = list(groups)
+    out = []
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:
+            t = stats.rank_sum(groups[a], groups[b])
+            out.append(
+                [
+                    f"{a} vs {b}",
+                    f"{len(groups[a])} vs {len(groups[b])}",
+                    f"{t.statistic:.1f}",
+                    p_value(t.pvalue),
+                    measures.rank_sum_text(t),
+                ]
+            )
+    return markdown(["comparison", "n", "U", "p (two-sided, uncorrected)", "effect [95%]"], out)
+
+
+def behaviours(data: str, name: str) -> str:
+    """Each replication's distance, episode length and behaviour (the page's rule), with
+    the proportion that moves and its Wilson interval."""
+    ds = DATASETS[name]
+    reps = measures.replications(data, f"{name}_posteval.csv")
+    if not reps:
+        return "(not run)"
+    out = []
+    for c, values in reps.items():
+        kinds = [behaviour(d, n, ds.full_episode) for _, d, n in values]
+        found = ", ".join(
+            f"{k} {kinds.count(k)}" for k in ("moves", "stands", "falls") if kinds.count(k)
+        )
+        moves = measures.share_text(stats.share(kinds.count("moves"), len(kinds)))
+        each = "; ".join(f"{s}: {d:.1f}, {n:.0f} steps" for s, d, n in values)
+        out.append([c, len(values), found, moves, each])
+    header = ["condition", "n", "behaviour", "moves [95% Wilson]", "per replication"]
+    return markdown(header, out)
+
+
+def learning(data: str, name: str) -> str:
+    """Protocol 1's per-replication learning table: population means, the best agent's
+    and the initial network's standard-game score and game length (over its 50 games)."""
+    rows = read_csv(os.path.join(data, f"{name}_learning.csv"))
+    if not rows:
+        return "(not run)"
+    out = [
+        [
+            r["condition"],
+            r["seed"],
+            r["generations"],
+            number(float(r["first"])),
+            number(float(r["last"])),
+            p_value(float(r["p_generations"])),
+            number(float(r["best_score"])),
+            number(float(r["initial_score"])),
+            f"{float(r['best_steps']):.0f} vs {float(r['initial_steps']):.0f}",
+        ]
+        for r in rows
+    ]
+    header = [
+        "condition",
+        "seed",
+        "generations",
+        "population mean, first 20",
+        "last 20",
+        "p (last > first, one-sided)",
+        "best agent's score, 50 games",
+        "initial network's",
+        "game length, best vs initial (steps)",
+    ]
+    return markdown(header, out)
+
+
+def readings(data: str) -> str:
+    """Protocol 1's sweep, per reading and variant: criterion (a), and the best agents
+    against their initial networks replication by replication (signed-rank by seed: at
+    n = 3 no test can reach 0.05), with game lengths and the 50-game scores."""
+    out = []
+    for reading, shown in READING_NAMES.items():
+        rows = read_csv(os.path.join(data, f"readings_{reading}_learning.csv"))
+        if not rows:
+            out.append([shown, "", "not run", "", "", "", ""])
+            continue
+        for variant in ("standard", "super-symmetric"):
+            mine = [r for r in rows if r["condition"] == variant]
+            improved = sum(float(r["p_generations"]) < 0.05 for r in mine)
+            best = [float(r["best_score"]) for r in mine]
+            init = [float(r["initial_score"]) for r in mine]
+            t = stats.signed_rank(best, init)
+            out.append(
+                [
+                    shown,
+                    variant,
+                    f"{improved} of {len(mine)}",
+                    f"{measures.signed_rank_text(t)}; p = {p_value(t.pvalue)} "
+                    f"(smallest possible {p_value(t.smallest_p)})",
+                    ", ".join(
+                        f"{float(r['best_steps']):.0f} vs {float(r['initial_steps']):.0f}"
+                        for r in mine
+                    ),
+                    ", ".join(f"{b:.2f}" for b in best),
+                    ", ".join(f"{i:.2f}" for i in init),
+                ]
+            )
+    header = [
+        "reading (reward, ending)",
+        "OpenAI-ES",
+        "seeds whose last 20 generations are above the first 20 (criterion a)",
+        "best agents minus initial networks, points per game (by seed)",
+        "game length, best vs initial (steps, by seed)",
+        "best agents' 50-game scores",
+        "initial networks'",
+    ]
+    return markdown(header, out)
+
+
+def protocol2_tests(data: str, reading: str) -> str:
+    """A reading's five tests on (ii) and on (iii), raw and Holm-adjusted p, effects."""
+    out = []
+    for measure, what in protocol2.MEASURES.items():
+        for t in protocol2.tests(data, reading, measure):
+            out.append(
+                [
+                    f"({measure}) {what}",
+                    t.name,
+                    t.what,
+                    t.n,
+                    p_value(t.result.pvalue),
+                    p_value(t.adjusted),
+                    t.effect,
+                    verdict(t.measurement("")) if measure == "ii" else "(secondary)",
+                ]
+            )
+    if not out:
+        return "(not run)"
+    header = [
+        "measure",
+        "test",
+        "what",
+        "n",
+        "p",
+        "p (Holm, within the measure)",
+        "effect [95% interval]",
+        "verdict",
+    ]
+    return markdown(header, out)
+
+
+def protocol2_replications(data: str, reading: str) -> str:
+    """Each replication of a reading: (ii) and (iii) of its best agent and of its initial
+    network, and their game lengths (over the same 50 standard games)."""
+    reps = protocol2.replications(data, reading)
+    if not reps:
+        return "(not run)"
+    out = []
+    for label, values in reps.items():
+        for r in values:
+            out.append(
+                [
+                    label,
+                    r.seed,
+                    number(r.best),
+                    number(r.initial),
+                    number(r.best_score),
+                    number(r.initial_score),
+                    f"{r.best_steps:.0f} vs {r.initial_steps:.0f}",
+                ]
+            )
+        out.append([label, "median", protocol2.summary(values), "", "", "", ""])
+    header = [
+        "condition",
+        "seed",
+        "(ii) best agent",
+        "(ii) initial network",
+        "(iii) best agent's score",
+        "(iii) initial network's",
+        "game length (steps)",
+    ]
+    return markdown(header, out)
+
+
+def robustness(data: str) -> str:
+    """Figure 2's agents with and without the 0.01 action noise, per replication."""
+    swapped = read_csv(os.path.join(data, derived.ROBUSTNESS))
+    if not swapped:
+        return "(not run)"
+    out = []
+    fitness = lambda r: float(r["fitness"])  # noqa: E731
+    for robot in ("hopper", "walker2d"):
+        own = read_csv(os.path.join(data, f"figure2_{robot}_posteval.csv"))
+        for label, trained, swapped_label in (
+            ("deterministic", "deterministic", f"{robot} deterministic, with noise 0.01"),
+            ("gaussian 0.01", "gaussian 0.01", f"{robot} gaussian 0.01, without noise"),
+        ):
+            a = measures.by_seed(own, trained, fitness)
+            b = measures.by_seed(swapped, swapped_label, fitness)
+            seeds = sorted(set(a) & set(b))
+            if not seeds:
+                continue
+            with_noise = [b[s] if label == "deterministic" else a[s] for s in seeds]
+            without = [a[s] if label == "deterministic" else b[s] for s in seeds]
+            t = stats.signed_rank(with_noise, without)
+            out.append(
+                [
+                    robot,
+                    label,
+                    len(seeds),
+                    number(float(np.median(without))),
+                    number(float(np.median(with_noise))),
+                    measures.signed_rank_text(t),
+                    p_value(t.pvalue),
+                ]
+            )
+    header = [
+        "robot",
+        "trained",
+        "n",
+        "median fitness without noise",
+        "with 0.01 noise",
+        "with minus without, by seed [95%]",
+        "p (signed-rank, uncorrected)",
+    ]
+    return markdown(header, out)
+
+
+def steps_to_level(data: str) -> str:
+    rows = read_csv(os.path.join(data, derived.STEPS_TO_LEVEL))
+    if not rows:
+        return "(not run)"
+    out = []
+    for condition in dict.fromkeys(r["condition"] for r in rows):
+        mine = [r for r in rows if r["condition"] == condition]
+        each = ", ".join(
+            f"{r['seed']}: {float(r['steps']):,.0f}"
+            + ("" if int(r["reached"]) else " (not reached)")
+            for r in mine
+        )
+        out.append([condition, len(mine), sum(int(r["reached"]) for r in mine), each])
+    return markdown(["condition", "n", "reached the level", "steps (seed: steps)"], out)
+
+
+def costs(data: str) -> str:
+    """bench_costs's seconds per million Hopper steps, before and after the speedups."""
+    rows = read_csv(os.path.join(data, "costs.csv"))
+    if not rows:
+        return "(not measured)"
+    seconds = {r["algorithm"]: float(r["seconds_per_million_steps"]) for r in rows}
+    base = seconds["OpenAI-ES"]
+    out = [
+        [
+            r["algorithm"],
+            f"{float(r['seconds_per_million_steps']):.0f}",
+            f"{float(r['cpu_seconds_per_million_steps']):.0f}",
+            f"{float(r['seconds_per_million_steps']) / base:.1f}x",
+        ]
+        for r in rows
+    ]
+    return markdown(["algorithm", "seconds per million steps (wall)", "(CPU)", "x OpenAI-ES"], out)
+
+
+def unfinished(data: str, name: str) -> str:
+    """The replications of dataset ``name`` still training and their curves so far."""
+    from . import draw
+
+    rows = read_csv(os.path.join(data, f"{name}_unfinished.csv"))
+    if not rows:
+        return "(none training)"
+    ds = DATASETS[name]
+    table = markdown(
+        [
+            "condition",
+            "seed",
+            "its checkpoint: steps so far",
+            f"best agent so far: mean {ds.column} over its episodes",
+            "its training evaluation",
+        ],
+        [
+            [
+                r["condition"],
+                r["seed"],
+                f"{int(r['steps']):,} of {int(r['budget']):,} steps "
+                f"({int(r['steps']) / int(r['budget']):.0%})",
+                (f"{number(float(r['mean']))} ({r['episodes']} episodes)")
+                if r["mean"]
+                else "(none yet)",
+                number(float(r["training"])) if r["training"] else "",
+            ]
+            for r in rows
+        ],
+    )
+    figures = os.path.join(os.path.dirname(os.path.abspath(data)), "figures")
+    for column in ds.curves:
+        file = draw.unfinished_picture(name, column)
+        if os.path.exists(os.path.join(figures, file)):
+            caption = f"{name}: {draw.CURVE_CAPTIONS.get(column, column)}, still training"
+            table += f"\n\n![{caption}](figures/{file})"
+    return table
