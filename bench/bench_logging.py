@@ -30,7 +30,7 @@ from bench_core import machine_line  # noqa: E402
 
 from evorobotpy2.config import load_config  # noqa: E402
 from evorobotpy2.evolution import EvolutionRun  # noqa: E402
-from evorobotpy2.results import RunPaths  # noqa: E402
+from evorobotpy2.files import RunPaths  # noqa: E402
 from evorobotpy2.runlog import RunLog  # noqa: E402
 
 

@@ -23,8 +23,9 @@ import numpy as np
 from .agents import ini_in_folder, require_folder
 from .config import load_config
 from .errors import InputError
+from .files import write_atomic
 from .formatting import format_duration
-from .results import STAT_COLUMNS, read_stat, write_atomic
+from .results import STAT_COLUMNS, read_stat
 from .rollout import analysis_seed
 
 CSV_FIELDS = ("condition", "seed", "episode", "fitness", "steps", "distance")

@@ -50,7 +50,8 @@ import numpy as np
 
 from .config import Config, load_config
 from .errors import EvorobotError, InputError
-from .results import FolderLock, read_stat, save_text, write_atomic
+from .files import FolderLock, save_text, write_atomic
+from .results import read_stat
 
 # A replication's agent files larger than this are not archived (RL models of large
 # networks, Atari's convolutional genotypes): the archive stays a few MB per condition.

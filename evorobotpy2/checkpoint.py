@@ -24,7 +24,8 @@ from typing import Any
 import numpy as np
 
 from .errors import CheckpointError
-from .results import STAT_COLUMNS, write_atomic
+from .files import write_atomic
+from .results import STAT_COLUMNS
 
 FORMAT = 2
 # Settings a resumed run may change: the budget, how often it saves, where it logs.

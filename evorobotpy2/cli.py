@@ -141,7 +141,7 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
     from .algorithms import Helper
     from .checkpoint import keep_ini_copy
     from .config import load_config
-    from .results import FolderLock
+    from .files import FolderLock
 
     if args.seed < 0:
         raise InputError(f"-s {args.seed}: the seed must be >= 0")

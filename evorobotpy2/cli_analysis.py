@@ -477,7 +477,7 @@ def _reproduce(args) -> int:
         video.import_imageio()  # a missing extra is an error before any training
     if elsewhere:
         return _reproduce_elsewhere(args, ex.plan(request))
-    from .results import FolderLock
+    from .files import FolderLock
 
     echo = lambda line: print(line, flush=True)  # noqa: E731
     with FolderLock(args.outdir, "reproduce", f"the reproduction in {args.outdir}"):

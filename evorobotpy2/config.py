@@ -24,9 +24,9 @@ from typing import Any
 
 from .algorithms import ALGORITHMS, AlgorithmSpec, find_algorithm
 from .errors import ConfigError
+from .files import RunPaths
 from .policies import POLICIES
 from .policies.base import PolicyConfig
-from .results import RunPaths
 from .schema import fields_by_name, ini_name, ini_value, key, markdown_table, read_section
 
 SECTIONS = ("EXP", "POLICY", "ALGO")

@@ -48,8 +48,10 @@ from .checkpoint import folder_ini
 from .config import Config, load_config
 from .errors import InputError
 from .figures import EXPERIMENTS, SMOKE, Condition, Experiment, steps_per_second
-from .results import read_stat, save_text, status_path
+from .files import save_text, status_path
+from .results import read_stat
 from .shipped import INI_ROOT
+from .slurmtasks import tasks
 
 
 # ---------------------------------------------------------------------- requests
@@ -545,8 +547,6 @@ def _failure(job: Job, the_plan: Plan) -> str:
     """How an unfinished replication failed, from the last log it wrote (its SLURM task's,
     or the one a run here keeps): the error line and the log; "" when no log says it
     failed (not started, or stopped without an error)."""
-    from .schedulers import tasks
-
     task = tasks(the_plan.outdir).get((job.condition.name, job.seed))
     logs = task.logs() if task is not None else []
     logs = logs or ([job.log] if os.path.exists(job.log) else [])

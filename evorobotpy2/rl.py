@@ -50,7 +50,8 @@ from . import checkpoint
 from .algorithms import Algorithm, ProcessRole, Trainer
 from .envs import make_config_env
 from .errors import CheckpointError, EvorobotError, InputError
-from .results import Recorder, RunResult, write_atomic
+from .files import write_atomic
+from .results import Recorder, RunResult
 from .rollout import Episode, StepHook, postevaluation_seed, run_episode
 
 if TYPE_CHECKING:

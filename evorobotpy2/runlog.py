@@ -32,7 +32,7 @@ import time
 from typing import IO, Any
 
 from .errors import InputError
-from .results import RunPaths, write_atomic
+from .files import RunPaths, write_atomic
 
 FIELDS = (
     "generation",

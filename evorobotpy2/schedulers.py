@@ -24,7 +24,8 @@ from dataclasses import dataclass
 
 from .errors import InputError
 from .experiments import Job, Plan, analysis_command, shell_command
-from .results import save_text
+from .files import save_text
+from .slurmtasks import TASKS
 
 
 @dataclass(frozen=True)
@@ -126,42 +127,6 @@ def slurm_scripts(the_plan: Plan, options: SlurmOptions) -> dict[str, str]:
     scripts[os.path.join(folder, f"{name}_submit.sh")] = "\n".join(submit)
     scripts[os.path.join(folder, TASKS)] = "\n".join(tasks) + "\n"
     return scripts
-
-
-# Which array task trains which replication, and where its log goes (for reports).
-TASKS = "tasks.tsv"
-
-
-@dataclass(frozen=True)
-class Task:
-    script: str
-    task: int
-    condition: str
-    seed: int
-    log_pattern: str
-
-    def logs(self) -> list[str]:
-        """Its logs, oldest first (a task resubmitted after a failure has several)."""
-        import glob
-
-        return sorted(glob.glob(self.log_pattern), key=os.path.getmtime)
-
-
-def tasks(outdir: str) -> dict[tuple[str, int], Task]:
-    """The SLURM tasks written for ``outdir`` (none: {}), by (condition, seed); the latest
-    scripts' when several were written."""
-    import csv
-    import glob
-
-    out: dict[tuple[str, int], Task] = {}
-    for path in sorted(glob.glob(os.path.join(outdir, "slurm", TASKS)), key=os.path.getmtime):
-        with open(path, newline="") as fh:
-            for row in csv.DictReader(fh, delimiter="\t"):
-                task = Task(
-                    row["script"], int(row["task"]), row["condition"], int(row["seed"]), row["log"]
-                )
-                out[(task.condition, task.seed)] = task
-    return out
 
 
 def write_scripts(scripts: Mapping[str, str]) -> list[str]:

@@ -23,7 +23,7 @@ import numpy as np
 
 from .envs import render_modes, render_size_kwargs
 from .errors import InputError
-from .results import file_mode
+from .files import file_mode
 
 FORMATS = {".mp4": "H.264 MP4", ".gif": "GIF"}
 DEFAULT_SIZE = (640, 480)

@@ -438,7 +438,7 @@ def _reproduce_one_seed(seed, work, root, log):
 
 HOLD_THE_LOCK = """
 import os, sys, time
-from evorobotpy2.results import FolderLock
+from evorobotpy2.files import FolderLock
 with FolderLock(sys.argv[1], "archive", "the test's hold"):
     print("held", flush=True)
     while not os.path.exists(sys.argv[2]):

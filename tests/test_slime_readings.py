@@ -13,7 +13,8 @@ import xenvs  # noqa: F401
 from evorobotpy2 import analysis
 from evorobotpy2.config import load_config
 from evorobotpy2.evolution import EvolutionRun, OpenAIESAlgorithm
-from evorobotpy2.results import read_stat, save_npy
+from evorobotpy2.files import save_npy
+from evorobotpy2.results import read_stat
 
 
 def make(env_id="SlimeVolleySymmetric-v0", **kwargs):

@@ -39,11 +39,11 @@ def top_level_imports(path):
     return found
 
 
-def test_the_package_has_no_import_cycle():
+def cycles_of(imports):
+    """The import cycles among the package's modules, with ``imports(path)`` the modules a
+    file imports."""
     modules = {module_name(p): p for p in PACKAGE.rglob("*.py")}
-    graph = {
-        m: {t for t in top_level_imports(p) if t in modules and t != m} for m, p in modules.items()
-    }
+    graph = {m: {t for t in imports(p) if t in modules and t != m} for m, p in modules.items()}
     visiting, done, cycles = set(), set(), []
 
     def visit(m, path):
@@ -60,7 +60,16 @@ def test_the_package_has_no_import_cycle():
 
     for m in sorted(graph):
         visit(m, [m])
-    assert not cycles, cycles
+    return cycles
+
+
+def test_the_package_has_no_import_cycle():
+    assert not cycles_of(top_level_imports)
+
+
+def test_no_import_inside_a_function_or_for_type_checking_closes_a_cycle():
+    """A function-level import hides a cycle from the interpreter, not from the design."""
+    assert not cycles_of(all_imports)
 
 
 def all_imports(path):
@@ -74,7 +83,8 @@ def all_imports(path):
                 package.split(".")[: len(package.split(".")) - node.level + 1] if node.level else []
             )
             target = ".".join(base + ([node.module] if node.module else []))
-            found.add(target)
+            if node.module:  # "from . import x" imports the module x, not the package's face
+                found.add(target)
             found.update(f"{target}.{alias.name}" for alias in node.names)
         elif isinstance(node, ast.Import):
             found.update(a.name for a in node.names)

@@ -87,7 +87,7 @@ def test_replications_use_consecutive_seeds(write_ini, cartpole_ini, es, tmp_pat
 
 
 def test_two_runs_of_one_replication_never_write_at_once(write_ini, cartpole_ini, es, tmp_path):
-    from evorobotpy2.results import FolderLock
+    from evorobotpy2.files import FolderLock
 
     ini = write_ini(cartpole_ini(0.003))
     with FolderLock(str(tmp_path / "runs"), "S1", "seed 1"):

@@ -15,7 +15,7 @@ import xenvs  # noqa: F401  (registers the environments)
 from evorobotpy2 import video
 from evorobotpy2.config import load_config
 from evorobotpy2.errors import InputError
-from evorobotpy2.results import file_mode
+from evorobotpy2.files import file_mode
 
 REPLAY = Path(__file__).resolve().parent / "data" / "replay"
 

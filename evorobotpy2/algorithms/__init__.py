@@ -35,8 +35,11 @@ from .sections import OpenAIESConfig, PPOConfig, SACConfig, TD3Config
 
 if TYPE_CHECKING:
     from ..agents import Agent
-    from ..config import Config
     from ..results import RunResult
+
+# The validated ini (evorobotpy2.config.Config), named without importing it: config.py
+# imports this registry to validate [EXP] algo, so importing it back would make a circle.
+Config = Any
 
 
 @dataclass(frozen=True)

@@ -270,14 +270,14 @@ class CNNPolicy:
         return np.asarray(genotype, dtype=np.float64).copy()
 
     def save_agent(self, path: str, vector: np.ndarray) -> None:
-        from ..results import save_npy
+        from ..files import save_npy
 
         save_npy(path, vector)
         if self.reference is not None:
             save_npy(reference_path(path), self.reference)
 
     def load_agent(self, path: str) -> None:
-        from ..results import load_npy
+        from ..files import load_npy
 
         vector = np.asarray(load_npy(path), dtype=np.float64).ravel()
         if vector.size != self.nparams:

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..envs import space_sizes
 from ..errors import GenotypeError, InputError
-from ..results import load_npy, save_npy
+from ..files import load_npy, save_npy
 from ..rollout import Episode, NonFiniteObservation, StepHook, run_episode
 from ..schema import key
 from .base import PolicyConfig

@@ -1,8 +1,8 @@
-"""The study's claims as data, in the study's order, one row each (:data:`CLAIMS`), and the
-claims table: each row measured (with its test, raw and Holm-adjusted p, effect and
-interval, and the verdict of :func:`~evorobotpy2.report.verdicts.verdict`), underpowered
-(measured, but its test cannot reach p < 0.05 at these n: what n = 10 costs), or not run
-here (its CPU-hours and the command that runs it).
+"""The claims table, from the study's claims (:mod:`evorobotpy2.report.inventory`): each
+row measured (with its test, raw and Holm-adjusted p, effect and interval, and the verdict
+of :func:`~evorobotpy2.report.verdicts.verdict`), underpowered (measured, but its test
+cannot reach p < 0.05 at these n: what n = 10 costs), training (its runs under way), or not
+run here (its CPU-hours and the command that runs it).
 
 Families: p is corrected by Holm's method within each figure's claims (``family``); the
 rows of figures 5-6 come from protocol 2, whose families (each reading's five tests) are
@@ -12,357 +12,14 @@ corrected where they are computed (:mod:`evorobotpy2.report.protocol2`).
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from . import measures as m
-from . import protocol2
+from ..analysis import read_csv
+from .inventory import CLAIMS, Claim
 from .stats import holm
 from .verdicts import Measurement, p_value, verdict
-
-P34_H, P34_W, P34_B = (
-    "figures34_hopper_posteval.csv",
-    "figures34_walker2d_posteval.csv",
-    "figures34_bipedal_posteval.csv",
-)
-F2_H, F2_W = "figure2_hopper_posteval.csv", "figure2_walker2d_posteval.csv"
-TWO_M, TEN_M = "2·10⁶ steps", "10⁷ steps"
-
-
-@dataclass(frozen=True)
-class Claim:
-    figure: str
-    family: str  # the Holm family
-    claim: str  # in our words
-    reported: str  # what the study reports
-    measure: Callable[[str], Measurement] | None  # None: not run here
-    conditions: tuple[tuple[str, str], ...]  # (reproduce.py figure, condition) behind it
-    budget: str
-    note: str = ""  # said when it is not run, after its cost
-
-
-def _c(figure: str, *names: str) -> tuple[tuple[str, str], ...]:
-    return tuple((figure, n) for n in names)
-
-
-CLAIMS: list[Claim] = [
-    # ------------------------------------------------------------------ figure 1
-    Claim(
-        "1",
-        "figure 1",
-        "OpenAI-ES players stay in one place; PPO's move",
-        "ES players remain in the same location for most of the game",
-        None,
-        _c("figure1", "breakout_es", "breakout_ppo", "centipede_es", "centipede_ppo"),
-        TEN_M,
-    ),
-    Claim(
-        "1",
-        "figure 1",
-        "OpenAI-ES scores more than PPO on Centipede",
-        "ES outperforms PPO on Centipede",
-        None,
-        _c("figure1", "centipede_es", "centipede_ppo"),
-        TEN_M,
-    ),
-    Claim(
-        "1",
-        "figure 1",
-        "PPO scores more than OpenAI-ES on Breakout",
-        "PPO outperforms ES on Breakout",
-        None,
-        _c("figure1", "breakout_es", "breakout_ppo"),
-        TEN_M,
-    ),
-    # ------------------------------------------------------------------ figure 2
-    Claim(
-        "2",
-        "figure 2",
-        "Small action noise (0.01) beats a deterministic policy, Hopper",
-        "better, p < 0.001",
-        m.rank_sum(F2_H, "gaussian 0.01", "deterministic", "fitness"),
-        _c("figure2", "hopper_v5", "hopper_noise1"),
-        TWO_M,
-    ),
-    Claim(
-        "2",
-        "figure 2",
-        "Small action noise (0.01) beats a deterministic policy, Humanoid",
-        "better, p < 0.001",
-        None,
-        _c("figure2", "humanoid_noise0", "humanoid_noise1"),
-        TEN_M,
-    ),
-    Claim(
-        "2",
-        "figure 2",
-        "Small action noise does as well as a deterministic policy, Walker2D",
-        "equally good, p > 0.05",
-        m.rank_sum(F2_W, "gaussian 0.01", "deterministic", "fitness", kind="same"),
-        _c("figure2", "walker2d_v5", "walker2d_noise1"),
-        TWO_M,
-    ),
-    Claim(
-        "2",
-        "figure 2",
-        "A diagonal gaussian policy is worse than a deterministic one, Hopper",
-        "worse, p < 0.001",
-        m.rank_sum(F2_H, "deterministic", "diagonal gaussian", "fitness"),
-        _c("figure2", "hopper_v5", "hopper_noise2"),
-        TWO_M,
-    ),
-    Claim(
-        "2",
-        "figure 2",
-        "A diagonal gaussian policy is worse than a deterministic one, Walker2D",
-        "worse, p < 0.001",
-        m.rank_sum(F2_W, "deterministic", "diagonal gaussian", "fitness"),
-        _c("figure2", "walker2d_v5", "walker2d_noise2"),
-        TWO_M,
-    ),
-    Claim(
-        "2",
-        "figure 2",
-        "A diagonal gaussian policy is worse than a deterministic one, Humanoid",
-        "worse, p < 0.001",
-        None,
-        _c("figure2", "humanoid_noise0", "humanoid_noise2"),
-        TEN_M,
-    ),
-    Claim(
-        "2",
-        "figure 2",
-        "Agents trained with 0.01 noise are robust to it, Hopper",
-        "solutions robust to this perturbation",
-        m.robust("hopper"),
-        _c("figure2", "hopper_noise1"),
-        TWO_M + ", archived agents",
-    ),
-    Claim(
-        "2",
-        "figure 2",
-        "Agents trained with 0.01 noise are robust to it, Walker2D",
-        "solutions robust to this perturbation",
-        m.robust("walker2d"),
-        _c("figure2", "walker2d_noise1"),
-        TWO_M + ", archived agents",
-    ),
-    # ------------------------------------------------------------------ figures 3-4
-    Claim(
-        "3",
-        "figures 3-4",
-        "OpenAI-ES walks without the incentive, Hopper",
-        "ES develops a walking behaviour without the incentive",
-        m.share(P34_H, "OpenAI-ES v5", "moves"),
-        _c("figure3", "hopper_v5"),
-        TWO_M,
-    ),
-    Claim(
-        "3-4",
-        "figures 3-4",
-        "OpenAI-ES fails with the incentive (travels less far), Hopper",
-        "ES fails to walk with the incentive",
-        m.rank_sum(P34_H, "OpenAI-ES v5", "OpenAI-ES v0", "distance", " m"),
-        _c("figure4", "hopper_v0"),
-        TWO_M,
-    ),
-    Claim(
-        "3",
-        "figures 3-4",
-        "OpenAI-ES walks without the incentive, Walker2D",
-        "as for Hopper",
-        m.share(P34_W, "OpenAI-ES v5", "moves"),
-        _c("figure3", "walker2d_v5"),
-        TWO_M,
-    ),
-    Claim(
-        "3-4",
-        "figures 3-4",
-        "OpenAI-ES fails with the incentive (travels less far), Walker2D",
-        "as for Hopper",
-        m.rank_sum(P34_W, "OpenAI-ES v5", "OpenAI-ES v0", "distance", " m"),
-        _c("figure4", "walker2d_v0"),
-        TWO_M,
-    ),
-    Claim(
-        "4",
-        "figures 3-4",
-        "With the incentive, OpenAI-ES agents stand still, Hopper",
-        "they avoid falling by staying still",
-        m.two_shares(P34_H, "OpenAI-ES v0", "OpenAI-ES v5", "stands"),
-        _c("figure4", "hopper_v0"),
-        TWO_M,
-    ),
-    Claim(
-        "4",
-        "figures 3-4",
-        "With the incentive, OpenAI-ES agents stand still, Walker2D",
-        "as for Hopper",
-        m.two_shares(P34_W, "OpenAI-ES v0", "OpenAI-ES v5", "stands"),
-        _c("figure4", "walker2d_v0"),
-        TWO_M,
-    ),
-    Claim(
-        "3",
-        "figures 3-4",
-        "PPO agents fall without the incentive, Hopper",
-        "they just fall down after a few steps",
-        m.share(P34_H, "PPO v5", "falls"),
-        _c("figure3", "hopper_v5_ppo"),
-        TWO_M,
-    ),
-    Claim(
-        "3-4",
-        "figures 3-4",
-        "PPO benefits from the incentive (travels farther), Hopper",
-        "PPO benefits from the incentive",
-        m.rank_sum(P34_H, "PPO v0", "PPO v5", "distance", " m"),
-        _c("figure3", "hopper_v5_ppo", "hopper_v0_ppo"),
-        TWO_M,
-    ),
-    Claim(
-        "3",
-        "figures 3-4",
-        "PPO agents fall without the incentive, Walker2D",
-        "as for Hopper",
-        m.share(P34_W, "PPO v5", "falls"),
-        _c("figure3", "walker2d_v5_ppo"),
-        TWO_M,
-    ),
-    Claim(
-        "3-4",
-        "figures 3-4",
-        "PPO benefits from the incentive (travels farther), Walker2D",
-        "as for Hopper",
-        m.rank_sum(P34_W, "PPO v0", "PPO v5", "distance", " m"),
-        _c("figure3", "walker2d_v5_ppo", "walker2d_v0_ppo"),
-        TWO_M,
-    ),
-    Claim(
-        "3-4",
-        "figures 3-4",
-        "TD3 benefits from the incentive (fails on Walker2D and in some Hopper replications)",
-        "TD3 also benefits from the incentive",
-        None,
-        _c("figure3", "hopper_v5_td3", "walker2d_v5_td3")
-        + _c("figure4", "hopper_v0_td3", "walker2d_v0_td3"),
-        TWO_M,
-    ),
-    Claim(
-        "3-4",
-        "figures 3-4",
-        "SAC walks without the incentive in most replications, with a similar average and "
-        "a narrower spread with it",
-        "SAC is less dependent on the incentive",
-        None,
-        _c("figure3", "hopper_v5_sac", "walker2d_v5_sac")
-        + _c("figure4", "hopper_v0_sac", "walker2d_v0_sac"),
-        TWO_M,
-    ),
-    Claim(
-        "3",
-        "figures 3-4",
-        "Every algorithm walks without the incentive, BipedalWalkerHardcore",
-        "all algorithms develop walking without it (here: OpenAI-ES only)",
-        m.share(P34_B, "OpenAI-ES v5", "moves", 2000),
-        _c("figure3", "bipedal_hardcore_v5"),
-        TEN_M + ", OpenAI-ES",
-    ),
-    Claim(
-        "3-4",
-        "figures 3-4",
-        "The incentive lowers the distance of every algorithm, BipedalWalkerHardcore",
-        "lower in all cases (here: OpenAI-ES only)",
-        m.rank_sum(P34_B, "OpenAI-ES v5", "OpenAI-ES v3", "distance"),
-        _c("figure4", "bipedal_hardcore_v3"),
-        TEN_M + ", OpenAI-ES",
-    ),
-    Claim(
-        "3-4",
-        "figures 3-4",
-        "The incentive helps exactly where an algorithm cannot walk without it",
-        "positive impact where agents cannot walk without it, negative elsewhere",
-        m.incentive_helps_where_it_cannot_walk(),
-        (),
-        "the cells above",
-    ),
-    # ------------------------------------------------------------------ figures 5-6
-    Claim(
-        "5",
-        "protocol 2",
-        "PPO quickly learns the standard Slime Volley",
-        "PPO quickly develops effective agents (figure 5, top)",
-        m.slime_control(),
-        _c("figure5", "slimevolley_ppo"),
-        TEN_M + ", seed 1",
-    ),
-    Claim(
-        "5",
-        "protocol 2",
-        "PPO learns the symmetrical Slime Volley",
-        "PPO develops effective agents (figure 5, bottom)",
-        None,
-        _c("figure5", "slimevolley_symmetric_ppo"),
-        TEN_M,
-    ),
-    Claim(
-        "5",
-        "protocol 2",
-        "Standard OpenAI-ES solves the symmetrical Slime Volley",
-        "ES solves the symmetrical version (figure 5, bottom)",
-        protocol2.claim("L2"),
-        _c("protocol2-survival-lives", "slimevolley_symmetric_standard_es_survival"),
-        TEN_M,
-    ),
-    Claim(
-        "5",
-        "protocol 2",
-        "Standard OpenAI-ES fails the standard game (does worse there than on the symmetrical one)",
-        "ES fails on the standard game (figure 5, top)",
-        protocol2.claim("F5"),
-        _c("protocol2-survival-lives", "slimevolley_standard_es_survival"),
-        TEN_M,
-    ),
-    Claim(
-        "6",
-        "protocol 2",
-        "Super-symmetric OpenAI-ES beats standard on the symmetrical game",
-        "significantly better, p < 0.01",
-        protocol2.claim("F6"),
-        _c("protocol2-survival-lives", "slimevolley_symmetric_supersymmetric_es_survival"),
-        TEN_M,
-    ),
-    # ------------------------------------------------------------------ costs (section 2)
-    Claim(
-        "2 (section)",
-        "costs",
-        "OpenAI-ES costs less computation per step than PPO, TD3, SAC",
-        "ES is less computationally expensive",
-        m.cost("costs.csv", "OpenAI-ES", ("PPO", "TD3", "SAC")),
-        (),
-        "bench_costs",
-    ),
-    Claim(
-        "2 (section)",
-        "costs",
-        "OpenAI-ES benefits more from parallelisation",
-        "ES can benefit more from parallelisation",
-        None,
-        (),
-        "",
-        note="needs many more cores than this 2-core machine; docs/parallel.md has a model "
-        "of the speed-up from real episode lengths, not a measurement",
-    ),
-    Claim(
-        "2 (section)",
-        "costs",
-        "OpenAI-ES needs more environment steps (Hopper v0)",
-        "ES is less sample efficient",
-        m.more_steps(),
-        _c("figure4", "hopper_v0", "hopper_v0_ppo"),
-        TWO_M + ", archived curves",
-    ),
-]
 
 HEADER = [
     "claim",
@@ -396,10 +53,29 @@ def evaluate(data: str, claims: Sequence[Claim] = CLAIMS) -> list[Row]:
         ]
         for i, p in zip(index, holm([got[i].p for i in index]), strict=True):
             adjusted[i] = p
-    return [Row(c, g, a, verdict(g, a)) for c, g, a in zip(claims, got, adjusted, strict=True)]
+    rows = []
+    for c, g, a in zip(claims, got, adjusted, strict=True):
+        says = verdict(g, a)
+        if says == "not run" and _training(data, c.conditions):
+            says = "training"
+        rows.append(Row(c, g, a, says))
+    return rows
 
 
-def _costed(row: Row, hours: Callable[[Sequence[tuple[str, str]], int], float]) -> str:
+def _training(data: str, conditions: Sequence[tuple[str, str]]) -> str:
+    """What of ``conditions`` is still training here (docs/data/training.csv)."""
+    names = {n for _, n in conditions}
+    rows = [r for r in read_csv(os.path.join(data, "training.csv")) if r["condition"] in names]
+    return "; ".join(
+        f"{r['condition']} seed {r['seed']} at {int(r['steps']) / int(r['budget']):.0%}"
+        for r in rows
+    )
+
+
+def _costed(row: Row, hours: Callable[[Sequence[tuple[str, str]], int], float], data: str) -> str:
+    if row.verdict == "training":
+        training = _training(data, row.claim.conditions)
+        return f"training here ({training}; each run resumes from the archive)"
     if row.verdict == "not run":
         if not row.claim.conditions:
             return f"not run here: {row.claim.note}"
@@ -435,7 +111,7 @@ def table(data: str, hours: Callable[[Sequence[tuple[str, str]], int], float]) -
                 row.claim.claim,
                 row.claim.figure,
                 row.claim.reported,
-                _costed(row, hours),
+                _costed(row, hours, data),
                 f"{g.test} ({g.n})" if g.test and g.n else g.test,
                 p,
                 g.effect,
@@ -458,10 +134,12 @@ def counts(data: str) -> str:
     for r in rows:
         by[r.verdict] = by.get(r.verdict, 0) + 1
     not_run = by.pop("not run", 0)
+    training = by.pop("training", 0)
     weak = by.pop("underpowered", 0)
     measured = sum(by.values())
     detail = ", ".join(f"{k}: {v}" for k, v in sorted(by.items(), key=lambda kv: -kv[1]))
     return (
         f"{len(rows)} claims: **{measured} measured** ({detail}); **{weak} underpowered** "
-        f"(measured, but at these n no test can reach p < 0.05); **{not_run} not run here**."
+        f"(measured, but at these n no test can reach p < 0.05); **{training} training** "
+        f"(their runs are under way); **{not_run} not run here**."
     )

@@ -96,7 +96,7 @@ def _main(args: argparse.Namespace, prog: str) -> int:
             return 1
         return 0
     if new != page:
-        from ..results import save_text
+        from ..files import save_text
 
         save_text(args.page, new)
     return 0

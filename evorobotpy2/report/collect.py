@@ -32,11 +32,12 @@ def check_roots(roots: Sequence[str]) -> None:
         held = [
             name
             for name in os.listdir(root)
-            if os.path.isfile(os.path.join(root, name, f"{name}.ini"))
+            if os.path.isdir(os.path.join(root, name))
+            and any(f.endswith(".ini") for f in os.listdir(os.path.join(root, name)))
         ]
         if not held:
             raise InputError(
-                f"--collect {root}: holds no condition folder (CONDITION/CONDITION.ini); "
+                f"--collect {root}: holds no condition folder (a folder with its ini); "
                 "the archive is docs/runs of a checkout"
             )
 
@@ -73,6 +74,7 @@ def collect(
         if not folders:
             continue
         written += _collect_dataset(name, ds, folders, data, figures)
+    written.append(_training(roots, data))
     written += derived.collect(find, data, echo)
     if figures is not None:
         written += draw.protocol2_figure5(find, figures)
@@ -120,6 +122,30 @@ def _collect_dataset(
     if figures is not None:
         written += draw.draw(name, ds, folders, best, figures, keep)
     return written
+
+
+TRAINING = "training.csv"
+TRAINING_FIELDS = ("condition", "seed", "steps", "budget")
+
+
+def _training(roots: Sequence[str], data: str) -> str:
+    """``training.csv``: every replication still training in the archives (its kept
+    checkpoint's steps), whatever dataset shows its condition."""
+    from ..archive import Archive, conditions
+
+    rows = []
+    for root in roots:
+        archive = Archive(root)
+        for condition in conditions(root):
+            for seed in archive.unfinished_seeds(condition):
+                steps, _ = archive.progress(condition, seed)
+                budget = load_config(archive.ini(condition)).maxsteps_budget
+                rows.append(
+                    {"condition": condition, "seed": seed, "steps": steps, "budget": budget}
+                )
+    path = os.path.join(data, TRAINING)
+    write_csv(path, rows, TRAINING_FIELDS)
+    return path
 
 
 UNFINISHED_FIELDS = ("condition", "seed", "steps", "budget", "episodes", "mean", "training")

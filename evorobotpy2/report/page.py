@@ -146,6 +146,6 @@ def archive_readme(root: str) -> None:
         r"<!-- generated: archive -->\n.*?<!-- end: archive -->", lambda _: block, text, flags=re.S
     )
     if new != text:
-        from ..results import save_text
+        from ..files import save_text
 
         save_text(path, new)
