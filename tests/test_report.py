@@ -1,0 +1,266 @@
+"""docs/results.md's report (:mod:`evorobotpy2.report`): the statistics against their
+definitions, the one verdict rule, claims measured from data files with Holm's correction
+within a family, protocol 2's tests, the page rendered and current, the pictures it shows,
+the collection from run folders, and bad input to its command line."""
+
+import csv
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy import stats as scipy_stats
+
+from evorobotpy2.errors import InputError
+from evorobotpy2.report import claims, measures, page, protocol2, stats
+from evorobotpy2.report.collect import collect
+from evorobotpy2.report.draw import markdown_pictures
+from evorobotpy2.report.verdicts import Measurement, behaviour, verdict
+
+FIELDS = ["condition", "seed", "episode", "fitness", "steps", "distance"]
+
+
+# ---------------------------------------------------------------------- statistics
+def test_the_u_distribution_is_exact_and_the_p_values_are_scipys():
+    counts = stats.u_null_counts(7, 5)
+    assert sum(counts) == math.comb(12, 7) and list(counts) == list(counts[::-1])
+    rng = np.random.default_rng(3)
+    a, b = rng.normal(1, 1, 7), rng.normal(0, 1, 5)
+    u = int(scipy_stats.mannwhitneyu(a, b, method="exact").statistic)
+    exact = 2 * min(sum(counts[: u + 1]), sum(counts[u:])) / math.comb(12, 7)
+    assert stats.rank_sum(a, b).pvalue == pytest.approx(exact)
+
+
+def test_hodges_lehmann_shift_and_lehmanns_interval():
+    rng = np.random.default_rng(1)
+    a, b = rng.normal(3, 1, 10), rng.normal(0, 1, 10)
+    t = stats.rank_sum(a, b)
+    differences = np.sort([x - y for x in a for y in b])
+    assert t.shift == pytest.approx(np.median(differences))
+    # 10 vs 10: U <= 23 is the two-sided 5% region, so the interval is d(24) .. d(77)
+    assert (t.interval.low, t.interval.high) == (differences[23], differences[76])
+    assert 0.95 <= t.interval.level < 0.96
+    assert t.superiority == pytest.approx(np.mean(differences > 0))
+    assert stats.rank_sum([1, 2, 3], [4, 5, 6]).smallest_p == pytest.approx(0.1)
+    assert not stats.rank_sum([1, 2, 3], [4, 5, 6]).interval.bounded  # none at 3 vs 3
+
+
+def test_median_paired_difference_and_its_interval():
+    t = stats.signed_rank(np.arange(1, 11), np.zeros(10))
+    assert t.median_difference == 5.5
+    assert (t.interval.low, t.interval.high) == (2, 9)  # order statistics 2 and 9 of 10
+    assert t.interval.level == pytest.approx(1 - 2 * 11 / 1024)
+    assert t.pvalue == pytest.approx(scipy_stats.wilcoxon(np.arange(1, 11)).pvalue)
+    assert stats.signed_rank([1, 2, 3], [0, 0, 0]).smallest_p == pytest.approx(0.25)
+    assert stats.signed_rank([1, 2], [1, 2]).pvalue == 1.0  # no difference at all
+
+
+def test_wilson_newcombe_and_holm():
+    w = stats.wilson(9, 10)
+    ci = scipy_stats.binomtest(9, 10).proportion_ci(method="wilson")
+    assert (w.low, w.high) == (pytest.approx(ci.low), pytest.approx(ci.high))
+    s = stats.share(9, 10)
+    assert s.pvalue == pytest.approx(scipy_stats.binomtest(9, 10, 0.5).pvalue)
+    two = stats.two_shares(8, 10, 0, 10)
+    assert two.difference == pytest.approx(0.8) and two.interval.low < 0.8 < two.interval.high
+    assert two.pvalue == pytest.approx(scipy_stats.fisher_exact([[8, 2], [0, 10]]).pvalue)
+    assert stats.holm([0.01, 0.04, 0.03, 0.5]) == pytest.approx([0.04, 0.09, 0.09, 0.5])
+
+
+# ---------------------------------------------------------------------- the rule
+def test_one_rule_turns_a_measurement_into_a_verdict():
+    def m(kind="difference", direction=True, p=0.01, smallest=1e-5, adjusted=None):
+        return Measurement("x", kind, direction, "t", "10 vs 10", p, adjusted, "", smallest)
+
+    assert verdict(m()) == "yes"
+    assert verdict(m(), adjusted=0.06) == "no (direction only)"
+    assert verdict(m(adjusted=0.2)) == "no (direction only)"
+    assert verdict(m(direction=False)) == "no (the other way)"
+    assert verdict(m(direction=False, p=0.3)) == "no (not significant, the other way)"
+    assert verdict(m(smallest=0.1, p=0.1)) == "underpowered"
+    assert verdict(m(kind="same", p=0.4), adjusted=1.0) == "yes (no difference found)"
+    assert verdict(m(kind="same", p=0.01)) == "no (they differ)"
+    assert verdict(m(kind="cost", p=None)) == "yes"
+    assert verdict(m(kind="synthesis", direction=False, p=None)) == "disagrees (no test)"
+    assert verdict(Measurement("", "difference", None)) == "not run"
+    assert behaviour(0.3, 1000) == "stands" and behaviour(0.3, 45) == "falls"
+    assert behaviour(12.0, 700) == "moves" and behaviour(0.3, 1999, 2000) == "falls"
+
+
+# ---------------------------------------------------------------------- claims
+def write_rows(path, groups, fitness=lambda d: d * 10):
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=FIELDS)
+        w.writeheader()
+        for condition, reps in groups.items():
+            for seed, (distance, steps) in enumerate(reps, start=1):
+                for k in range(2):
+                    w.writerow(
+                        {
+                            "condition": condition,
+                            "seed": seed,
+                            "episode": k,
+                            "fitness": fitness(distance),
+                            "steps": steps,
+                            "distance": distance,
+                        }
+                    )
+
+
+HOPPER = {
+    "OpenAI-ES v5": [(15, 1000), (14, 1000), (22, 1000), (16, 900), (1.9, 400), (13, 1000)],
+    "OpenAI-ES v0": [(0.2, 1000), (0.0, 1000), (4.1, 1000), (0.1, 1000), (0.0, 1000), (0.3, 1000)],
+}
+
+
+def test_claims_are_measured_from_the_data_and_corrected_within_their_family(tmp_path):
+    write_rows(tmp_path / "figures34_hopper_posteval.csv", HOPPER)
+    csv_name = "figures34_hopper_posteval.csv"
+    stands = measures.two_shares(csv_name, "OpenAI-ES v0", "OpenAI-ES v5", "stands")(tmp_path)
+    assert stands.text == "stands: 5 of 6 (OpenAI-ES v0) vs 0 of 6 (OpenAI-ES v5)"
+    assert stands.direction and stands.p == pytest.approx(0.0152, abs=1e-4)
+    farther = measures.rank_sum(csv_name, "OpenAI-ES v5", "OpenAI-ES v0", "distance")(tmp_path)
+    assert farther.direction and farther.p < 0.01 and farther.effect.startswith("shift 13")
+    backwards = measures.rank_sum(csv_name, "OpenAI-ES v0", "OpenAI-ES v5", "distance")(tmp_path)
+    assert not backwards.direction and backwards.p == farther.p
+    walks = measures.share(csv_name, "OpenAI-ES v5", "moves")(tmp_path)
+    assert walks.text == "moves: 6 of 6 (OpenAI-ES v5)" and walks.effect.startswith("6 of 6")
+    rows = claims.evaluate(str(tmp_path))
+    assert len(rows) == len(claims.CLAIMS)
+    mine = {r.claim.claim: r for r in rows if r.measurement.direction is not None}
+    family = [r for r in mine.values() if r.claim.family == "figures 3-4" and r.measurement.p]
+    raw = [r.measurement.p for r in family]
+    assert [r.adjusted for r in family] == pytest.approx(stats.holm(raw))
+    assert len(family) == 3  # walks, fails with, stands (the synthesis has no test)
+    table = claims.table(str(tmp_path), lambda conditions, held: 1.0)
+    assert len(table.splitlines()) == 2 + len(claims.CLAIMS)
+    assert "| not run" in table and "CPU-hours" in table
+
+
+def test_protocol2_tests_a_reading_as_its_protocol_says(tmp_path):
+    rng = np.random.default_rng(0)
+    labels = [label for label, _ in protocol2.PROTOCOL2_LABELS]
+    for kind, shift in (("posteval", 1.0), ("initial", 0.0)):
+        with open(tmp_path / f"protocol2_survival_lives_{kind}.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=FIELDS)
+            w.writeheader()
+            for i, label in enumerate(labels):
+                for seed in range(1, 11):
+                    for k in range(3):
+                        steps = 500 + 100 * shift * i + rng.integers(0, 50)
+                        w.writerow(
+                            {
+                                "condition": label,
+                                "seed": seed,
+                                "episode": k,
+                                "fitness": -5,
+                                "steps": steps,
+                                "distance": "nan",
+                            }
+                        )
+    found = protocol2.tests(str(tmp_path), "survival_lives")
+    assert [t.name for t in found] == ["F6", "F5", "L1", "L2", "L3"]
+    assert [t.adjusted for t in found] == pytest.approx(
+        stats.holm([t.result.pvalue for t in found])
+    )
+    by = {t.name: t for t in found}
+    assert by["F6"].direction and by["F5"].direction and by["L2"].direction  # longer rallies
+    # (iii), the score, does not move: every game is lost 5-0
+    assert all(
+        t.result.pvalue == 1.0 for t in protocol2.tests(str(tmp_path), "survival_lives", "iii")
+    )
+    row = protocol2.claim("F6")(str(tmp_path))
+    assert row.adjusted == by["F6"].adjusted and "standard-game score (iii)" in row.beside
+
+
+# ---------------------------------------------------------------------- the page
+def test_render_rewrites_only_the_generated_blocks(tmp_path):
+    write_rows(
+        tmp_path / "figures34_walker2d_posteval.csv",
+        {"OpenAI-ES v5": [(2, 600)], "OpenAI-ES v0": [(0.2, 1000)]},
+    )
+    block = "figures34_walker2d_behaviour"
+    text = f"# Results\nprose stays\n<!-- generated: {block} -->\nold\n<!-- end: {block} -->\nend\n"
+    new = page.render(text, str(tmp_path))
+    assert new.startswith("# Results\nprose stays\n") and new.endswith("end\n")
+    assert "\nOpenAI-ES v5 | 1 | moves 1 | 1 of 1 = 100% [21%, 100%] | 1: 2.0, 600 steps\n" in new
+    assert "old" not in new
+    with pytest.raises(InputError, match="unknown generated block 'nope'"):
+        page.render("<!-- generated: nope -->\nx\n<!-- end: nope -->", str(tmp_path))
+
+
+def test_the_results_page_is_current_with_its_data(root):
+    from evorobotpy2.report.cli import main
+
+    assert main([str(root / "docs" / "results.md"), "--check"]) == 0
+
+
+def test_every_picture_the_page_shows_exists_and_every_picture_is_shown(root):
+    import re
+
+    docs = root / "docs"
+    shown = set(re.findall(r"!\[[^\]]*\]\((figures/[^)]+)\)", (docs / "results.md").read_text()))
+    on_disk = {str(p.relative_to(docs)) for p in (docs / "figures").rglob("*") if p.is_file()}
+    assert shown <= on_disk, f"shown but missing: {sorted(shown - on_disk)}"
+    assert on_disk <= shown, f"under docs/figures but not shown: {sorted(on_disk - shown)}"
+
+
+def test_collect_draws_each_datasets_pictures_from_run_folders(two_conditions, tmp_path):
+    from evorobotpy2 import analysis
+
+    # Two CartPole conditions standing in for figure 2's Hopper ones, post-evaluated.
+    for name in ("sym", "std"):
+        folder = two_conditions / name
+        analysis.postevaluate([folder], str(folder / "posteval_e5.csv"), 5, [name])
+    root = tmp_path / "runs"
+    root.mkdir()
+    for name, condition in (("sym", "hopper_v5"), ("std", "hopper_noise1")):
+        (root / condition).symlink_to(two_conditions / name)
+    written = collect([str(root)], str(tmp_path / "data"), figures=str(tmp_path / "figures"))
+    pictures = sorted(p.name for p in (tmp_path / "figures").iterdir())
+    # hopper_v5 is in figures 3-4's dataset too: its pictures show the one condition found.
+    assert pictures == [
+        f"{name}_{kind}.png"
+        for name, column in (("figure2_hopper", "fitness"), ("figures34_hopper", "distance"))
+        for kind in (f"box_{column}", "curves")
+    ]
+    assert str(tmp_path / "data" / "figure2_hopper_posteval.csv") in written
+    shown = markdown_pictures(str(tmp_path / "figures"), "figure2_hopper")
+    assert shown.splitlines()[0].startswith("![figure2_hopper: best post-evaluated fitness")
+    assert shown.splitlines()[1].endswith("(figures/figure2_hopper_box_fitness.png)")
+    # The archive-only measure re-evaluated both conditions' agents with the noise swapped.
+    rows = analysis.read_csv(str(tmp_path / "data" / "robustness_posteval.csv"))
+    assert {r["condition"] for r in rows} == {
+        "hopper deterministic, with noise 0.01",
+        "hopper gaussian 0.01, without noise",
+    }
+
+
+def test_bad_input_is_a_clear_error_and_writes_nothing(root, tmp_path):
+    docs = tmp_path / "docs"
+    (docs / "data").mkdir(parents=True)
+    text = (root / "docs" / "results.md").read_text()
+    (docs / "results.md").write_text(text)
+    kept = docs / "data" / "kept.csv"
+    kept.write_text("a\n1\n")
+    module = ["-m", "evorobotpy2.report"]
+    missing = subprocess.run(
+        [sys.executable, *module, str(tmp_path / "nope.md")], capture_output=True, text=True
+    )
+    assert missing.returncode == 2 and "nope.md: no such file" in missing.stderr
+    assert "Traceback" not in missing.stderr
+    typo = subprocess.run(
+        [sys.executable, *module, str(docs / "results.md"), "--collect", str(tmp_path / "doc")],
+        capture_output=True,
+        text=True,
+    )
+    assert typo.returncode == 2 and "no such folder" in typo.stderr
+    assert (docs / "results.md").read_text() == text
+    assert sorted(p.name for p in (docs / "data").iterdir()) == ["kept.csv"]
+    old = subprocess.run(
+        [sys.executable, "-m", "evorobotpy2.resultspage", str(tmp_path / "nope.md")],
+        capture_output=True,
+        text=True,
+    )
+    assert old.returncode == 2 and "nope.md: no such file" in old.stderr
