@@ -259,10 +259,12 @@ STEPS_PER_SECOND = {
     ("OpenAI-ES", "Walker2DBulletEnv"): 5470,
     ("OpenAI-ES", "HumanoidBulletEnv"): 2540,
     ("OpenAI-ES", "BipedalWalkerHardcore"): 6720,
-    # Slime Volley: a whole 10 M-step run of the study's setting (the baseline opponent's
-    # network runs every step): 42,134 steps/s.
-    ("OpenAI-ES", "SlimeVolley"): 42000,
-    ("OpenAI-ES", "SlimeVolleySymmetric"): 42000,
+    # Slime Volley: whole 10 M-step runs of the study's setting (the baseline opponent's
+    # network runs every step), protocol 2's first replications, two side by side on the AMD
+    # EPYC machine (December 2026): 13,500 steps/s (12 minutes a replication). An earlier
+    # figure, 42,000 steps/s, was a lone run on the Intel machine.
+    ("OpenAI-ES", "SlimeVolley"): 13500,
+    ("OpenAI-ES", "SlimeVolleySymmetric"): 13500,
     ("OpenAI-ES", "Breakout"): 800,
     ("OpenAI-ES", "Centipede"): 800,
     ("PPO", "Breakout"): 300,

@@ -3,7 +3,7 @@
 A key is a dataclass field declared with :func:`key`, whose metadata carries its ini
 spelling, its help text and its valid values. :func:`read_section` converts and validates a
 section's raw text from those (and from the field's type annotation); :func:`markdown_table`
-documents it. So the code, the errors and the README's tables cannot drift apart. This
+documents it. So the code, the errors and docs/ini.md cannot drift apart. This
 module knows no section in particular: the sections live beside what they configure (the
 algorithms, the policies, the experiment), and :mod:`evorobotpy2.config` assembles them.
 """
@@ -13,7 +13,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import typing
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import field
 from typing import Any
 
@@ -145,12 +145,51 @@ def ini_value(value: Any) -> str:
     return str(value)
 
 
-def markdown_table(cls: type, section: str) -> str:
-    """The keys of one section as a Markdown table (for the README)."""
+def own_fields(cls: type) -> list[dataclasses.Field]:
+    """The fields ``cls`` adds to the dataclasses it derives from."""
+    inherited = {
+        f.name
+        for base in cls.__mro__[1:]
+        if dataclasses.is_dataclass(base)
+        for f in dataclasses.fields(base)
+    }
+    return [f for f in dataclasses.fields(cls) if f.name not in inherited]
+
+
+def markdown_table(
+    cls: type, section: str, fields: Sequence[dataclasses.Field] | None = None
+) -> str:
+    """The keys of one section (or only ``fields`` of it) as a Markdown table."""
     hints = typing.get_type_hints(cls)
     rows = [f"`[{section}]` | default | meaning", "--- | --- | ---"]
-    for f in dataclasses.fields(cls):
+    for f in dataclasses.fields(cls) if fields is None else fields:
         default = "(required)" if f.metadata.get("required") else f.default
         default = "(none)" if default == "" else default
         rows.append(f"`{ini_name(f)}` ({hints[f.name].__name__}) | {default} | {f.metadata['doc']}")
     return "\n".join(rows)
+
+
+def reference(section: str, entries: Sequence[tuple[str, type]]) -> str:
+    """Every key of ``section`` for each (label, dataclass) of ``entries``, each key once:
+    the keys a base dataclass gives several entries in one table that names them, then each
+    entry's own keys."""
+    emitted: set[type] = set()
+    parts = []
+    for label, cls in entries:
+        bases = [b for b in reversed(cls.__mro__) if dataclasses.is_dataclass(b)]
+        for base in bases[:-1]:
+            if base in emitted or not own_fields(base):
+                continue
+            emitted.add(base)
+            users = [name for name, c in entries if issubclass(c, base)]
+            parts.append(
+                f"`[{section}]` keys of {', '.join(users)}:\n\n"
+                + markdown_table(base, section, own_fields(base))
+            )
+        own = own_fields(cls)
+        if own and cls not in emitted:  # a class another entry derives from is listed above
+            only = " only" if len(bases) > 1 else ""
+            parts.append(
+                f"`[{section}]` keys of {label}{only}:\n\n" + markdown_table(cls, section, own)
+            )
+    return "\n\n".join(parts)

@@ -2,9 +2,10 @@
 ini files written on the fly, and trained runs that several tests read (session-scoped, so
 that each is trained once).
 
-Markers (``pytest -m "not slow"`` is the one-minute inner loop; the README's command runs
-everything): ``slow`` (a test that trains for more than a few seconds), ``mpi`` (real MPI
-processes), and the extras a test needs: ``rl`` (stable-baselines3 and torch), ``atari``
+Tiers: the README's ``python -m pytest -q`` is the quick one (a few minutes on 2 cores);
+``--slow`` adds the tests marked ``slow`` (long trainings, every shipped ini, real SLURM,
+the installed wheel, long resumes); ``.ci/run`` runs both. Markers: ``slow``, ``mpi`` (real
+MPI processes), and the extras a test needs: ``rl`` (stable-baselines3 and torch), ``atari``
 (ale-py and torch), ``video`` (imageio and imageio-ffmpeg), ``tensorboard`` (tensorboardX
 and tensorboard). A test marked with an extra
 that is not installed is skipped, saying which extra to install, so that the README's
@@ -92,9 +93,21 @@ def missing(extra):
     return [m for m in EXTRAS[extra] if importlib.util.find_spec(m) is None]
 
 
+def pytest_addoption(parser):
+    parser.addoption(
+        "--slow",
+        action="store_true",
+        help="also run the slow tier (tests marked slow: long trainings, SLURM, the wheel)",
+    )
+
+
 def pytest_collection_modifyitems(config, items):
     gone = {extra: missing(extra) for extra in EXTRAS}
+    slow = config.getoption("--slow")
     for item in items:
+        if not slow and item.get_closest_marker("slow"):
+            item.add_marker(pytest.mark.skip(reason="the slow tier: run with --slow"))
+            continue
         for extra, modules in gone.items():
             if modules and item.get_closest_marker(extra):
                 reason = (

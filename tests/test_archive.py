@@ -130,7 +130,7 @@ def test_other_settings_are_refused_and_smoke_runs_leave_the_archive_alone(
 
 def test_the_audit_replays_every_agent_and_finds_a_changed_digit(archived, run_bin, tmp_path):
     root, _, _ = archived
-    ok = _resultspage(run_bin, "--verify", root)
+    ok = _report(run_bin, "--verify", root)
     assert ok.returncode == 0, ok.stderr
     assert "verified 2/2: cartpole seed 2: reproduces" in ok.stdout
     assert "0 mismatch(es)" in ok.stdout
@@ -147,22 +147,22 @@ def test_the_audit_replays_every_agent_and_finds_a_changed_digit(archived, run_b
         w.writeheader()
         w.writerows(rows)
     (copy / "cartpole" / "S1.fit").unlink()
-    bad = _resultspage(run_bin, "--verify", copy)
+    bad = _report(run_bin, "--verify", copy)
     assert bad.returncode == 1
     assert f"posteval_e3.csv episode 1 fitness: archived {rows[4]['fitness']}, replayed {was}" in (
         bad.stdout
     )
     assert "seed 1: S1.fit missing" in bad.stdout
     assert "2 mismatch(es)" in bad.stdout
-    one = _resultspage(run_bin, "--verify", copy, "--sample", 1)
+    one = _report(run_bin, "--verify", copy, "--sample", 1)
     assert one.stdout.count("verified ") == 1
-    empty = _resultspage(run_bin, "--verify", tmp_path / "nothere")
+    empty = _report(run_bin, "--verify", tmp_path / "nothere")
     assert empty.returncode == 2 and "no such folder" in empty.stderr
 
 
-def _resultspage(run_bin, *args):
+def _report(run_bin, *args):
     return subprocess.run(
-        [sys.executable, "-m", "evorobotpy2.resultspage", *map(str, args)],
+        [sys.executable, "-m", "evorobotpy2.report", *map(str, args)],
         capture_output=True,
         text=True,
         timeout=300,
@@ -196,7 +196,7 @@ def test_archived_agents_replay_post_evaluate_and_load_like_a_run_folders(
 
 
 def test_the_archive_table_weighs_each_condition(archived):
-    from evorobotpy2 import resultspage as rp
+    from evorobotpy2.report.page import archive_table
 
     root, _, _ = archived
     sizes = ar.weight(str(root))
@@ -204,7 +204,7 @@ def test_the_archive_table_weighs_each_condition(archived):
     assert n == 2 and size == sum(
         p.stat().st_size for p in (root / "cartpole").iterdir() if p.is_file()
     )
-    table = rp.archive_table(str(root))
+    table = archive_table(str(root))
     assert table.splitlines()[2].startswith("cartpole | 2 | ")
     assert table.splitlines()[-1].startswith("all | 2 | ")
 
@@ -253,11 +253,11 @@ def test_video_py_films_an_archive_folders_typical_agent(archived, run_bin, tmp_
     assert sorted(p.name for p in (root / "cartpole").iterdir()) == before
 
 
-def test_the_readmes_study_agents_example_runs_as_written(root, tmp_path):
-    """The README's "The study's agents" Python block, on the repository's archive."""
+def test_the_archives_agents_example_runs_as_written(root, tmp_path):
+    """docs/runs/README.md's "Using the agents" Python block, on the repository's archive."""
     import re
 
-    section = (root / "README.md").read_text().split("## The study's agents", 1)[1]
+    section = (root / "docs" / "runs" / "README.md").read_text().split("## Using the agents", 1)[1]
     (code,) = re.findall(r"```python\n(.*?)```", section.split("\n## ", 1)[0], re.S)
     if not (root / "docs" / "runs" / "hopper_v5" / "bestgS3.npy").exists():
         pytest.skip("the archive holds no hopper_v5 seed 3 yet")

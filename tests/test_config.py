@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from evorobotpy2.algorithms import ALGORITHMS
-from evorobotpy2.config import all_markdown_tables, load_config
+from evorobotpy2.config import ini_page, load_config
 from evorobotpy2.errors import ConfigError
 from evorobotpy2.policies import POLICIES
 
@@ -141,14 +141,27 @@ def test_an_output_folder_that_cannot_be_made_is_bad_input(write_ini, es, tmp_pa
     assert proc.stdout == "" and "Traceback" not in proc.stderr  # before any work
 
 
-def test_every_key_is_documented_in_the_readme(root):
-    readme = (root / "README.md").read_text()
-    assert all_markdown_tables() in readme, "regenerate: python -m evorobotpy2.config"
-    classes = [k.config_class for k in POLICIES.values()]
-    classes += [a.config_class for a in ALGORITHMS.values()]
-    for cls in classes:
-        for f in dataclasses.fields(cls):
-            assert f.metadata["doc"]
+def test_every_key_is_documented_once_in_docs_ini_md(root):
+    page = (root / "docs" / "ini.md").read_text()
+    assert page == ini_page(), "regenerate: python -m evorobotpy2.config --update docs/ini.md"
+    from evorobotpy2.schema import ini_name
+
+    policy, algo = page.split("## `[POLICY]`")[1].split("## `[ALGO]`")
+    for section, classes in (
+        (policy, [k.config_class for k in POLICIES.values()]),
+        (algo, [a.config_class for a in ALGORITHMS.values()]),
+    ):
+        lines = [ln for ln in section.splitlines() if ln.startswith("`") and "|" in ln]
+        lines = [ln for ln in lines if not ln.startswith("`[")]
+        names = [ln.split(" (")[0] for ln in lines]
+        for cls in classes:
+            for f in dataclasses.fields(cls):
+                assert f.metadata["doc"]
+                assert f"`{ini_name(f)}`" in names
+        # A key shared by several kinds or algorithms is one row; a name on two rows is
+        # two keys (OpenAI-ES's saveeach saves its files, RL's writes a checkpoint).
+        repeated = [ln for ln in lines if lines.count(ln) > 1]
+        assert not repeated, repeated
 
 
 def test_rl_algorithms_refuse_evonet_keys(write_ini):

@@ -190,10 +190,11 @@ def test_render_rewrites_only_the_generated_blocks(tmp_path):
         page.render("<!-- generated: nope -->\nx\n<!-- end: nope -->", str(tmp_path))
 
 
-def test_the_results_page_is_current_with_its_data(root):
+def test_the_results_page_and_the_readmes_counts_are_current_with_the_data(root):
     from evorobotpy2.report.cli import main
 
-    assert main([str(root / "docs" / "results.md"), "--check"]) == 0
+    pages = [root / "docs" / "results.md", root / "README.md", root / "docs" / "performance.md"]
+    assert main([*map(str, pages), "--check"]) == 0
 
 
 def test_every_picture_the_page_shows_exists_and_every_picture_is_shown(root):

@@ -13,7 +13,7 @@ from evorobotpy2.errors import ConfigError, InputError
 
 def test_the_shipped_inis_are_found_by_path_or_name():
     names = shipped.names()
-    assert names[:2] == ["ant.ini", "bipedal_hardcore.ini"] and "study/hopper_v5.ini" in names
+    assert names[:2] == ["ant.ini", "bipedal_hardcore_v3.ini"] and "study/hopper_v5.ini" in names
     assert shipped.find("study/hopper_v5.ini").endswith("ini/study/hopper_v5.ini")
     assert shipped.find("ini/study/hopper_v5.ini") == shipped.find("hopper_v5.ini")
     # A name both folders have is the top folder's when given bare.

@@ -24,8 +24,16 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
     p = argparse.ArgumentParser(
         prog=prog, description="docs/results.md's tables and pictures, from the archive."
     )
-    p.add_argument("page", nargs="?", help="the Markdown page (docs/results.md)")
-    p.add_argument("--data", default=None, help="the data folder (default: data/ beside the page)")
+    p.add_argument(
+        "pages",
+        nargs="*",
+        metavar="PAGE",
+        help="the Markdown pages whose generated blocks to rewrite (docs/results.md, and the "
+        "README for its counts)",
+    )
+    p.add_argument(
+        "--data", default=None, help="the data folder (default: data/ beside the first page)"
+    )
     p.add_argument("--check", action="store_true", help="fail when the page is not current")
     p.add_argument(
         "--collect",
@@ -71,10 +79,11 @@ def _main(args: argparse.Namespace, prog: str) -> int:
         return 1 if problems else 0
     if args.sample is not None:
         raise InputError("--sample applies to --verify")
-    if not args.page:
+    if not args.pages:
         raise InputError("give the page (docs/results.md), or --verify ARCHIVE")
-    _check_page(args.page)
-    where = os.path.dirname(os.path.abspath(args.page))
+    for page in args.pages:
+        _check_page(page)
+    where = os.path.dirname(os.path.abspath(args.pages[0]))
     data = args.data or os.path.join(where, "data")
     if args.collect:
         from .collect import check_roots, collect
@@ -85,18 +94,21 @@ def _main(args: argparse.Namespace, prog: str) -> int:
         for path in collect(args.collect, data, os.path.join(where, "figures"), echo):
             print(f"wrote {path}")
         archive_readme(args.collect[0])
+    from ..files import save_text
     from .page import render
 
-    with open(args.page) as fh:
-        page = fh.read()
-    new = render(page, data)
-    if args.check:
-        if new != page:
-            print(f"{args.page} is not current: {prog} {args.page}", file=sys.stderr)
-            return 1
-        return 0
-    if new != page:
-        from ..files import save_text
-
-        save_text(args.page, new)
+    stale = []
+    for path in args.pages:
+        with open(path) as fh:
+            text = fh.read()
+        new = render(text, data)
+        if new == text:
+            continue
+        if args.check:
+            stale.append(path)
+        else:
+            save_text(path, new)
+    if stale:
+        print(f"not current: {' '.join(stale)}: {prog} {' '.join(args.pages)}", file=sys.stderr)
+        return 1
     return 0

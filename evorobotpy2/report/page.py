@@ -116,22 +116,55 @@ def render(page: str, data: str) -> str:
     return MARKER.sub(block, page)
 
 
+def _unfinished_bytes(root: str, condition: str) -> tuple[int, int]:
+    """The replications still training in ``condition`` and the bytes their kept
+    checkpoints and agents take."""
+    from ..archive import Archive
+
+    archive = Archive(root)
+    folder = os.path.join(archive.folder(condition), "unfinished")
+    size = sum(
+        os.path.getsize(os.path.join(here, name))
+        for here, _, names in os.walk(folder)
+        for name in names
+    )
+    return len(archive.unfinished_seeds(condition)), size
+
+
 def archive_table(root: str) -> str:
-    """The archive's conditions: replications, weight, weight per replication; the total
-    (unfinished replications' checkpoints counted in their condition's weight)."""
+    """The archive's conditions: finished replications, their weight on disk and per
+    replication; the replications still training and their checkpoints' weight; totals."""
     from ..archive import weight
 
     sizes = weight(root)
     if not sizes:
         return "(empty)"
-    rows = [
-        [name, n, f"{size / 1024:.0f} KB", f"{size / 1024 / max(n, 1):.0f} KB" if n else ""]
-        for name, (n, size) in sizes.items()
-    ]
+    rows, training, kept = [], 0, 0
+    for name, (n, size) in sizes.items():
+        k, extra = _unfinished_bytes(root, name)
+        training, kept = training + k, kept + extra
+        rows.append(
+            [
+                name,
+                n,
+                f"{size / 1024:.0f} KB",
+                f"{size / 1024 / n:.0f} KB" if n else "",
+                f"{k}: {extra / 1024:.0f} KB" if k else "",
+            ]
+        )
     total = sum(size for _, size in sizes.values())
     count = sum(n for n, _ in sizes.values())
-    rows.append(["all", count, f"{total / 2**20:.1f} MB", ""])
-    return tables.markdown(["condition", "replications", "on disk", "per replication"], rows)
+    rows.append(
+        ["all", count, f"{total / 2**20:.1f} MB", "", f"{training}: {kept / 2**20:.1f} MB"]
+    )
+    header = [
+        "condition",
+        "replications",
+        "on disk",
+        "per replication",
+        "still training: replications, checkpoints on disk",
+    ]
+    return tables.markdown(header, rows)
 
 
 def archive_readme(root: str) -> None:
