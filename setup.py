@@ -28,6 +28,7 @@ setup(
     ),
     long_description=open("README.md", encoding="utf-8").read(),
     long_description_content_type="text/markdown",
+    license="MIT",
     python_requires=">=3.10",
     packages=find_packages(include=["evorobotpy2", "evorobotpy2.*", "xenvs", "xenvs.*"]),
     ext_modules=cythonize(
