@@ -121,6 +121,8 @@ def _collect_dataset(
         written.append(path)
     if figures is not None:
         written += draw.draw(name, ds, folders, best, figures, keep)
+        if name.startswith("protocol2_"):
+            written += draw.protocol2_figure6(name, ds, best, figures)
     return written
 
 

@@ -93,6 +93,52 @@ def unfinished_curves(
     return paths
 
 
+def protocol2_figure6_name(name: str) -> str:
+    return f"{name}_figure6.png"
+
+
+def protocol2_figure6(name: str, ds: Dataset, rows: Sequence[dict], out: str) -> list[str]:
+    """Figure 6 as the study draws it, beside the score: box plots of each condition's
+    replications on (ii), the reading's units, and on (iii), the standard-game score."""
+    groups: dict[str, dict[str, list[float]]] = {"ii": {}, "iii": {}}
+    for label, _ in ds.conditions:
+        mine = [r for r in rows if r["condition"] == label]
+        if not mine:
+            continue
+        for key, value in (("ii", ds.units), ("iii", lambda r: float(r["fitness"]))):
+            by: dict[int, list[float]] = {}
+            for r in mine:
+                by.setdefault(int(r["seed"]), []).append(value(r))
+            groups[key][label] = [float(np.mean(v)) for _, v in sorted(by.items())]
+    if not groups["ii"]:
+        return []
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax, (key, ylabel) in zip(
+        axes,
+        (("ii", "(ii) performance in the reading's units"), ("iii", "(iii) standard-game score")),
+        strict=True,
+    ):
+        g = groups[key]
+        ax.boxplot(list(g.values()), whis=1.5)
+        ax.set_xticks(
+            range(1, len(g) + 1),
+            [f"{k.replace(', ', chr(10))}\n(n={len(v)})" for k, v in g.items()],
+        )
+        ax.set_ylabel(f"{ylabel}, mean of 50 games")
+        ax.grid(alpha=0.3, axis="y")
+    fig.suptitle(
+        f"{name}: one value per replication; box: IQR, line: median, whiskers: 1.5 IQR",
+        fontsize="small",
+    )
+    fig.tight_layout()
+    os.makedirs(out, exist_ok=True)
+    path = os.path.join(out, protocol2_figure6_name(name))
+    save_figure(fig, path)
+    plt.close(fig)
+    return [path]
+
+
 PROTOCOL2_FIGURE5 = "protocol2_figure5.png"
 
 

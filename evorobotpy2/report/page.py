@@ -97,6 +97,10 @@ def _register() -> None:
             BLOCKS[f"{name}_replications"] = lambda d, r=reading: tables.protocol2_replications(
                 d, r
             )
+            BLOCKS[f"{name}_figure6"] = _picture(
+                draw.protocol2_figure6_name(name),
+                f"{name}: figure 6, (ii) and (iii) per replication, box plots",
+            )
 
 
 _register()
@@ -154,9 +158,7 @@ def archive_table(root: str) -> str:
         )
     total = sum(size for _, size in sizes.values())
     count = sum(n for n, _ in sizes.values())
-    rows.append(
-        ["all", count, f"{total / 2**20:.1f} MB", "", f"{training}: {kept / 2**20:.1f} MB"]
-    )
+    rows.append(["all", count, f"{total / 2**20:.1f} MB", "", f"{training}: {kept / 2**20:.1f} MB"])
     header = [
         "condition",
         "replications",
