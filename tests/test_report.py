@@ -265,3 +265,16 @@ def test_bad_input_is_a_clear_error_and_writes_nothing(root, tmp_path):
         text=True,
     )
     assert old.returncode == 2 and "nope.md: no such file" in old.stderr
+
+
+@pytest.mark.slow
+def test_docs_data_is_what_the_archive_gives(root, tmp_path):
+    """docs/data regenerates from the archive: every CSV the collection writes equals the
+    committed one (the pictures are drawn, not compared)."""
+    data = tmp_path / "data"
+    written = collect([str(root / "docs" / "runs")], str(data))
+    assert written
+    for path in sorted(data.iterdir()):
+        committed = root / "docs" / "data" / path.name
+        assert committed.exists(), f"{path.name}: not in docs/data"
+        assert path.read_text() == committed.read_text(), f"{path.name} differs from docs/data"

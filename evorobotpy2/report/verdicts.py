@@ -25,7 +25,7 @@ ALPHA = 0.05
 
 # Behaviour of a locomotor replication's best agent, from its post-evaluation means: the
 # episodes run to the time limit unless the robot falls (docs/results.md says when this
-# rule was fixed: before the first OpenAI-ES Hopper runs of figures 3-4 were analysed).
+# rule was fixed relative to the runs).
 STILL_METRES = 1.0
 
 KINDS = ("difference", "share", "same", "cost", "synthesis")
