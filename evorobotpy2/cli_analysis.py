@@ -239,7 +239,12 @@ def video_main(argv: Sequence[str] | None = None) -> int:
     )
     p.add_argument("folders", nargs="+", metavar="RUNDIR", help="one folder per condition")
     p.add_argument("-o", "--outdir", default="videos", help="folder of the videos (videos)")
-    p.add_argument("--metric", default="distance", help="post-evaluation column (distance)")
+    p.add_argument(
+        "--metric",
+        default="distance",
+        help="post-evaluation column (distance), or survival (Slime Volley: score + 0.01 per "
+        "step)",
+    )
     p.add_argument("--labels", nargs="+", help="condition names (default: folder names)")
     p.add_argument("--montage", action="store_true", help="also the conditions side by side")
     p.add_argument("--video-size", default="640x480", metavar="WxH", help="(640x480)")
@@ -261,8 +266,9 @@ def _video(args) -> int:
 
     _check_episodes(args.episodes)
     _check_episodes(args.post_episodes)
-    if args.metric not in analysis.CSV_FIELDS[3:]:
-        raise InputError(f"--metric {args.metric}: one of {', '.join(analysis.CSV_FIELDS[3:])}")
+    metrics = (*analysis.CSV_FIELDS[3:], *video.DERIVED_METRICS)
+    if args.metric not in metrics:
+        raise InputError(f"--metric {args.metric}: one of {', '.join(metrics)}")
     size = video.parse_size(args.video_size)
     output_folder(args.outdir)
     video.condition_videos(

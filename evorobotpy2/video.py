@@ -307,6 +307,13 @@ def read_frames(path: str) -> list[np.ndarray]:
         reader.close()
 
 
+# Metrics computed from a post-evaluation row: Slime Volley's survival reading's units
+# (protocol 2's measure (ii): the standard game's score plus 0.01 per step).
+DERIVED_METRICS: dict[str, Callable[[dict], float]] = {
+    "survival": lambda r: float(r["fitness"]) + 0.01 * float(r["steps"]),
+}
+
+
 def typical_agent(
     folder: str, metric: str, episodes: int = 5, workers: int = 1, echo=None
 ) -> tuple[int, str, float]:
@@ -319,9 +326,10 @@ def typical_agent(
     name = os.path.basename(os.path.normpath(folder))
     csv_path = os.path.join(folder, f"posteval_e{episodes}.csv")
     rows = analysis.postevaluate([folder], csv_path, episodes, [name], echo, workers).rows
+    value_of = DERIVED_METRICS.get(metric) or (lambda r: float(r[metric]))
     values: dict[int, list[float]] = {}
     for r in rows:
-        values.setdefault(int(r["seed"]), []).append(float(r[metric]))
+        values.setdefault(int(r["seed"]), []).append(value_of(r))
     ranked = sorted((float(np.mean(v)), seed) for seed, v in values.items())
     value, seed = ranked[(len(ranked) - 1) // 2]
     files = {analysis.seed_of(p): p for p in analysis.agent_files(folder)}

@@ -321,7 +321,8 @@ def _report_the_unfinished_replication(monkeypatch, root, tmp_path):
     """What a page says of a replication still training: the steps its kept checkpoint
     reached, its curve so far, its best agent so far post-evaluated (once, kept beside it,
     audited like a finished one's rows, and never restored into a work folder)."""
-    from evorobotpy2 import resultspage as rp
+    from evorobotpy2.report import collect, datasets, tables
+    from evorobotpy2.report.verdicts import number
 
     archive = ar.Archive(str(root))
     assert archive.unfinished_seeds("cartpole") == [1]
@@ -331,18 +332,19 @@ def _report_the_unfinished_replication(monkeypatch, root, tmp_path):
     assert [int(r["episode"]) for r in rows] == [0, 1, 2]
     kept = root / "cartpole" / "unfinished" / "S1" / "posteval_e3.csv"
     assert archive.evaluate_unfinished("cartpole", 1, 3) == rows  # read back, not redone
-    monkeypatch.setattr(
-        rp, "datasets", lambda suffix=None: {"pole": rp.Dataset(3, (("CartPole", "cartpole"),))}
-    )
+    pole = {"pole": datasets.Dataset(3, (("CartPole", "cartpole"),))}
+    monkeypatch.setattr(collect, "DATASETS", pole)
+    monkeypatch.setattr(tables, "DATASETS", pole)
     page = tmp_path / "page"
-    written = rp.collect([str(root)], str(page / "data"), figures=str(page / "figures"))
+    written = collect.collect([str(root)], str(page / "data"), figures=str(page / "figures"))
     assert {p.rsplit("/", 1)[-1] for p in written} >= {
         "pole_unfinished.csv",
         "pole_unfinished_curves.png",
+        "training.csv",
     }
-    table = rp.unfinished_table(str(page / "data"), "pole")
+    table = tables.unfinished(str(page / "data"), "pole")
     mean = sum(float(r["fitness"]) for r in rows) / 3
-    assert f"{steps:,} of 20,000 steps" in table and rp._fmt(mean) in table
+    assert f"{steps:,} of 20,000 steps" in table and number(mean) in table
     assert "figures/pole_unfinished_curves.png" in table
     assert ar.verify(str(root), echo=lambda _: None) == []
     text = kept.read_text()

@@ -206,3 +206,22 @@ def test_a_montages_captions_never_cover_its_panels_overlays(tmp_path):
         assert (caption > 200).any() and np.median(caption) < 30
         expected = video.caption(frame, title)[:band].astype(int)
         assert np.abs(caption - expected).mean() < 8
+
+
+@pytest.mark.video
+def test_the_typical_agent_by_the_survival_readings_units(two_conditions):
+    """``--metric survival``: the median of score + 0.01 per step (Slime Volley's
+    survival reading), from the same post-evaluation rows."""
+    from evorobotpy2 import analysis
+
+    folder = two_conditions / "sym"
+    analysis.postevaluate([folder], str(folder / "posteval_e5.csv"), 5, ["sym"])
+    seed, _, value = video.typical_agent(str(folder), "survival")
+    rows = list(csv.DictReader((folder / "posteval_e5.csv").open()))
+    units = {
+        s: np.mean(
+            [float(r["fitness"]) + 0.01 * float(r["steps"]) for r in rows if r["seed"] == str(s)]
+        )
+        for s in (1, 2, 3)
+    }
+    assert value == pytest.approx(sorted(units.values())[1]) and units[seed] == value
