@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .agents import ini_in_folder, require_folder
-from .config import load_config
+from .config import Config, load_config
 from .errors import InputError
 from .files import write_atomic
 from .formatting import format_duration
@@ -259,10 +259,15 @@ def postevaluate(
 
 
 def _evaluate_agent(job) -> tuple[int, list[dict]]:
+    (label, ini, path), episodes = job
+    return os.getpid(), episode_rows(label, load_config(ini), path, episodes)
+
+
+def episode_rows(label: str, config: Config, path: str, episodes: int) -> list[dict]:
+    """The post-evaluation rows (:data:`CSV_FIELDS`) of the agent at ``path``, trained with
+    ``config``: episode k of its replication s reset with :func:`analysis_seed` (s, k)."""
     from .agents import load_agent
 
-    (label, ini, path), episodes = job
-    config = load_config(ini)
     seed = seed_of(path)
     agent = load_agent(config, path)
     try:
@@ -279,7 +284,7 @@ def _evaluate_agent(job) -> tuple[int, list[dict]]:
                     "distance": ep.distance,
                 }
             )
-        return os.getpid(), out
+        return out
     finally:
         agent.close()
 

@@ -25,11 +25,18 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 
-from ..agents import ini_in_folder, load_agent
-from ..analysis import CSV_FIELDS, agent_files, read_csv, seed_of, stat_files, write_csv
+from ..agents import ini_in_folder
+from ..analysis import (
+    CSV_FIELDS,
+    agent_files,
+    episode_rows,
+    read_csv,
+    seed_of,
+    stat_files,
+    write_csv,
+)
 from ..config import load_config
 from ..results import STAT_COLUMNS, read_stat
-from ..rollout import analysis_seed
 
 NOISE = {"action_noise": "1", "action_noise_range": "0.01"}
 NO_NOISE = {"action_noise": "0"}
@@ -78,22 +85,7 @@ def robustness(
             seed = seed_of(path)
             if (label, seed) in done:
                 continue
-            agent = load_agent(config, path)
-            try:
-                for k in range(EPISODES):
-                    ep = agent.episode(analysis_seed(seed, k))
-                    rows.append(
-                        {
-                            "condition": label,
-                            "seed": seed,
-                            "episode": k,
-                            "fitness": ep.reward,
-                            "steps": ep.steps,
-                            "distance": ep.distance,
-                        }
-                    )
-            finally:
-                agent.close()
+            rows.extend(episode_rows(label, config, path, EPISODES))
             write_csv(out, rows, CSV_FIELDS)
             if echo is not None:
                 echo(f"robustness: {label} seed {seed} post-evaluated")
