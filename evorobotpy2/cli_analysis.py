@@ -242,8 +242,7 @@ def video_main(argv: Sequence[str] | None = None) -> int:
     p.add_argument(
         "--metric",
         default="distance",
-        help="post-evaluation column (distance), or survival (Slime Volley: score + 0.01 per "
-        "step)",
+        help="post-evaluation column (distance), or survival (Slime Volley: score + 0.01 per step)",
     )
     p.add_argument("--labels", nargs="+", help="condition names (default: folder names)")
     p.add_argument("--montage", action="store_true", help="also the conditions side by side")

@@ -386,6 +386,7 @@ def test_a_new_best_agent_so_far_drops_the_rows_of_the_one_before(
     assert sorted(p.name for p in other.iterdir()) == ["bestgS1.npy", "checkpointS1.npz"]
 
 
+@pytest.mark.slow
 @pytest.mark.rl
 def test_an_rl_replication_is_archived_with_its_model_and_audited(monkeypatch, tmp_path):
     """PPO's files in the archive: the models (with their normalisation) beside the rows,

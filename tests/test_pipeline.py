@@ -186,6 +186,7 @@ def test_print_commands_give_every_replication_and_the_analysis(run_bin, tmp_pat
         assert flag in lines[-1], flag
 
 
+@pytest.mark.slow
 def test_slurm_arrays_per_workers_rule_and_an_rl_task_that_trains(run_bin, tmp_path):
     out = tmp_path / "repro"
     args = ["figure3", "--only", "hopper_v5", "hopper_v5_ppo", "--seeds", "1-2", "-o", out]
@@ -252,6 +253,7 @@ def test_slurm_arrays_per_workers_rule_and_an_rl_task_that_trains(run_bin, tmp_p
     )
 
 
+@pytest.mark.slow
 @pytest.mark.rl
 def test_reproduce_with_w_2_on_an_rl_condition(run_bin, tmp_path):
     out = tmp_path / "repro"
@@ -290,6 +292,7 @@ def running_site_packages() -> list[str]:
     return sorted(p for p in paths if os.path.isdir(p))
 
 
+@pytest.mark.slow
 def test_an_installed_wheel_finds_its_inis_from_an_empty_folder(root, tmp_path):
     """pip install . (not editable) into a fresh environment, then reproduce.py list, a smoke
     figure, and a shipped ini copied out and trained, from an empty folder: the inis come

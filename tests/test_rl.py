@@ -102,6 +102,7 @@ def test_linear_schedules_go_from_their_value_down_to_zero(write_ini, ppo_ini, t
     np.testing.assert_allclose(seen + [end], [0.004, 0.003, 0.002, 0.001, 0.0], atol=1e-12)
 
 
+@pytest.mark.slow
 def test_w_runs_the_environments_elsewhere_and_changes_nothing_else(
     write_ini, ppo_ini, es, tmp_path
 ):
@@ -158,6 +159,7 @@ def test_ppo_learns_cartpole_and_replays(ppo_run, es):
     assert alone.stdout.splitlines()[1:] == replay.stdout.splitlines()
 
 
+@pytest.mark.slow
 def test_es_and_rl_print_the_same_progress_line_and_write_the_same_files(
     write_ini, ppo_ini, cartpole_ini, es, tmp_path
 ):
@@ -193,6 +195,7 @@ def test_es_and_rl_print_the_same_progress_line_and_write_the_same_files(
         assert replay.returncode == 0, replay.stderr
 
 
+@pytest.mark.slow
 def test_same_seed_same_files(write_ini, ppo_ini, es, tmp_path):
     ini = write_ini(ppo_ini(0.006).replace("evaleach = 5000", "evaleach = 2000"))
     for out in ("a", "b"):
@@ -221,6 +224,7 @@ def policy_parameters(model_zip):
         return z.read("policy.pth")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algo", ["PPO", "SAC"])
 def test_speedups_keep_the_numbers(write_ini, ppo_ini, es, tmp_path, algo):
     text = (
@@ -354,6 +358,7 @@ def test_td3_resumes_with_its_replay_buffer(write_ini, tmp_path):
         other.close()
 
 
+@pytest.mark.slow
 def test_analysis_handles_es_and_ppo_folders_side_by_side(
     write_ini, ppo_ini, cartpole_ini, es, run_bin, tmp_path
 ):
@@ -409,6 +414,7 @@ register(id="Broken-v0", entry_point=Broken)
 '''
 
 
+@pytest.mark.slow
 def test_an_error_inside_learn_keeps_its_cause_for_the_traceback(write_ini, ppo_ini, es, tmp_path):
     (tmp_path / "broken_env.py").write_text(BROKEN_ENV)
     ini = write_ini(ppo_ini(0.01).replace("CartPole-v1", "broken_env:Broken-v0"))
@@ -422,7 +428,7 @@ def test_an_error_inside_learn_keeps_its_cause_for_the_traceback(write_ini, ppo_
     assert "direct cause of the following exception" in shown.stderr
 
 
-@pytest.mark.parametrize("algo", ["PPO", "SAC"])
+@pytest.mark.parametrize("algo", ["PPO", pytest.param("SAC", marks=pytest.mark.slow)])
 def test_a_training_leaves_nothing_outside_its_run_folder(write_ini, ppo_ini, es, tmp_path, algo):
     """stable-baselines3 makes an ``SB3-<date>`` folder in the temporary folder when no
     logger is set; a run sets one, so nothing of the run's is left there (torch's own

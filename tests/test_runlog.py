@@ -90,6 +90,7 @@ def test_a_missing_tensorboard_extra_is_bad_input(es, root, tmp_path, monkeypatc
     assert proc.returncode == 2 and "tensorboard extra" in proc.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.rl
 @pytest.mark.tensorboard
 def test_ppo_writes_its_scalars_and_sb3s_into_one_run(write_ini, ppo_ini, es, tmp_path):

@@ -98,6 +98,7 @@ def test_videos_of_other_environments_keep_their_aspect(write_ini, es, tmp_path,
     assert_moving_frames(frames, size)
 
 
+@pytest.mark.slow
 @pytest.mark.video
 @pytest.mark.rl
 def test_video_of_an_rl_model_and_a_gif(ppo_run, es, tmp_path):
