@@ -25,6 +25,7 @@ class Dataset:
     seeds: tuple[int, ...] = ()  # only these replications (empty: all)
     full_episode: int = 1000  # steps of an episode that ends at the time limit
     survival: float = 0.0  # the reading's bonus per step (its units: score + bonus·steps)
+    unit: str = ""  # of its column on the page (" m" for the locomotors' distance)
 
     def units(self, row: dict) -> float:
         """One game's performance in the reading's units (protocol 2's measure (ii))."""
@@ -65,6 +66,7 @@ def _datasets() -> dict[str, Dataset]:
                 ("PPO v0", "hopper_v0_ppo"),
             ),
             column="distance",
+            unit=" m",
         ),
         "figures34_walker2d": Dataset(
             5,
@@ -75,6 +77,7 @@ def _datasets() -> dict[str, Dataset]:
                 ("PPO v0", "walker2d_v0_ppo"),
             ),
             column="distance",
+            unit=" m",
         ),
         "figures34_bipedal": Dataset(
             5,

@@ -77,13 +77,11 @@ BLOCKS: dict[str, Callable[[str], str]] = {
         "and reading (mean over replications, shaded: 90% bootstrap interval)",
     ),
 }
-UNITS = {"distance": " m"}
 
 
 def _register() -> None:
     for name, ds in DATASETS.items():
-        unit = UNITS.get(ds.column, "")
-        BLOCKS[f"{name}_summary"] = lambda d, n=name, u=unit: tables.summary(d, n, u)
+        BLOCKS[f"{name}_summary"] = lambda d, n=name, u=ds.unit: tables.summary(d, n, u)
         BLOCKS[f"{name}_tests"] = lambda d, n=name: tables.pairwise(d, n)
         BLOCKS[f"{name}_pictures"] = lambda d, n=name: draw.markdown_pictures(_figures_folder(d), n)
         BLOCKS[f"{name}_unfinished"] = lambda d, n=name: tables.unfinished(d, n)
