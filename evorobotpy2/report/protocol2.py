@@ -14,6 +14,7 @@ L1-L3 each condition's best agents vs their own initial networks (signed-rank, b
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..analysis import read_csv
@@ -135,9 +136,11 @@ def _direction(result: stats.RankSum | stats.SignedRank) -> bool:
     return result.median_difference > 0
 
 
-def claim(name: str) -> callable:
+def claim(name: str, also: tuple[str, ...] = ()) -> Callable[[str], Measurement]:
     """The claims table's measurement for test ``name`` (F6, F5, L2): survival-lives's
-    test on (ii) gives the verdict; (iii) and game-lives are shown beside it."""
+    test on (ii) gives the verdict; (iii), game-lives and the tests ``also`` (of the same
+    family, e.g. L1 beside F5: does OpenAI-ES learn the standard game at all?) are shown
+    beside it."""
 
     def measure(data: str) -> Measurement:
         found = {r: {t.name: t for t in tests(data, r)} for r in READINGS}
@@ -145,7 +148,12 @@ def claim(name: str) -> callable:
         main = found[READINGS[0]].get(name)
         if main is None:
             return Measurement("", "difference", None)
-        beside = []
+        beside = [
+            f"{t.name}, {t.what}: {t.effect}, p = {p_value(t.result.pvalue)} "
+            f"(Holm {p_value(t.adjusted)})"
+            for t in (found[READINGS[0]].get(a) for a in also)
+            if t is not None
+        ]
         if name in scores:
             s = scores[name]
             beside.append(
