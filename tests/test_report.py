@@ -278,3 +278,36 @@ def test_docs_data_is_what_the_archive_gives(root, tmp_path):
         committed = root / "docs" / "data" / path.name
         assert committed.exists(), f"{path.name}: not in docs/data"
         assert path.read_text() == committed.read_text(), f"{path.name} differs from docs/data"
+
+
+def test_steps_to_level_reads_the_first_record_at_the_level_and_censors_at_the_budget(
+    root, tmp_path
+):
+    import shutil
+
+    from evorobotpy2.files import save_npy
+    from evorobotpy2.report import derived
+
+    def statS(folder, seed, steps, best):
+        rows = [[s, b, b, b, b, 0.1] for s, b in zip(steps, best, strict=True)]
+        save_npy(str(folder / f"statS{seed}.npy"), np.array(rows, dtype=float).ravel())
+
+    es, ppo = tmp_path / "hopper_v0", tmp_path / "hopper_v0_ppo"
+    for folder in (es, ppo):
+        folder.mkdir()
+        shutil.copy(root / "ini" / "study" / f"{folder.name}.ini", folder)
+    statS(es, 1, [1000, 5000, 9000], [900, 1000.0, 1200])  # reaches 1000 at 5000 steps
+    statS(es, 2, [1000, 2_000_000], [500, 999])  # never: censored at the budget
+    statS(ppo, 1, [10000, 20000], [1500, 1600])
+    out = tmp_path / "steps.csv"
+    derived.steps_to_level(
+        lambda name: str(tmp_path / name) if name in ("hopper_v0", "hopper_v0_ppo") else None,
+        str(out),
+    )
+    rows = list(csv.DictReader(out.open()))
+    got = [(r["condition"], r["seed"], float(r["steps"]), r["reached"]) for r in rows]
+    assert got == [
+        ("OpenAI-ES v0", "1", 5000.0, "1"),
+        ("OpenAI-ES v0", "2", 2_000_000.0, "0"),
+        ("PPO v0", "1", 10000.0, "1"),
+    ]
