@@ -347,6 +347,12 @@ def _report_the_unfinished_replication(monkeypatch, root, tmp_path):
     assert f"{steps:,} of 20,000 steps" in table and number(mean) in table
     assert "figures/pole_unfinished_curves.png" in table
     assert ar.verify(str(root), echo=lambda _: None) == []
+    # A dataset of other seeds (protocol 1's sweep takes seeds 1-3 of a condition that
+    # protocol 2 trains to 10) does not show this replication as its own.
+    others = {"pole": datasets.Dataset(3, (("CartPole", "cartpole"),), seeds=(2, 3))}
+    monkeypatch.setattr(collect, "DATASETS", others)
+    written = collect.collect([str(root)], str(tmp_path / "other" / "data"))
+    assert not any(p.endswith("pole_unfinished.csv") for p in written)
     text = kept.read_text()
     kept.write_text(text.replace(rows[0]["fitness"], rows[0]["fitness"] + "1", 1))
     (problem,) = ar.verify(str(root), echo=lambda _: None)

@@ -168,10 +168,13 @@ def _collect_unfinished(
 
     rows, curves = [], {}
     bestgfit = STAT_COLUMNS.index("bestgfit")
+    keep = set(ds.seeds)  # a dataset of some seeds shows only their unfinished ones
     for label, folder in folders:
         archive = Archive(os.path.dirname(os.path.abspath(folder)))
         condition = os.path.basename(os.path.abspath(folder))
         for seed in archive.unfinished_seeds(condition):
+            if keep and seed not in keep:
+                continue
             steps, stat = archive.progress(condition, seed)
             got = archive.evaluate_unfinished(condition, seed, ds.episodes)
             values = [float(r[ds.column]) for r in got]
