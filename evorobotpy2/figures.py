@@ -258,7 +258,11 @@ STEPS_PER_SECOND = {
     ("OpenAI-ES", "HopperBulletEnv"): 9170,
     ("OpenAI-ES", "Walker2DBulletEnv"): 5470,
     ("OpenAI-ES", "HumanoidBulletEnv"): 2540,
-    ("OpenAI-ES", "BipedalWalkerHardcore"): 6720,
+    # BipedalWalkerHardcore-v5, the study's setting (10 episodes of up to 2,000 steps per
+    # evaluation), its first 300,000 steps beside two Slime Volley runs on the AMD EPYC
+    # machine (December 2026), from CPU seconds: 2,860 steps/s (104.9 s; 2,293 by the wall
+    # clock); the 6,720 it replaces had no measurement on record.
+    ("OpenAI-ES", "BipedalWalkerHardcore"): 2860,
     # Slime Volley: whole 10 M-step runs of the study's setting (the baseline opponent's
     # network runs every step), protocol 2's first replications, two side by side on the AMD
     # EPYC machine (December 2026): 13,500 steps/s (12 minutes a replication). An earlier
