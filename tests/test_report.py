@@ -174,6 +174,44 @@ def test_protocol2_tests_a_reading_as_its_protocol_says(tmp_path):
     assert row.adjusted == by["F6"].adjusted and "standard-game score (iii)" in row.beside
 
 
+def _games(path, games):
+    """A post-evaluation CSV: games is {(label, seed): [score of each game]}."""
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=FIELDS)
+        w.writeheader()
+        for (label, seed), scores in games.items():
+            for k, score in enumerate(scores):
+                w.writerow(
+                    {
+                        "condition": label,
+                        "seed": seed,
+                        "episode": k,
+                        "fitness": score,
+                        "steps": 600,
+                        "distance": "nan",
+                    }
+                )
+
+
+def test_the_scoring_description_counts_replications_and_games_not_lost_5_0(tmp_path):
+    from evorobotpy2.report import scoring
+
+    label = protocol2.PROTOCOL2_LABELS[0][0]
+    best = {(label, 1): [-5, -4, -5, -5], (label, 2): [-5, -5, -5, -5], (label, 3): [-3, -5]}
+    initial = {(label, 1): [-5] * 4, (label, 2): [-5, -4, -5, -5], (label, 3): [-5, -5]}
+    _games(tmp_path / "protocol2_survival_lives_posteval.csv", best)
+    _games(tmp_path / "protocol2_survival_lives_initial.csv", initial)
+    (row,) = scoring.rows(str(tmp_path))
+    assert row["n"] == 3 and row["beats"] == "2 of 3"  # seed 2 does worse than its own
+    assert row["not_lost"] == (0.25, 0.0)  # medians of 1/4, 0, 1/2 and of 0, 1/4, 0
+    assert row["top"] == (-4.0, 3)
+    assert "None of these 3 best agents" in scoring.table(str(tmp_path))
+    best[(label, 3)] = [5, -5, 2]  # wins more than it loses
+    _games(tmp_path / "protocol2_survival_lives_posteval.csv", best)
+    assert "win as many points as they lose" in scoring.table(str(tmp_path))
+    assert scoring.table(str(tmp_path / "nothing")) == "(not run)"
+
+
 # ---------------------------------------------------------------------- the page
 def test_render_rewrites_only_the_generated_blocks(tmp_path):
     write_rows(

@@ -11,7 +11,7 @@ import re
 from collections.abc import Callable, Sequence
 
 from ..errors import InputError
-from . import claims, draw, tables
+from . import claims, draw, scoring, tables
 from .datasets import DATASETS
 
 STUDY_FIGURES = ("figure1", "figure2", "figure3", "figure4", "figure5", "figure6")
@@ -71,6 +71,7 @@ BLOCKS: dict[str, Callable[[str], str]] = {
     "readings": tables.readings,
     "robustness": tables.robustness,
     "steps_to_level": tables.steps_to_level,
+    "protocol2_scoring": scoring.table,
     "protocol2_figure5": _picture(
         draw.PROTOCOL2_FIGURE5,
         "protocol 2, figure 5: standard OpenAI-ES's population mean during training, per game "
