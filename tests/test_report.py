@@ -212,6 +212,26 @@ def test_the_scoring_description_counts_replications_and_games_not_lost_5_0(tmp_
     assert scoring.table(str(tmp_path / "nothing")) == "(not run)"
 
 
+
+def test_a_half_trained_archive_still_makes_a_page(tmp_path):
+    """Mid-reproduction states: a condition folder holding only a kept checkpoint draws no
+    figure-5 panel, and a readings cell with one variant trained shows the other as not
+    run yet (both stopped the page with an error while protocol 2 trained)."""
+    from evorobotpy2.report import draw, tables
+
+    started = tmp_path / "slimevolley_standard_es"
+    (started / "unfinished" / "S1").mkdir(parents=True)
+    found = {"slimevolley_standard_es": str(started)}
+    assert draw.protocol2_figure5(found.get, str(tmp_path / "figures")) == []
+    fields = "condition,seed,generations,first,last,p_generations,best_score,initial_score"
+    fields += ",p_games,best_steps,initial_steps,p_steps"
+    row = "standard,1,82,-22.7,-19.6,3e-08,-4.8,-4.8,0.5,716.6,584.8,4e-05"
+    (tmp_path / "readings_game_time_learning.csv").write_text(f"{fields}\n{row}\n")
+    table = tables.readings(str(tmp_path))
+    assert "game, time | standard | 1 of 1 |" in table
+    assert "game, time | super-symmetric | not run yet" in table
+
+
 # ---------------------------------------------------------------------- the page
 def test_render_rewrites_only_the_generated_blocks(tmp_path):
     write_rows(

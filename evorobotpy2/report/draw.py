@@ -23,6 +23,7 @@ from ..analysis import (
     plot_curves,
     pyplot,
     save_figure,
+    stat_files,
 )
 from .datasets import DATASETS, PROTOCOL2_LABELS, READINGS, Dataset
 
@@ -142,6 +143,10 @@ def protocol2_figure6(name: str, ds: Dataset, rows: Sequence[dict], out: str) ->
 PROTOCOL2_FIGURE5 = "protocol2_figure5.png"
 
 
+def _finished(folder: str | None) -> str | None:
+    return folder if folder is not None and stat_files(folder) else None
+
+
 def protocol2_figure5(find: Callable[[str], str | None], out: str) -> list[str]:
     """Figure 5 as the study draws it, for OpenAI-ES under protocol 2: standard OpenAI-ES's
     population mean during training (the training reward's units), one panel per game
@@ -149,8 +154,12 @@ def protocol2_figure5(find: Callable[[str], str | None], out: str) -> list[str]:
     Nothing is drawn until one reading has both games."""
     readings = [(r, s) for r, s, _ in READINGS if r != "game_time"]
     games = list(PROTOCOL2_LABELS[:2])  # standard OpenAI-ES on each game
+    # A condition folder of the archive exists from its first kept checkpoint: a panel
+    # needs a finished replication.
     panels = {
-        (r, label): find(folder + suffix) for r, suffix in readings for label, folder in games
+        (r, label): _finished(find(folder + suffix))
+        for r, suffix in readings
+        for label, folder in games
     }
     if not any(all(panels[(r, g)] for g, _ in games) for r, _ in readings):
         return []

@@ -145,6 +145,9 @@ def readings(data: str) -> str:
             continue
         for variant in ("standard", "super-symmetric"):
             mine = [r for r in rows if r["condition"] == variant]
+            if not mine:  # the other variant's replications are still training
+                out.append([shown, variant, "not run yet", "", "", "", ""])
+                continue
             improved = sum(float(r["p_generations"]) < 0.05 for r in mine)
             best = [float(r["best_score"]) for r in mine]
             init = [float(r["initial_score"]) for r in mine]
