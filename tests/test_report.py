@@ -212,7 +212,6 @@ def test_the_scoring_description_counts_replications_and_games_not_lost_5_0(tmp_
     assert scoring.table(str(tmp_path / "nothing")) == "(not run)"
 
 
-
 def test_a_half_trained_archive_still_makes_a_page(tmp_path):
     """Mid-reproduction states: a condition folder holding only a kept checkpoint draws no
     figure-5 panel, and a readings cell with one variant trained shows the other as not
