@@ -210,6 +210,13 @@ def test_the_scoring_description_counts_replications_and_games_not_lost_5_0(tmp_
     _games(tmp_path / "protocol2_survival_lives_posteval.csv", best)
     assert "win as many points as they lose" in scoring.table(str(tmp_path))
     assert scoring.table(str(tmp_path / "nothing")) == "(not run)"
+    # PPO's control while it trains: its best agent so far, from the kept checkpoint
+    (tmp_path / "slime_ppo_standard_unfinished.csv").write_text(
+        "condition,seed,steps,budget,episodes,mean,training\n"
+        '"PPO, standard game",1,3000000,10000000,50,-4.84,-4.6\n'
+    )
+    ppo = scoring.rows(str(tmp_path))[-1]
+    assert ppo["top"] == (-4.84, 1) and "3,000,000 of 10,000,000 steps" in ppo["reading"]
 
 
 def test_a_half_trained_archive_still_makes_a_page(tmp_path):

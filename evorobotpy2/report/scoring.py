@@ -41,8 +41,9 @@ def _read(data: str, name: str) -> list[dict]:
 
 def rows(data: str) -> list[dict]:
     """One dict per reading and condition that has finished replications (and the PPO
-    control): reading, condition, n, beats (k of n or ""), not_lost (best, initial),
-    best (highest mean score, its seed)."""
+    control, finished or its best agent so far): reading, condition, n, beats (k of n or
+    ""), not_lost (best, initial; None when only the mean is at hand), top (the highest
+    mean score, its seed)."""
     out = []
     for reading, shown in READING_NAMES.items():
         name = f"protocol2_{reading}"
@@ -53,9 +54,23 @@ def rows(data: str) -> list[dict]:
             seeds = sorted(set(best) & set(initial))
             if seeds:
                 out.append(_row(shown, label, {s: best[s] for s in seeds}, initial))
-    control = _games(_read(data, f"{CONTROL}_posteval"), DATASETS[CONTROL].conditions[0][0])
+    label = DATASETS[CONTROL].conditions[0][0]
+    control = _games(_read(data, f"{CONTROL}_posteval"), label)
     if control:
-        out.append(_row("the package's game", DATASETS[CONTROL].conditions[0][0], control, {}))
+        out.append(_row("the package's game", label, control, {}))
+    for r in _read(data, f"{CONTROL}_unfinished"):
+        if r["mean"]:  # its best agent so far, post-evaluated on the same 50 games
+            steps = f"{int(r['steps']):,} of {int(r['budget']):,} steps"
+            out.append(
+                {
+                    "reading": f"the package's game (still training: {steps})",
+                    "condition": r["condition"],
+                    "n": 1,
+                    "beats": "",
+                    "not_lost": None,
+                    "top": (float(r["mean"]), int(r["seed"])),
+                }
+            )
     return out
 
 
@@ -88,8 +103,12 @@ def table(data: str) -> str:
         "--- | --- | --- | --- | --- | ---",
     ]
     for r in found:
-        best_share, initial_share = r["not_lost"]
-        shares = f"{best_share:.0%}" + ("" if initial_share is None else f" ({initial_share:.0%})")
+        shares = "(its games are in the archive)"
+        if r["not_lost"] is not None:
+            best_share, initial_share = r["not_lost"]
+            shares = f"{best_share:.0%}" + (
+                "" if initial_share is None else f" ({initial_share:.0%})"
+            )
         lines.append(
             f"{r['reading']} | {r['condition']} | {r['n']} | {r['beats'] or '(no initial network)'}"
             f" | {shares} | {number(r['top'][0])} ({r['top'][1]})"
