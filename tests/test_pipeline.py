@@ -100,7 +100,18 @@ def test_reproduce_list_and_bad_selections(run_bin, tmp_path):
     assert bad.returncode == 2 and "unknown figure figure9" in bad.stderr
     bad = run_bin("reproduce.py", "figure6", "--seeds", "3-x", "-o", tmp_path / "x")
     assert bad.returncode == 2 and "--seeds 3-x" in bad.stderr
-    early = run_bin("reproduce.py", "figure6", "--analysis-only", "-n", "1", "-o", tmp_path / "y")
+    # Without the archive (which may hold these replications by now), nothing is trained.
+    early = run_bin(
+        "reproduce.py",
+        "figure6",
+        "--analysis-only",
+        "-n",
+        "1",
+        "-o",
+        tmp_path / "y",
+        "--archive",
+        "none",
+    )
     assert early.returncode == 2 and "not trained yet" in early.stderr
 
 
