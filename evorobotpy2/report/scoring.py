@@ -35,8 +35,7 @@ def _games(rows: list[dict], label: str) -> dict[int, list[float]]:
 
 
 def _read(data: str, name: str) -> list[dict]:
-    path = os.path.join(data, f"{name}.csv")
-    return read_csv(path) if os.path.exists(path) else []
+    return read_csv(os.path.join(data, f"{name}.csv"))  # [] when the file is not there
 
 
 def rows(data: str) -> list[dict]:
