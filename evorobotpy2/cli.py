@@ -7,13 +7,29 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
+import signal
 import sys
+import threading
 import traceback
 from collections.abc import Callable, Sequence
 
 from .errors import EvorobotError, InputError
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_TERMINATED = 128 + signal.SIGTERM
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived (``kill``, ``scancel``, a machine shutting down). Raised where the
+    program is, like Ctrl-C, so that ``finally`` blocks run: a reproduction stops the
+    replications it started and keeps their checkpoints instead of leaving them running
+    as orphans (Python's default for SIGTERM is to die at once)."""
+
+
+def _raise_terminated(signum: int, frame: object) -> None:
+    # Once: a second SIGTERM must not cut short the clean-up the first one started.
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    raise Terminated()
 
 
 def _speaks() -> bool:
@@ -26,12 +42,18 @@ def _speaks() -> bool:
 
 def guarded(prog: str, main: Callable[[], int]) -> int:
     """Run ``main`` and map exceptions to exit statuses with a one-line message; with
-    ``EVOROBOTPY2_TRACEBACK=1``, the traceback first (the causes included), same status."""
+    ``EVOROBOTPY2_TRACEBACK=1``, the traceback first (the causes included), same status.
+    SIGTERM unwinds as Ctrl-C does (:class:`Terminated`) and exits 143."""
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _raise_terminated) if in_main_thread else None
     try:
         return main()
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
+    except Terminated:
+        print(f"{prog}: terminated", file=sys.stderr)
+        return EXIT_TERMINATED
     except BrokenPipeError:  # the reader went away (| head): nothing more to say
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK
@@ -46,6 +68,9 @@ def guarded(prog: str, main: Callable[[], int]) -> int:
         kind = "" if isinstance(exc, EvorobotError) else f"{type(exc).__name__}: "
         print(f"{prog}: failed: {kind}{exc}", file=sys.stderr)
         return EXIT_FAILURE
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 def output_folder(path: str, flag: str = "-o") -> str:

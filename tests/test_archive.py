@@ -6,7 +6,10 @@ it replay, post-evaluate and load like a run folder's.
 The figure here is a tiny CartPole one, added to the registry for the test: the pipeline
 is the real one (real es.py processes, real files)."""
 
+import contextlib
 import csv
+import os
+import signal
 import subprocess
 import sys
 
@@ -500,3 +503,62 @@ def test_four_reproductions_storing_into_one_condition_at_once_all_land(tmp_path
         assert (root / "cartpole" / stat).read_bytes() == (
             tmp_path / f"work{seed}" / "cartpole" / stat
         ).read_bytes()
+
+
+# A reproduction of a longer CartPole figure, run as bin/reproduce.py runs one.
+REPRODUCE_TINYLONG = """
+import sys
+from evorobotpy2 import figures
+from evorobotpy2.cli_analysis import reproduce_main
+settings = (("maxmsteps", "1"), ("saveeach", "0.0001"))
+pole = figures.Condition("cartpole", "cartpole.ini", "CartPole", settings)
+figures.EXPERIMENTS["tinylong"] = figures.Experiment(
+    "tinylong", "a long CartPole figure", {"pole": (pole,)}, column="fitness",
+    replications=2, episodes=3,
+)
+sys.exit(reproduce_main(sys.argv[1:]))
+"""
+
+
+def _children(pid):
+    with open(f"/proc/{pid}/task/{pid}/children") as fh:
+        return [int(child) for child in fh.read().split()]
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/task"), reason="reads children from /proc")
+def test_sigterm_stops_a_reproductions_replications_and_keeps_their_checkpoints(tmp_path):
+    """kill, scancel or a machine's shutdown send SIGTERM: the reproduction stops the
+    replications it started (no orphans left training) and keeps their latest
+    checkpoints in the archive, from which another machine resumes them."""
+    import time
+
+    root, work = tmp_path / "archive", tmp_path / "work"
+    argv = ["tinylong", "-j", "2", "-o", work, "--archive", root]
+    proc = subprocess.Popen(
+        [sys.executable, "-c", REPRODUCE_TINYLONG, *map(str, argv)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    checkpoints = [work / "cartpole" / f"checkpointS{seed}.npz" for seed in (1, 2)]
+    children = []
+    try:
+        deadline = time.monotonic() + 120
+        while not all(c.exists() for c in checkpoints):
+            assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read()
+            time.sleep(0.05)
+        children = _children(proc.pid)
+        assert len(children) == 2  # both replications training
+        proc.terminate()
+        _, err = proc.communicate(timeout=120)
+        alive = [child for child in children if os.path.exists(f"/proc/{child}")]
+    finally:
+        proc.kill()
+        for child in children:  # left running if the test fails
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(child, signal.SIGKILL)
+    assert proc.returncode == 143 and "reproduce.py: terminated" in err, err
+    assert alive == []  # stopped and reaped, not left training as orphans
+    archive = ar.Archive(str(root))
+    assert archive.unfinished_seeds("cartpole") == [1, 2]
+    assert archive.seeds("cartpole") == []
