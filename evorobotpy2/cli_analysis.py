@@ -492,14 +492,39 @@ def _reproduce(args) -> int:
     for (experiment, panel), report in reports.items():
         print(f"== {experiment} {panel}")
         print_report(report.comparison)
-        for v in report.verdicts:
-            print(
-                f"learning, {v.condition}: last generations above the first in {v.improved} of "
-                f"{v.seeds} seeds (p < 0.05; untested: {v.improved_bare}); best agents minus "
-                f"initial networks {v.best_minus_initial:+.3f}, one-sided p = {v.p_games:.3g}: "
-                + ("learns" if v.learns else "does not learn")
-            )
+        PROTOCOL_TESTS[ex.EXPERIMENTS[experiment].protocol](panel, report)
     return 0
+
+
+def _print_protocol1(panel: str, report) -> None:
+    """The readings sweep's learning criterion (protocol 1, as committed)."""
+    for v in report.verdicts:
+        print(
+            f"learning, {v.condition}: last generations above the first in {v.improved} of "
+            f"{v.seeds} seeds (p < 0.05; untested: {v.improved_bare}); best agents minus "
+            f"initial networks {v.best_minus_initial:+.3f}, one-sided p = {v.p_games:.3g}: "
+            + ("learns" if v.learns else "does not learn")
+        )
+
+
+def _print_protocol2(panel: str, report) -> None:
+    """Figures 5-6's five tests (protocol 2) on these replications, as the results page
+    gives them: two-sided, effect size and interval, Holm within each measure."""
+    from .report import protocol2
+    from .report.verdicts import p_value, verdict
+
+    reps = protocol2.replications_from(report.rows, report.initial_rows, panel)
+    for measure, name in protocol2.MEASURES.items():
+        print(f"protocol 2, ({measure}) {name}, two-sided, Holm over the tests below:")
+        for t in protocol2.tests_of(reps, measure):
+            judged = verdict(t.measurement("")) if measure == "ii" else "(secondary)"
+            print(
+                f"  {t.name} {t.what} ({t.n}): {t.effect}; p = {p_value(t.result.pvalue)} "
+                f"(Holm {p_value(t.adjusted)}): {judged}"
+            )
+
+
+PROTOCOL_TESTS = {1: _print_protocol1, 2: _print_protocol2}
 
 
 def _reproduce_elsewhere(args, the_plan) -> int:

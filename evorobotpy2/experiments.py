@@ -483,7 +483,9 @@ class PanelReport:
 
     comparison: analysis.ComparisonReport
     learning: list[dict] = field(default_factory=list)  # analysis.learning_rows, per condition
-    verdicts: list[analysis.LearningVerdict] = field(default_factory=list)
+    verdicts: list[analysis.LearningVerdict] = field(default_factory=list)  # protocol 1's
+    rows: list[dict] = field(default_factory=list)  # the best agents' games, per condition
+    initial_rows: list[dict] = field(default_factory=list)  # the initial networks' games
 
 
 def analyse(
@@ -533,7 +535,7 @@ def analyse(
             more_curves=e.curves[1:],
             seeds=sorted(seeds),
         )
-        report = PanelReport(comparison)
+        report = PanelReport(comparison, rows=rows)
         if e.learning:
             _learning(the_plan, e, panel, conditions, sorted(seeds), k, rows, report, echo)
         reports[(e.name, panel)] = report
@@ -597,7 +599,11 @@ def _learning(
             initial_rows.extend({**r, "condition": c.shown} for r in got if int(r["seed"]) in seeds)
         rows = analysis.learning_rows(folder, c.shown, seeds, best_rows, initial_rows, e.column)
         report.learning.extend(rows)
-        report.verdicts.append(analysis.learning_verdict(rows, best_rows, initial_rows, e.column))
+        if e.protocol == 1:  # protocol 2's tests are the command line's (report.protocol2)
+            report.verdicts.append(
+                analysis.learning_verdict(rows, best_rows, initial_rows, e.column)
+            )
+    report.initial_rows = initial_rows
     out = os.path.join(the_plan.outdir, e.name, f"{panel}_learning.csv")
     analysis.write_csv(out, report.learning, analysis.LEARNING_FIELDS)
 

@@ -42,6 +42,9 @@ class Experiment:
     curves: tuple[str, ...] = ("bestgfit",)  # statS columns drawn as training curves
     learning: bool = False  # also the learning table (first/last generations, initial net)
     judged: str = ""  # a label: the first panel in which it learns is the experiment's choice
+    # The protocol of docs/reproduce.md whose tests its analysis prints: 1, the readings
+    # sweep's learning criterion (with ``learning``); 2, figures 5-6's five tests.
+    protocol: int = 1
 
     @property
     def conditions(self) -> list[Condition]:
@@ -127,6 +130,7 @@ def _protocol2(reading: str) -> Experiment:
             )
         },
         **SLIME,
+        protocol=2,
     )
 
 

@@ -88,6 +88,36 @@ def test_an_interrupted_reproduction_resumes_its_replications(run_bin, tmp_path)
     assert lines[-1].startswith("[1/1 done")
 
 
+def test_a_protocol2_reproduction_prints_protocol2s_tests_as_the_page_computes_them(
+    run_bin, root, tmp_path
+):
+    """reproduce.py protocol2-... prints figures 5-6's five tests (two-sided, effect size,
+    Holm) on the replications it analysed, the page's computation on the same rows; not
+    protocol 1's one-sided learning criterion."""
+    from evorobotpy2.analysis import read_csv
+    from evorobotpy2.report import protocol2
+    from evorobotpy2.report.verdicts import p_value
+
+    argv = ["protocol2-survival-lives", "--analysis-only", "--seeds", "1-3", "-o", tmp_path]
+    proc = run_bin("reproduce.py", *argv)
+    assert proc.returncode == 0, proc.stderr
+    assert "one-sided" not in proc.stdout and "learns" not in proc.stdout
+    data = root / "docs" / "data"
+    rows = [
+        [
+            r
+            for r in read_csv(str(data / f"protocol2_survival_lives_{kind}.csv"))
+            if int(r["seed"]) <= 3
+        ]
+        for kind in ("posteval", "initial")
+    ]
+    tests = protocol2.tests_of(protocol2.replications_from(*rows, "survival_lives"))
+    assert [t.n for t in tests] == ["3 vs 3", "3 vs 3", "3 pairs", "3 pairs", "3 pairs"]
+    for t in tests:
+        line = f"  {t.name} {t.what} ({t.n}): {t.effect}; p = {p_value(t.result.pvalue)} "
+        assert line in proc.stdout, proc.stdout
+
+
 def test_reproduce_list_and_bad_selections(run_bin, tmp_path):
     listing = run_bin("reproduce.py", "list")
     assert listing.returncode == 0

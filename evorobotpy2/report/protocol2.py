@@ -14,7 +14,7 @@ L1-L3 each condition's best agents vs their own initial networks (signed-rank, b
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 from ..analysis import read_csv
@@ -70,11 +70,19 @@ class Test:
 
 
 def replications(data: str, reading: str) -> dict[str, list[Replication]]:
-    """label -> its replications (seeds with both the best agent's and the initial
-    network's games)."""
-    ds = DATASETS[f"protocol2_{reading}"]
+    """label -> its replications, from the page's data folder."""
     best = read_csv(os.path.join(data, f"protocol2_{reading}_posteval.csv"))
     initial = read_csv(os.path.join(data, f"protocol2_{reading}_initial.csv"))
+    return replications_from(best, initial, reading)
+
+
+def replications_from(
+    best: Sequence[dict], initial: Sequence[dict], reading: str
+) -> dict[str, list[Replication]]:
+    """label -> its replications (seeds with both the best agent's and the initial
+    network's games), from post-evaluation rows (``condition`` = the label, one row a
+    game)."""
+    ds = DATASETS[f"protocol2_{reading}"]
     out = {}
     for label, _ in ds.conditions:
         b = {k: by_seed(best, label, f) for k, f in _values(ds).items()}
@@ -107,7 +115,12 @@ def _values(ds):
 def tests(data: str, reading: str, measure: str = "ii") -> list[Test]:
     """The five tests of a reading on measure ``measure`` (ii or iii) that its data allow,
     with Holm's adjustment over those computed."""
-    reps = replications(data, reading)
+    return tests_of(replications(data, reading), measure)
+
+
+def tests_of(reps: Mapping[str, list[Replication]], measure: str = "ii") -> list[Test]:
+    """The five tests on measure ``measure`` (ii or iii) that these replications allow,
+    with Holm's adjustment over those computed."""
     best = (lambda r: r.best) if measure == "ii" else (lambda r: r.best_score)
     init = (lambda r: r.initial) if measure == "ii" else (lambda r: r.initial_score)
     found: list[tuple[str, str, str, stats.RankSum | stats.SignedRank]] = []
