@@ -59,19 +59,29 @@ def steps_done(job: Runnable) -> int:
 
 @dataclass
 class _Progress:
-    """The combined progress of the replications run here."""
+    """The combined progress of the replications run here. A replication's baseline is
+    what its status file said when this run began, or, with no status file then, what it
+    first says: a run resumed from a checkpoint brought from elsewhere (the archive's
+    unfinished one) reports its steps so far only once it runs, and those steps are not
+    this run's work."""
 
     jobs: Sequence[Runnable]
     start: float = field(default_factory=time.monotonic)
-    at_start: dict[int, int] = field(default_factory=dict)  # steps done before this run
+    at_start: dict[int, int | None] = field(default_factory=dict)  # steps done before this run
 
     def __post_init__(self) -> None:
-        self.at_start = {id(j): steps_done(j) for j in self.jobs if not j.done}
+        self.at_start = {id(j): _reported(j) for j in self.jobs if not j.done}
+
+    def _baseline(self, job: Runnable) -> int | None:
+        if self.at_start[id(job)] is None:
+            self.at_start[id(job)] = _reported(job)
+        return self.at_start[id(job)]
 
     def line(self, running: Sequence[Runnable], waiting: int, event: str) -> str:
-        mine = [j for j in self.jobs if id(j) in self.at_start]
-        work = sum(j.budget - self.at_start[id(j)] for j in mine)
-        done_here = sum(steps_done(j) - self.at_start[id(j)] for j in mine)
+        base = {id(j): self._baseline(j) for j in self.jobs if id(j) in self.at_start}
+        mine = [j for j in self.jobs if id(j) in base]
+        work = sum(j.budget - (base[id(j)] or 0) for j in mine)
+        done_here = sum(steps_done(j) - b for j in mine if (b := base[id(j)]) is not None)
         left = time_left(work, done_here, time.monotonic() - self.start)
         now = ", ".join(f"{j.name} {steps_done(j) / j.budget:.0%}" for j in running)
         total = len(self.jobs)
@@ -80,6 +90,11 @@ class _Progress:
             f"{waiting} waiting, time left {format_duration(left)}] {event}"
             + (f" | {now}" if now else "")
         )
+
+
+def _reported(job: Runnable) -> int | None:
+    """The steps its status file reports, None without one."""
+    return steps_done(job) if read_status(job.status) else None
 
 
 def run_jobs(

@@ -4,6 +4,7 @@ scheduler gets (each algorithm's replications with the -w its rule gives), and a
 installed (not editable) package that finds its study inis."""
 
 import csv
+import dataclasses
 import importlib.util
 import math
 import os
@@ -16,6 +17,7 @@ from scipy.stats import mannwhitneyu
 
 from evorobotpy2 import analysis, experiments, runner
 from evorobotpy2.config import load_config
+from evorobotpy2.formatting import format_duration
 
 HAS_SB3 = importlib.util.find_spec("stable_baselines3") is not None
 HAS_VIDEO = importlib.util.find_spec("imageio") is not None
@@ -116,6 +118,33 @@ def test_a_protocol2_reproduction_prints_protocol2s_tests_as_the_page_computes_t
     for t in tests:
         line = f"  {t.name} {t.what} ({t.n}): {t.effect}; p = {p_value(t.result.pvalue)} "
         assert line in proc.stdout, proc.stdout
+
+
+@dataclasses.dataclass
+class _Replication:
+    """What the runner reads of a replication: its status file (runner.Runnable)."""
+
+    status: str
+    name: str = "slimevolley_ppo seed 1"
+    budget: int = 10_000_000
+    done: bool = False
+
+
+def test_time_left_does_not_count_steps_brought_from_elsewhere(tmp_path):
+    """A replication resumed from the archive's checkpoint writes its status file only
+    once it runs, 3 M steps in: those steps are not this run's work, and the time left
+    comes from the steps done here (the line said 4 minutes for 4 hours of PPO)."""
+    from evorobotpy2.results import write_status
+
+    job = _Replication(str(tmp_path / "status"))
+    progress = runner._Progress([job])
+    progress.start -= 60  # a minute into the run
+    write_status(job.status, 3_000_000, job.budget)
+    assert "time left ?" in progress.line([job], 0, "running")  # nothing done here yet
+    write_status(job.status, 3_100_000, job.budget)
+    left = runner.time_left(7_000_000, 100_000, 60)
+    assert f"time left {format_duration(left)}]" in progress.line([job], 0, "running")
+    assert left > 3600
 
 
 def test_reproduce_list_and_bad_selections(run_bin, tmp_path):
