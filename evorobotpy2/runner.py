@@ -66,10 +66,12 @@ class _Progress:
     this run's work."""
 
     jobs: Sequence[Runnable]
-    start: float = field(default_factory=time.monotonic)
+    clock: Callable[[], float] = time.monotonic
+    start: float = field(init=False)
     at_start: dict[int, int | None] = field(default_factory=dict)  # steps done before this run
 
     def __post_init__(self) -> None:
+        self.start = self.clock()
         self.at_start = {id(j): _reported(j) for j in self.jobs if not j.done}
 
     def _baseline(self, job: Runnable) -> int | None:
@@ -78,11 +80,10 @@ class _Progress:
         return self.at_start[id(job)]
 
     def line(self, running: Sequence[Runnable], waiting: int, event: str) -> str:
-        base = {id(j): self._baseline(j) for j in self.jobs if id(j) in self.at_start}
-        mine = [j for j in self.jobs if id(j) in base]
-        work = sum(j.budget - (base[id(j)] or 0) for j in mine)
-        done_here = sum(steps_done(j) - b for j in mine if (b := base[id(j)]) is not None)
-        left = time_left(work, done_here, time.monotonic() - self.start)
+        mine = [(j, self._baseline(j)) for j in self.jobs if id(j) in self.at_start]
+        work = sum(j.budget - (base or 0) for j, base in mine)
+        done_here = sum(steps_done(j) - base for j, base in mine if base is not None)
+        left = time_left(work, done_here, self.clock() - self.start)
         now = ", ".join(f"{j.name} {steps_done(j) / j.budget:.0%}" for j in running)
         total = len(self.jobs)
         return (

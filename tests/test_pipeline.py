@@ -137,8 +137,9 @@ def test_time_left_does_not_count_steps_brought_from_elsewhere(tmp_path):
     from evorobotpy2.results import write_status
 
     job = _Replication(str(tmp_path / "status"))
-    progress = runner._Progress([job])
-    progress.start -= 60  # a minute into the run
+    now = [0.0]
+    progress = runner._Progress([job], clock=lambda: now[0])
+    now[0] = 60.0  # a minute into the run
     write_status(job.status, 3_000_000, job.budget)
     assert "time left ?" in progress.line([job], 0, "running")  # nothing done here yet
     write_status(job.status, 3_100_000, job.budget)
