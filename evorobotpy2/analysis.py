@@ -25,6 +25,7 @@ from .config import Config, load_config
 from .errors import InputError
 from .files import write_atomic
 from .formatting import format_duration
+from .report.stats import RankSum, holm, rank_sum
 from .results import STAT_COLUMNS, read_stat
 from .rollout import analysis_seed
 
@@ -76,21 +77,32 @@ def align(
 
 @dataclass(frozen=True)
 class Comparison:
+    """One pairwise two-sided rank-sum test: ``a`` against ``b``, its effect (``a`` minus
+    ``b``) with its 95% interval in ``result``, and its p adjusted by Holm's method over
+    every pairwise test of the table (the family)."""
+
     a: str
     b: str
-    statistic: float
-    pvalue: float
+    result: RankSum
+    adjusted: float
+
+    @property
+    def statistic(self) -> float:
+        return self.result.statistic
+
+    @property
+    def pvalue(self) -> float:
+        return self.result.pvalue
 
 
 def rank_sum_tests(groups: dict[str, Sequence[float]]) -> list[Comparison]:
-    """Pairwise two-sided Mann-Whitney U (Wilcoxon rank-sum) tests between conditions."""
-    from scipy.stats import mannwhitneyu
-
-    out = []
-    for a, b in itertools.combinations(groups, 2):
-        res = mannwhitneyu(groups[a], groups[b], alternative="two-sided")
-        out.append(Comparison(a, b, float(res.statistic), float(res.pvalue)))
-    return out
+    """Pairwise two-sided Mann-Whitney U (Wilcoxon rank-sum) tests between conditions,
+    each with the Hodges-Lehmann shift, its interval and the probability of superiority
+    (the results page's statistics), and Holm's correction over the pairs."""
+    pairs = list(itertools.combinations(groups, 2))
+    results = [rank_sum(groups[a], groups[b]) for a, b in pairs]
+    adjusted = holm([r.pvalue for r in results])
+    return [Comparison(a, b, r, q) for (a, b), r, q in zip(pairs, results, adjusted, strict=True)]
 
 
 def describe(values: Sequence[float]) -> dict[str, float]:
@@ -479,11 +491,32 @@ def plot_boxes(groups: dict[str, list[float]], out: str, ylabel: str) -> None:
     plt.close(fig)
 
 
+TEST_FIELDS = (
+    "a", "b", "n_a", "n_b", "U", "p_value", "p_holm",
+    "shift", "shift_low", "shift_high", "shift_coverage", "superiority",
+)  # fmt: skip
+
+
 def comparison_table(groups: dict[str, list[float]]) -> tuple[list[dict], list[dict]]:
-    """(per-condition summary rows, pairwise test rows)."""
+    """(per-condition summary rows, pairwise test rows: :data:`TEST_FIELDS`; the shift is
+    ``a`` minus ``b``, its interval unbounded (-inf, inf) where these n cannot give 95%)."""
     summary = [{"condition": c, **describe(v)} for c, v in groups.items()]
     tests = [
-        {"a": t.a, "b": t.b, "U": t.statistic, "p_value": t.pvalue} for t in rank_sum_tests(groups)
+        {
+            "a": t.a,
+            "b": t.b,
+            "n_a": t.result.n[0],
+            "n_b": t.result.n[1],
+            "U": t.statistic,
+            "p_value": t.pvalue,
+            "p_holm": t.adjusted,
+            "shift": t.result.shift,
+            "shift_low": t.result.interval.low,
+            "shift_high": t.result.interval.high,
+            "shift_coverage": t.result.interval.level,
+            "superiority": t.result.superiority,
+        }
+        for t in rank_sum_tests(groups)
     ]
     return summary, tests
 
@@ -492,7 +525,7 @@ def comparison_table(groups: dict[str, list[float]]) -> tuple[list[dict], list[d
 class ComparisonReport:
     figures: list[str]  # the files written
     summary: list[dict]  # per condition: n, median, quartiles, IQR, mean of ``column``
-    tests: list[dict]  # pairwise two-sided Mann-Whitney U: a, b, U, p_value
+    tests: list[dict]  # pairwise two-sided Mann-Whitney U: TEST_FIELDS
     column: str | None
 
 
@@ -548,7 +581,7 @@ def compare(
     fields = ["condition", "n", "median", "q1", "q3", "iqr", "mean"]
     for name, table, cols in (
         ("summary", summary, fields),
-        ("tests", tests, ["a", "b", "U", "p_value"]),
+        ("tests", tests, TEST_FIELDS),
     ):
         out = f"{prefix}_{name}_{column}.csv"
         write_csv(out, table, cols)

@@ -209,9 +209,20 @@ def print_report(report: analysis.ComparisonReport) -> None:
     print(f"{report.column} per replication (mean over its episodes):")
     for row in report.summary:
         print(f"  {row['condition']}: n={row['n']} median {row['median']:.3f} IQR {row['iqr']:.3f}")
-    print("two-sided Mann-Whitney U (Wilcoxon rank-sum):")
+    from .report.verdicts import interval, number
+
+    print(
+        "two-sided Mann-Whitney U (Wilcoxon rank-sum), one value per replication; p adjusted "
+        f"by Holm over these {len(report.tests)} pairwise tests; the effect: the "
+        "Hodges-Lehmann shift (first minus second) with its 95% interval, and P(superiority):"
+    )
     for row in report.tests:
-        print(f"  {row['a']} vs {row['b']}: U={row['U']:.1f} p={row['p_value']:.4g}")
+        print(
+            f"  {row['a']} vs {row['b']} ({row['n_a']} vs {row['n_b']}): U={row['U']:.1f} "
+            f"p={row['p_value']:.4g} (Holm {row['p_holm']:.4g}); shift {number(row['shift'])} "
+            f"{interval(row['shift_low'], row['shift_high'])}; "
+            f"P(superiority) {row['superiority']:.2f}"
+        )
 
 
 def _compare(args) -> int:

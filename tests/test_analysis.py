@@ -38,6 +38,21 @@ def test_rank_sum_table_agrees_with_scipy():
     for t in tests:
         ref = mannwhitneyu(groups[t.a], groups[t.b], alternative="two-sided")
         assert t.statistic == ref.statistic and t.pvalue == ref.pvalue
+        # The effect beside p: the Hodges-Lehmann shift, a minus b.
+        differences = np.subtract.outer(groups[t.a], groups[t.b]).ravel()
+        assert t.result.shift == np.median(differences)
+    # a vs b (5 vs 5) has a 95% interval from the order statistics of the 25 differences;
+    # 5 vs 2 cannot give one.
+    ab, ac, _ = tests
+    low, high = ab.result.interval.low, ab.result.interval.high
+    assert -np.inf < low <= ab.result.shift <= high < np.inf
+    assert not ac.result.interval.bounded
+    # Holm over the three pairs: the smallest p times 3, the next times 2 (never below it),
+    # the largest times 1.
+    raw = [t.pvalue for t in tests]
+    order = np.argsort(raw)
+    expected = np.maximum.accumulate([min(1.0, (3 - k) * raw[i]) for k, i in enumerate(order)])
+    assert [tests[i].adjusted for i in order] == pytest.approx(list(expected))
     d = analysis.describe(groups["a"])
     assert (d["n"], d["median"], d["q1"], d["q3"]) == (5, 3.5, 2.0, 4.0)
 
@@ -93,6 +108,12 @@ def test_compare_draws_and_tests(two_conditions, run_bin, tmp_path):
     groups = analysis.per_replication(analysis.read_csv(str(post)), "fitness")
     ref = mannwhitneyu(groups["sym"], groups["std"], alternative="two-sided")
     assert float(tests[0]["p_value"]) == pytest.approx(ref.pvalue)
+    assert float(tests[0]["p_holm"]) == pytest.approx(ref.pvalue)  # one pair: its own family
+    shift = np.median(np.subtract.outer(groups["sym"], groups["std"]))
+    assert float(tests[0]["shift"]) == pytest.approx(shift)
+    assert float(tests[0]["superiority"]) == pytest.approx(ref.statistic / 9)  # 3 vs 3 seeds
+    assert f"sym vs std (3 vs 3): U={ref.statistic:.1f}" in proc.stdout
+    assert "shift" in proc.stdout and "Holm over these 1 pairwise tests" in proc.stdout
     bad = run_bin("compare.py", *folders, "--curve", "nope", "-o", prefix)
     assert bad.returncode == 2 and "unknown statS column" in bad.stderr
 
