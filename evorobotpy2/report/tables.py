@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..analysis import describe, per_replication, read_csv
+from ..analysis import describe, per_replication, rank_sum_tests, read_csv
 from . import derived, measures, protocol2, stats
 from .datasets import DATASETS, READING_NAMES
 from .verdicts import behaviour, number, p_value, verdict
@@ -55,28 +55,26 @@ def summary(data: str, name: str, unit: str = "") -> str:
 
 
 def pairwise(data: str, name: str) -> str:
-    """Every pair of conditions: the rank-sum test with its effect (descriptive: the claims
-    table is where a pair is a claim, corrected within its family)."""
+    """Every pair of conditions: the rank-sum test with its effect, p uncorrected
+    (descriptive: the claims table is where a pair is a claim, corrected within its
+    figure's family; one family per comparison, so that the page never shows two adjusted
+    p for one pair)."""
     ds = DATASETS[name]
     rows = read_csv(os.path.join(data, f"{name}_posteval.csv"))
     if not rows:
         return "(not run)"
-    groups = per_replication(rows, ds.column)
-    names = list(groups)
-    out = []
-    for i, a in enumerate(names):
-        for b in names[i + 1 :]:
-            t = stats.rank_sum(groups[a], groups[b])
-            out.append(
-                [
-                    f"{a} vs {b}",
-                    f"{len(groups[a])} vs {len(groups[b])}",
-                    f"{t.statistic:.1f}",
-                    p_value(t.pvalue),
-                    measures.rank_sum_text(t),
-                ]
-            )
-    return markdown(["comparison", "n", "U", "p (two-sided, uncorrected)", "effect [95%]"], out)
+    out = [
+        [
+            f"{t.a} vs {t.b}",
+            f"{t.result.n[0]} vs {t.result.n[1]}",
+            f"{t.statistic:.1f}",
+            p_value(t.pvalue),
+            measures.rank_sum_text(t.result),
+        ]
+        for t in rank_sum_tests(per_replication(rows, ds.column))
+    ]
+    header = ["comparison", "n", "U", "p (two-sided, uncorrected)", "effect [95%]"]
+    return markdown(header, out)
 
 
 def behaviours(data: str, name: str) -> str:
