@@ -25,9 +25,9 @@ from .config import Config, load_config
 from .errors import InputError
 from .files import write_atomic
 from .formatting import format_duration
-from .report.stats import RankSum, holm, rank_sum
 from .results import STAT_COLUMNS, read_stat
 from .rollout import analysis_seed
+from .stats import RankSum, holm, rank_sum
 
 CSV_FIELDS = ("condition", "seed", "episode", "fitness", "steps", "distance")
 

@@ -12,8 +12,9 @@ import numpy as np
 import pytest
 from scipy import stats as scipy_stats
 
+from evorobotpy2 import stats
 from evorobotpy2.errors import InputError
-from evorobotpy2.report import claims, measures, page, protocol2, stats
+from evorobotpy2.report import claims, measures, page, protocol2
 from evorobotpy2.report.collect import collect
 from evorobotpy2.report.draw import markdown_pictures
 from evorobotpy2.report.verdicts import Measurement, behaviour, verdict

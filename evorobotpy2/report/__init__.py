@@ -1,7 +1,8 @@
 """docs/results.md, built from the archive: the study's claims as data and the tables,
 statistics and pictures behind each.
 
-- :mod:`~evorobotpy2.report.stats`: the tests, effect sizes and intervals, Holm's correction;
+- :mod:`~evorobotpy2.stats` (beside this package: compare.py uses it too): the tests,
+  effect sizes and intervals, Holm's correction;
 - :mod:`~evorobotpy2.report.verdicts`: what a measurement is, and the one verdict rule;
 - :mod:`~evorobotpy2.report.measures`: how each kind of claim is measured from docs/data;
 - :mod:`~evorobotpy2.report.protocol2`: figures 5-6 under protocol 2 (docs/reproduce.md);

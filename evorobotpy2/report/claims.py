@@ -17,8 +17,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from ..analysis import read_csv
+from ..stats import holm
 from .inventory import CLAIMS, Claim
-from .stats import holm
 from .verdicts import Measurement, p_value, verdict
 
 HEADER = [

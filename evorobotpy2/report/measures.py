@@ -14,8 +14,9 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from .. import stats
 from ..analysis import describe, per_replication, read_csv
-from . import derived, stats
+from . import derived
 from .verdicts import Measurement, behaviour, interval, number, p_value
 
 Measure = Callable[[str], Measurement]

@@ -17,8 +17,8 @@ import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
+from .. import stats
 from ..analysis import read_csv
-from . import stats
 from .datasets import DATASETS, PROTOCOL2_LABELS
 from .measures import by_seed, rank_sum_text, signed_rank_text
 from .verdicts import Measurement, number, p_value, verdict

@@ -11,8 +11,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .. import stats
 from ..analysis import describe, per_replication, rank_sum_tests, read_csv
-from . import derived, measures, protocol2, stats
+from . import derived, measures, protocol2
 from .datasets import DATASETS, READING_NAMES
 from .verdicts import behaviour, number, p_value, verdict
 

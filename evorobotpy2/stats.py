@@ -1,5 +1,6 @@
-"""The statistics of the results page, one way throughout: every test two-sided, one value
-per replication, and beside every p an effect size with its 95% interval.
+"""The project's statistics (the results page's, compare.py's and reproduce.py's), one way
+throughout: every test two-sided, one value per replication, and beside every p an effect
+size with its 95% interval.
 
 - :func:`rank_sum`: two conditions' replications, Wilcoxon rank-sum (Mann-Whitney U)
   test; effect: the Hodges-Lehmann shift (median of the n₁n₂ differences) with Lehmann's
