@@ -17,10 +17,13 @@ on the same environments, measured, saved and resumed like OpenAI-ES.
 - Checkpoints: ``checkpointS{seed}.zip`` between two rollouts (after an update), at the
   start and every ``saveeach`` minutes: the model with its optimiser, the replay buffer
   (TD3, SAC), the VecNormalize statistics, the random generators (python, numpy, torch),
-  the recorder and the evaluation schedule. ``--resume`` continues to the ini's budget.
-  The environments cannot be saved mid-episode, so a resumed run starts fresh episodes
-  (seeded from the seed and the step count): it is a faithful continuation, not a
-  bit-identical one. A run that is not interrupted gives the same files for one seed.
+  the recorder and the evaluation schedule, and the episodes in play where the
+  environments pickle whole (:func:`episodes_state`). ``--resume`` continues to the ini's
+  budget. A run that is not interrupted gives the same files for one seed; a resumed one
+  too where its episodes were kept (environments that say ``metadata["picklable"]``,
+  Slime Volley, in this process: ``-w 1``). Elsewhere (the physics engines' state is not
+  theirs to pickle; subprocesses) a resumed run starts fresh episodes, seeded from the
+  seed and the step count: a faithful continuation, not a bit-identical one.
 - stable-baselines3 and torch come with the ``rl`` extra (``pip install -e '.[rl]'``).
 
 This module is the registry's implementation of PPO, TD3 and SAC
@@ -110,6 +113,50 @@ def rl_env(
 
         env = ClipRewardEnv(EpisodicLifeEnv(env))
     return gym.wrappers.TimeLimit(env, config.policy.maxsteps)
+
+
+def _vec_layers(venv) -> tuple[Any, Any, Any]:
+    """(VecNormalize or None, VecMonitor, the vec env of the environments) of a training
+    venv as :meth:`RLRun._make_venv` builds it."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    norm = venv if isinstance(venv, VecNormalize) else None
+    monitor = venv.venv if norm is not None else venv
+    return norm, monitor, monitor.venv
+
+
+def episodes_state(venv) -> bytes | None:
+    """The episodes in play of a training venv, pickled: its environments (wrappers
+    included), the monitor's running episode returns and lengths and the running
+    discounted returns that normalise rewards. None unless every environment says that it
+    pickles whole (``metadata["picklable"]``: pure Python and numpy, no engine state
+    outside it) and lives in this process."""
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    norm, monitor, inner = _vec_layers(venv)
+    if not isinstance(inner, DummyVecEnv):
+        return None
+    if not all(env.unwrapped.metadata.get("picklable") for env in inner.envs):
+        return None
+    return pickle.dumps(
+        {
+            "envs": inner.envs,
+            "monitor": (monitor.episode_returns, monitor.episode_lengths, monitor.episode_count),
+            "returns": None if norm is None else norm.returns,
+        }
+    )
+
+
+def restore_episodes(venv, data: bytes) -> None:
+    """Put the episodes of :func:`episodes_state` back in ``venv`` (built alike)."""
+    state = pickle.loads(data)
+    norm, monitor, inner = _vec_layers(venv)
+    for env in inner.envs:
+        env.close()
+    inner.envs = state["envs"]
+    monitor.episode_returns, monitor.episode_lengths, monitor.episode_count = state["monitor"]
+    if norm is not None:
+        norm.returns = state["returns"]
 
 
 class RLAgent:
@@ -335,6 +382,9 @@ class RLRun:
             buf = io.BytesIO()
             model.save_replay_buffer(buf)
             parts["replay_buffer.pkl"] = buf.getvalue()
+        episodes = episodes_state(self.venv)
+        if episodes is not None:
+            parts["episodes.pkl"] = episodes
 
         def write(fh):
             with zipfile.ZipFile(fh, "w", zipfile.ZIP_STORED) as z:
@@ -362,8 +412,16 @@ class RLRun:
             stats = pickle.loads(parts["vecnormalize.pkl"])
             stats.set_venv(venv.venv)
             venv = self.venv = stats
+        # With the episodes kept, the model's last observation is theirs: no reset.
+        kept = "episodes.pkl" in parts
+        if kept:
+            restore_episodes(venv, parts["episodes.pkl"])
         model = model_class(self.name).load(
-            io.BytesIO(parts["model.zip"]), env=venv, device="cpu", print_system_info=False
+            io.BytesIO(parts["model.zip"]),
+            env=venv,
+            device="cpu",
+            print_system_info=False,
+            force_reset=not kept,
         )
         if "replay_buffer.pkl" in parts:
             model.load_replay_buffer(io.BytesIO(parts["replay_buffer.pkl"]))
@@ -372,6 +430,8 @@ class RLRun:
         self.recorder.load_state(state["recorder"])
         self.next_eval = int(state["next_eval"])
         _set_rng_state(pickle.loads(parts["rng.pkl"]))
+        if kept:
+            return
         # Environments restart their episodes, seeded from the seed and the step count.
         model._last_obs = None
         restart = np.random.SeedSequence([self.seed, model.num_timesteps]).generate_state(1)

@@ -313,10 +313,58 @@ def test_ppo_killed_and_resumed_continues_to_the_budget(write_ini, ppo_ini, es, 
     whole = read_stat(str(tmp_path / "whole" / "statS2.npy"))
     final = read_stat(str(out / "statS2.npy"))
     assert_continues(saved, final, whole, 12000)
-    # Not bit-identical (the environments restart their episodes), as documented.
+    # Not bit-identical: CartPole (gymnasium's) does not say that it pickles whole, so the
+    # environments restart their episodes, as documented.
     assert len(final) == len(whole)
     replay = es("-t", out / "bestgS2.zip")
     assert replay.returncode == 0 and "Average Fitness" in replay.stdout
+
+
+SLIME_PPO_INI = """
+[EXP]
+environment = SlimeVolley-v0
+algo = PPO
+
+[ALGO]
+maxmsteps = 0.006
+evaleach = 1024
+saveeach = 0.0005
+n_steps = 256
+batch_size = 64
+n_epochs = 2
+normalize = 1
+normalize_reward = 1
+
+[POLICY]
+pepisodes = 1
+maxsteps = 3000
+"""
+
+
+@pytest.mark.slow
+def test_a_resumed_slime_volley_ppo_run_writes_the_files_of_an_uninterrupted_one(
+    write_ini, es, tmp_path
+):
+    """Slime Volley pickles whole (``metadata["picklable"]``), so a checkpoint keeps its
+    episodes in play (about 600 steps each, across rollouts of 256) and a killed run
+    resumes them where they were: the same statistics and the same policy to the bit."""
+    ini = write_ini(SLIME_PPO_INI)
+    assert es("-f", ini, "-s", 2, "-o", tmp_path / "whole").returncode == 0
+    out = tmp_path / "killed"
+    kill_when(
+        [sys.executable, ES, "-f", str(ini), "-s", "2", "-o", str(out)],
+        lambda: records(out / "statS2.npy") >= 2,
+    )
+    with zipfile.ZipFile(out / "checkpointS2.zip") as z:
+        assert "episodes.pkl" in z.namelist()
+    steps, _ = checkpoint.recorded(str(out / "checkpointS2.zip"))
+    assert 0 < steps < 6000
+    resumed = es("-f", ini, "-s", 2, "-o", out, "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    for name in ("statS2.npy", "S2.fit"):
+        assert (out / name).read_bytes() == (tmp_path / "whole" / name).read_bytes(), name
+    for name in ("bestgS2.zip", "bestS2.zip"):
+        assert policy_parameters(out / name) == policy_parameters(tmp_path / "whole" / name)
 
 
 @pytest.mark.slow

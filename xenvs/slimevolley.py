@@ -51,6 +51,9 @@ are given from each agent's own point of view), so nothing depends on the side.
   "time"``). No key is one that gymnasium's wrappers or stable-baselines3 reserve.
 - Rendering: ``rgb_array`` (drawn with the package's pixel renderer, no display needed) and
   ``human`` (the same frames in a pygame window).
+- Pickling: the environment pickles whole in the middle of an episode (Python and numpy
+  state only, its generator included), and says so with ``metadata["picklable"]``: an RL
+  checkpoint keeps its episodes in play, so that a resumed run continues them exactly.
 - Versions: v0. (Before the serve pairing existed, ``SlimeVolleySymmetric-v0`` paired
   episodes only, and an episode cut by the time limit was not recorded for its pair. The
   ``reward`` and ``ending`` options and the ``evaluation`` reset option came later; their
@@ -143,7 +146,12 @@ class _Launcher:
 
 
 class SlimeVolleyEnv(gym.Env):
-    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50, "button_actions": True}
+    metadata = {
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 50,
+        "button_actions": True,
+        "picklable": True,
+    }
 
     def __init__(
         self,
@@ -164,8 +172,7 @@ class SlimeVolleyEnv(gym.Env):
         ):
             if value not in valid:
                 raise ValueError(f"{name} must be one of {', '.join(valid)}, got {value!r}")
-        sv = load_slimevolley()
-        self._sv = sv
+        sv = load_slimevolley()  # a module: not kept on the environment, which pickles
         self.render_mode = render_mode
         self.symmetric = symmetric
         self.pairing = pairing
@@ -218,7 +225,7 @@ class SlimeVolleyEnv(gym.Env):
         if terminated:
             self._games += 1
             if self._play_on:  # a new game in the same episode; observations hold no lives
-                game.agent_left.life = game.agent_right.life = self._sv.MAXLIVES
+                game.agent_left.life = game.agent_right.life = load_slimevolley().MAXLIVES
                 terminated = False
         if self.render_mode == "human":
             self._show()
@@ -243,7 +250,7 @@ class SlimeVolleyEnv(gym.Env):
         }
 
     def _frame(self) -> np.ndarray:
-        sv = self._sv
+        sv = load_slimevolley()
         pixel_mode = sv.PIXEL_MODE
         sv.PIXEL_MODE = True  # the package's numpy renderer; restored at once
         try:
