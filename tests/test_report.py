@@ -5,6 +5,7 @@ the collection from run folders, and bad input to its command line."""
 
 import csv
 import math
+import shutil
 import subprocess
 import sys
 
@@ -376,3 +377,29 @@ def test_steps_to_level_reads_the_first_record_at_the_level_and_censors_at_the_b
         ("OpenAI-ES v0", "2", 2_000_000.0, "0"),
         ("PPO v0", "1", 10000.0, "1"),
     ]
+
+
+def test_figure5_draws_the_ppo_controls_training_games_finished_or_still_training(
+    ppo_run, tmp_path
+):
+    """The PPO control's curve in figure 5 is its statS ``avgfit`` (the mean of its last
+    training games): from its finished run, or, while it trains, from the checkpoint the
+    archive keeps (steps so far over its budget)."""
+    from evorobotpy2.report import draw
+    from evorobotpy2.results import STAT_COLUMNS, read_stat
+
+    run, ini, _ = ppo_run
+    stat = read_stat(str(run / "statS1.npy"))
+    curves, state = draw.control_curves(str(run))
+    assert state == "" and len(curves) == 1
+    np.testing.assert_array_equal(curves[0][0], stat[:, 0])
+    np.testing.assert_array_equal(curves[0][1], stat[:, STAT_COLUMNS.index("avgfit")])
+    # Still training: the archive keeps only its checkpoint (the end of this run here).
+    kept = tmp_path / "archive" / "ppo" / "unfinished" / "S1"
+    kept.mkdir(parents=True)
+    shutil.copy(run / "checkpointS1.zip", kept)
+    shutil.copy(ini, kept.parent.parent / "ppo.ini")
+    curves, state = draw.control_curves(str(kept.parent.parent))
+    assert state == "training: 100%" and len(curves) == 1
+    np.testing.assert_array_equal(curves[0][1], stat[:, STAT_COLUMNS.index("avgfit")])
+    assert draw.control_curves(None) == ([], "")

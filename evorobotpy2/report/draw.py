@@ -147,11 +147,48 @@ def _finished(folder: str | None) -> str | None:
     return folder if folder is not None and stat_files(folder) else None
 
 
+# Figure 5's PPO control: the package's game, which is protocol 2's game-lives reading.
+CONTROL_FOLDER, CONTROL_READING = "slimevolley_ppo", "game_lives"
+GAME_NAMES = {
+    "standard game, standard": "standard game",
+    "symmetrical, standard": "symmetrical game",
+}
+
+
+def control_curves(folder: str | None) -> tuple[list[tuple[np.ndarray, np.ndarray]], str]:
+    """The PPO control's training-episode mean (statS ``avgfit``: its last 100 training
+    games' mean score) per replication, from its finished runs or else from the archive's
+    kept checkpoints, and how far they are ("" when finished)."""
+    if folder is None:
+        return [], ""
+    if stat_files(folder):
+        return load_curves(folder, "avgfit"), ""
+    from ..archive import Archive
+    from ..config import load_config
+    from ..results import STAT_COLUMNS
+
+    archive = Archive(os.path.dirname(os.path.abspath(folder)))
+    condition = os.path.basename(os.path.abspath(folder))
+    index = STAT_COLUMNS.index("avgfit")
+    curves, reached = [], []
+    for seed in archive.unfinished_seeds(condition):
+        steps, stat = archive.progress(condition, seed)
+        if len(stat):
+            curves.append((stat[:, 0], stat[:, index]))
+            reached.append(steps)
+    if not curves:
+        return [], ""
+    budget = load_config(archive.ini(condition)).maxsteps_budget
+    return curves, f"training: {min(1.0, min(reached) / budget):.0%}"
+
+
 def protocol2_figure5(find: Callable[[str], str | None], out: str) -> list[str]:
     """Figure 5 as the study draws it, for OpenAI-ES under protocol 2: standard OpenAI-ES's
     population mean during training (the training reward's units), one panel per game
-    (columns) and reading (rows), mean over replications with its 90% bootstrap interval.
-    Nothing is drawn until one reading has both games."""
+    (columns) and reading (rows), mean over replications with its 90% bootstrap interval;
+    in the standard game's game-lives panel (the package's game, the same units) the PPO
+    control's training-episode mean beside it. Nothing is drawn until one reading has both
+    games."""
     readings = [(r, s) for r, s, _ in READINGS if r != "game_time"]
     games = list(PROTOCOL2_LABELS[:2])  # standard OpenAI-ES on each game
     # A condition folder of the archive exists from its first kept checkpoint: a panel
@@ -163,13 +200,15 @@ def protocol2_figure5(find: Callable[[str], str | None], out: str) -> list[str]:
     }
     if not any(all(panels[(r, g)] for g, _ in games) for r, _ in readings):
         return []
+    control, control_state = control_curves(find(CONTROL_FOLDER))
     plt = pyplot()
     fig, axes = plt.subplots(len(readings), len(games), figsize=(10, 3.6 * len(readings)))
     for i, (reading, _) in enumerate(readings):
         for j, (label, _) in enumerate(games):
             ax = axes[i][j]
             folder = panels[(reading, label)]
-            ax.set_title(f"{label.split(',')[0]} game, trained under {reading}", fontsize="small")
+            title = f"{GAME_NAMES[label]}, trained under {reading.replace('_', '-')}"
+            ax.set_title(title, fontsize="small")
             ax.grid(alpha=0.3)
             if folder is None:
                 ax.text(0.5, 0.5, "not run", ha="center", transform=ax.transAxes)
@@ -179,11 +218,17 @@ def protocol2_figure5(find: Callable[[str], str | None], out: str) -> list[str]:
             mean, low, high = bootstrap_mean_ci(values, CONFIDENCE)
             line = ax.plot(grid, mean, label=f"standard OpenAI-ES (n={len(curves)})")[0]
             ax.fill_between(grid, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
+            if control and reading == CONTROL_READING and j == 0:
+                state = f", {control_state}" if control_state else ""
+                name = f"PPO, its training games (n={len(control)}{state})"
+                for k, (steps, values) in enumerate(control):
+                    ax.plot(steps, values, color="tab:orange", label=None if k else name)
             ax.set_xlabel("environment steps")
-            ax.set_ylabel("population mean (training units)")
-            ax.legend(fontsize="small")
+            ax.set_ylabel("mean fitness (training units)")
+            ax.legend(fontsize="x-small", loc="lower right" if i else "upper right")
     fig.suptitle(
-        "Protocol 2, figure 5: mean over replications, shaded: 90% bootstrap CI of the mean",
+        "Protocol 2, figure 5: OpenAI-ES, mean over replications, shaded: 90% bootstrap CI "
+        "of the mean; PPO: its replication",
         fontsize="small",
     )
     fig.tight_layout()

@@ -75,7 +75,8 @@ BLOCKS: dict[str, Callable[[str], str]] = {
     "protocol2_figure5": _picture(
         draw.PROTOCOL2_FIGURE5,
         "protocol 2, figure 5: standard OpenAI-ES's population mean during training, per game "
-        "and reading (mean over replications, shaded: 90% bootstrap interval)",
+        "and reading (mean over replications, shaded: 90% bootstrap interval), and the PPO "
+        "control's training games on the standard game (the package's game: game-lives)",
     ),
 }
 
