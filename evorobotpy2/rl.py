@@ -16,7 +16,8 @@ on the same environments, measured, saved and resumed like OpenAI-ES.
   of the last 100 episodes, mean absolute parameter), ``S{seed}.fit``.
 - Checkpoints: ``checkpointS{seed}.zip`` between two rollouts (after an update), at the
   start and every ``saveeach`` minutes: the model with its optimiser, the replay buffer
-  (TD3, SAC), the VecNormalize statistics, the random generators (python, numpy, torch),
+  (TD3, SAC), the VecNormalize statistics, the random generators (python, numpy, torch,
+  the action space's),
   the recorder and the evaluation schedule, and the episodes in play where the
   environments pickle whole (:func:`episodes_state`). ``--resume`` continues to the ini's
   budget. A run that is not interrupted gives the same files for one seed; a resumed one
@@ -221,22 +222,28 @@ def _action_noise(venv, a):
     return NormalActionNoise(np.zeros(n), a.action_noise_std * np.ones(n))
 
 
-def _rng_state() -> dict[str, Any]:
+def _rng_state(model) -> dict[str, Any]:
+    """Every generator training draws from: python's, numpy's and torch's, and the action
+    space's (TD3 and SAC sample it before ``learning_starts``)."""
     import torch
 
     return {
         "python": random.getstate(),
         "numpy": np.random.get_state(),
         "torch": torch.get_rng_state(),
+        "action_space": model.action_space.np_random.bit_generator.state,
     }
 
 
-def _set_rng_state(state: dict[str, Any]) -> None:
+def _set_rng_state(model, state: dict[str, Any]) -> None:
+    """Put back :func:`_rng_state` (after loading the model, which reseeds them all)."""
     import torch
 
     random.setstate(state["python"])
     np.random.set_state(state["numpy"])
     torch.set_rng_state(state["torch"])
+    if "action_space" in state:  # checkpoints before it was kept: reseeded at load
+        model.action_space.np_random.bit_generator.state = state["action_space"]
 
 
 class RLRun:
@@ -371,7 +378,7 @@ class RLRun:
         parts: dict[str, bytes] = {
             "meta.json": json.dumps(checkpoint.metadata(self.config, self.seed)).encode(),
             "state.json": json.dumps(state).encode(),
-            "rng.pkl": pickle.dumps(_rng_state()),
+            "rng.pkl": pickle.dumps(_rng_state(model)),
         }
         buf = io.BytesIO()
         model.save(buf)
@@ -429,7 +436,7 @@ class RLRun:
         self._attach_logger()
         self.recorder.load_state(state["recorder"])
         self.next_eval = int(state["next_eval"])
-        _set_rng_state(pickle.loads(parts["rng.pkl"]))
+        _set_rng_state(model, pickle.loads(parts["rng.pkl"]))
         if kept:
             return
         # Environments restart their episodes, seeded from the seed and the step count.

@@ -380,6 +380,7 @@ def test_td3_resumes_with_its_replay_buffer(write_ini, tmp_path):
             sample_fitness=0.0, postevaluation=0.0, bestsam=0.0, avgfit=0.0, weightsize=0.0
         )
         first.save_checkpoint()
+        following = first.model.action_space.sample()
         stored = first.model.replay_buffer.size()
         observations = first.model.replay_buffer.observations[:stored].copy()
     finally:
@@ -388,6 +389,9 @@ def test_td3_resumes_with_its_replay_buffer(write_ini, tmp_path):
     second = rl_run(config, tmp_path)
     try:
         second.resume()
+        # The action space's generator (random actions before learning_starts) goes on
+        # where it was, not where loading the model reseeded it.
+        assert second.model.action_space.sample() == pytest.approx(following)
         buffer = second.model.replay_buffer
         assert buffer.size() == stored
         np.testing.assert_array_equal(buffer.observations[:stored], observations)
