@@ -17,9 +17,8 @@ on the same environments, measured, saved and resumed like OpenAI-ES.
 - Checkpoints: ``checkpointS{seed}.zip`` between two rollouts (after an update), at the
   start and every ``saveeach`` minutes: the model with its optimiser, the replay buffer
   (TD3, SAC), the VecNormalize statistics, the random generators (python, numpy, torch,
-  the action space's),
-  the recorder and the evaluation schedule, and the episodes in play where the
-  environments pickle whole (:func:`episodes_state`). ``--resume`` continues to the ini's
+  the action space's), the recorder and the evaluation schedule, and the episodes in play
+  where the environments pickle whole (:func:`episodes_state`). ``--resume`` continues to the ini's
   budget. A run that is not interrupted gives the same files for one seed; a resumed one
   too where its episodes were kept (environments that say ``metadata["picklable"]``,
   Slime Volley, in this process: ``-w 1``). Elsewhere (the physics engines' state is not
