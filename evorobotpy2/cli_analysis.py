@@ -415,14 +415,24 @@ def reproduce_main(argv: Sequence[str] | None = None) -> int:
 
 def _reproduce_list(names: Sequence[str]) -> int:
     from . import experiments as ex
+    from .archive import Archive, checkout_root
 
+    root = checkout_root()
+    archive = Archive(root) if root else None
     for name in names or list(ex.EXPERIMENTS):
         e = ex.EXPERIMENTS[name]
         the_plan = ex.plan(ex.Request((name,)), write=False)
         print(f"{e.name}: {e.title}")
+        held = ""
+        if archive is not None:
+            count, left = the_plan.archived(archive)
+            held = (
+                f"; the archive ({root}) holds {count} of {len(the_plan.jobs)}, about "
+                f"{left:.1f} CPU-hours left"
+            )
         print(
             f"  {len(the_plan.folders)} conditions x {e.replications} replications, "
-            f"compares {e.column}; about {the_plan.cpu_hours():.1f} CPU-hours on one core"
+            f"compares {e.column}; about {the_plan.cpu_hours():.1f} CPU-hours on one core" + held
         )
         for panel, conditions in e.panels.items():
             items = []

@@ -292,6 +292,20 @@ class Plan:
     def cpu_hours(self) -> float:
         return sum(j.budget / steps_per_second(j.config) / 3600.0 for j in self.jobs)
 
+    def archived(self, archive: Archive) -> tuple[int, float]:
+        """(how many of the jobs ``archive`` holds finished, the CPU-hours of the rest: a
+        replication whose checkpoint it keeps counts only the steps still to do)."""
+        held, left = 0, 0.0
+        for j in self.jobs:
+            if archive.holds(j.config, j.condition.name, j.seed):
+                held += 1
+                continue
+            done = 0
+            if j.seed in archive.unfinished_seeds(j.condition.name):
+                done = min(j.budget, archive.progress(j.condition.name, j.seed)[0])
+            left += (j.budget - done) / steps_per_second(j.config) / 3600.0
+        return held, left
+
     def left(self) -> list[Job]:
         return [j for j in self.jobs if not j.done]
 

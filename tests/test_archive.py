@@ -78,6 +78,17 @@ def test_each_replication_is_stored_as_it_finishes(archived):
     ]
 
 
+def test_the_plan_counts_what_the_archive_holds_and_the_cpu_hours_left(archived, tiny):
+    """What reproduce.py list says of a figure: the replications the archive holds, and the
+    CPU-hours of the others (here seed 3, not trained)."""
+    root, _, _ = archived
+    the_plan = ex.plan(ex.Request(("tiny",), seeds=(1, 2, 3)), write=False)
+    held, left = the_plan.archived(ar.Archive(str(root)))
+    (third,) = [j for j in the_plan.jobs if j.seed == 3]
+    assert held == 2
+    assert left == pytest.approx(third.budget / figures.steps_per_second(third.config) / 3600)
+
+
 def test_a_later_reproduction_trains_nothing_and_draws_from_the_archive(archived, tiny, tmp_path):
     root, _, _ = archived
     lines = []
@@ -304,6 +315,12 @@ def test_an_unfinished_replication_resumes_on_another_machine_from_the_archive(
     kept = root / "cartpole" / "unfinished" / "S1"
     assert sorted(p.name for p in kept.iterdir()) == ["bestgS1.npy", "checkpointS1.npz"]
     assert not job.archived
+    # reproduce.py list: none held, and what is left is the steps the checkpoint has not done.
+    held, left = ex.plan(request, write=False).archived(ar.Archive(str(root)))
+    steps, _ = ar.Archive(str(root)).progress("cartpole", 1)
+    assert held == 0 and 0 < steps < job.budget
+    full = job.budget / figures.steps_per_second(job.config) / 3600
+    assert left == pytest.approx(full * (job.budget - steps) / job.budget)
     _report_the_unfinished_replication(monkeypatch, root, tmp_path)
     # Another machine: a fresh work folder; the plan puts the checkpoint there, it resumes.
     elsewhere = ex.Request(("tinylong",), str(tmp_path / "machine2"), archive=str(root))
