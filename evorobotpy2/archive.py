@@ -8,6 +8,9 @@ replay, film or audit the agent behind a number of docs/results.md.
 - per replication ``seed``: ``bestgS{seed}`` and ``bestS{seed}`` (``.npy`` genotypes, or
   ``.zip`` models with their ``_vecnormalize.pkl``), ``statS{seed}.npy``, ``S{seed}.fit``,
   and, for OpenAI-ES, ``initS{seed}.npy`` (the network before training);
+  ``provenanceS{seed}.json`` (:mod:`evorobotpy2.provenance`: the code's commit, the
+  machine, the packages' versions and the throughput of the run that finished it; metadata
+  that no number is computed from; replications stored before it have none);
 - ``posteval_e{K}.csv`` (and ``posteval_init_e{K}.csv``): the post-evaluation rows of its
   agents (of its initial networks), K episodes each, sorted by seed and episode, exactly as
   the pipeline computes them (:func:`evorobotpy2.analysis.postevaluate`).
@@ -48,10 +51,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import provenance
 from .config import Config, load_config
 from .errors import EvorobotError, InputError
 from .files import FolderLock, save_text, write_atomic
+from .launch import PACKAGE_PARENT
 from .results import read_stat
+from .runlog import progress_path
 
 # A replication's agent files larger than this are not archived (RL models of large
 # networks, Atari's convolutional genotypes): the archive stays a few MB per condition.
@@ -67,6 +73,7 @@ STORE_WAIT_SECONDS = 600.0
 POSTEVAL = "posteval_e{}.csv"
 LEFT_OUT = "left_out.txt"  # the agent files not archived for their size, one per line
 POSTEVAL_INIT = "posteval_init_e{}.csv"
+PROVENANCE = "provenanceS{}.json"
 
 
 def checkout_root() -> str | None:
@@ -354,6 +361,9 @@ class Archive:
         if os.path.exists(initial):
             for k in initial_episodes:
                 add_rows(os.path.join(folder, POSTEVAL_INIT.format(k)), condition, ini, initial, k)
+        progress = progress_path(config.run_paths(run_folder, seed))
+        record = provenance.record(PACKAGE_PARENT, progress)
+        save_text(os.path.join(folder, PROVENANCE.format(seed)), record)
         _copy(os.path.join(run_folder, names[-1]), os.path.join(folder, names[-1]))
 
 

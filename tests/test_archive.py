@@ -8,6 +8,7 @@ is the real one (real es.py processes, real files)."""
 
 import contextlib
 import csv
+import json
 import os
 import signal
 import subprocess
@@ -65,7 +66,18 @@ def test_each_replication_is_stored_as_it_finishes(archived):
     )
     names = {p.name for p in folder.iterdir()} - {".archive.lock"}
     per_seed = {f"{p}{s}.npy" for p in ("bestgS", "bestS", "initS", "statS") for s in (1, 2)}
-    assert names == per_seed | {"S1.fit", "S2.fit", "cartpole.ini", "posteval_e3.csv"}
+    per_seed |= {"S1.fit", "S2.fit", "provenanceS1.json", "provenanceS2.json"}
+    assert names == per_seed | {"cartpole.ini", "posteval_e3.csv"}
+    # Where and how fast: the run's own log gives the throughput, git the code's commit.
+    made = json.loads((folder / "provenanceS2.json").read_text())
+    progress = list(csv.DictReader((work / "cartpole" / "progressS2.csv").open()))
+    span = float(progress[-1]["time"]) - float(progress[0]["time"])
+    trained = int(progress[-1]["steps"]) - int(progress[0]["steps"])
+    assert made["training"]["steps_per_second"] == pytest.approx(trained / span, rel=1e-3)
+    assert made["training"]["to_steps"] == int(progress[-1]["steps"])
+    head = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True)
+    assert made["code"].startswith(head.stdout.strip() or "unknown")
+    assert made["machine"]["cores"] == os.cpu_count() and "numpy" in made["packages"]
     # The ini as it ran, the files as the run wrote them, no checkpoints or logs.
     assert (folder / "cartpole.ini").read_bytes() == (
         work / "cartpole" / "cartpole.ini"
