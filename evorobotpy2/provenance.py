@@ -34,27 +34,24 @@ PACKAGES = (
 CODE_PATHS = ("evorobotpy2", "xenvs", "bin", "ini", "setup.py")
 
 
+def _git(checkout: str, *args: str) -> str:
+    return subprocess.run(
+        ["git", "-C", checkout, *args], capture_output=True, text=True, check=True, timeout=30
+    ).stdout.strip()
+
+
 def code_version(checkout: str) -> str:
     """The checkout's commit, with ``+changes`` when the code there differs from it;
-    ``unknown`` outside a git checkout."""
+    ``unknown`` unless ``checkout`` is the top of a git checkout (an installed package's
+    folder may lie inside some other repository)."""
     try:
-        commit = subprocess.run(
-            ["git", "-C", checkout, "rev-parse", "HEAD"],
-            capture_output=True,
-            text=True,
-            check=True,
-            timeout=30,
-        ).stdout.strip()
-        changes = subprocess.run(
-            ["git", "-C", checkout, "status", "--porcelain", "--", *CODE_PATHS],
-            capture_output=True,
-            text=True,
-            check=True,
-            timeout=30,
-        ).stdout.strip()
+        top = _git(checkout, "rev-parse", "--show-toplevel")
+        if os.path.realpath(top) != os.path.realpath(checkout):
+            return "unknown"
+        changes = _git(checkout, "status", "--porcelain", "--", *CODE_PATHS)
+        return _git(checkout, "rev-parse", "HEAD") + ("+changes" if changes else "")
     except (OSError, subprocess.SubprocessError):
         return "unknown"
-    return commit + ("+changes" if changes else "")
 
 
 def cpu_model() -> str:
