@@ -280,10 +280,12 @@ STEPS_PER_SECOND = {
     # A whole 2 M-step Hopper run of the study's setting, two runs side by side on the two
     # cores (hopper_v5_ppo and hopper_v0_ppo seed 1, December 2026): 46.5 minutes, 717 steps/s.
     ("PPO", "HopperBulletEnv"): 717,
-    # Slime Volley, slimevolley_ppo seed 1's first 1.5 M steps beside a PPO Hopper run (AMD
-    # EPYC, December 2026): 460 steps/s (the 256-unit networks' gradient steps dominate).
-    ("PPO", "SlimeVolley"): 460,
-    ("PPO", "SlimeVolleySymmetric"): 460,
+    # Slime Volley, slimevolley_ppo seed 1 from 3.95 M to 5.55 M steps, its one process on
+    # one core of the AMD EPYC machine beside light work (18 December 2026, its live log):
+    # 614 steps/s (the 256-unit networks' gradient steps are 60% of it). Its first 1.5 M
+    # steps, beside a PPO Hopper run, went at 460.
+    ("PPO", "SlimeVolley"): 614,
+    ("PPO", "SlimeVolleySymmetric"): 614,
     # RL on Hopper, bench_costs.py of 2026-12-15 with speedups = 1, from CPU seconds (the
     # machine was shared: CPU time is what one idle core would take): PPO 1,168 s, TD3
     # 8,610 s, SAC 13,046 s per million steps (docs/performance.md).
