@@ -458,6 +458,7 @@ def test_an_rl_replication_is_archived_with_its_model_and_audited(monkeypatch, t
         "bestgS1_vecnormalize.pkl",
         "posteval_e2.csv",
         "ppo.ini",
+        "provenanceS1.json",
         "statS1.npy",
     ]
     assert ar.verify(str(root), echo=lambda _: None) == []
