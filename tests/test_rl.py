@@ -284,6 +284,18 @@ def records(path):
         return 0
 
 
+def whole_and_killed(ini, es, tmp_path, records_at_the_kill):
+    """Seed 2 of ``ini`` trained whole in ``tmp_path/whole``, and in ``tmp_path/killed``
+    SIGKILLed once its statS has that many records; returns the killed run's folder."""
+    assert es("-f", ini, "-s", 2, "-o", tmp_path / "whole").returncode == 0
+    out = tmp_path / "killed"
+    kill_when(
+        [sys.executable, ES, "-f", str(ini), "-s", "2", "-o", str(out)],
+        lambda: records(out / "statS2.npy") >= records_at_the_kill,
+    )
+    return out
+
+
 def assert_continues(saved, resumed, whole, budget):
     """The resumed statS starts with the rows of the checkpoint, which the uninterrupted
     run wrote too, and reaches the budget with steps that only grow."""
@@ -299,12 +311,7 @@ def assert_continues(saved, resumed, whole, budget):
 def test_ppo_killed_and_resumed_continues_to_the_budget(write_ini, ppo_ini, es, tmp_path):
     text = ppo_ini(0.012).replace("evaleach = 5000", "evaleach = 1024\nsaveeach = 0.0005")
     ini = write_ini(text)
-    assert es("-f", ini, "-s", 2, "-o", tmp_path / "whole").returncode == 0
-    out = tmp_path / "killed"
-    kill_when(
-        [sys.executable, ES, "-f", str(ini), "-s", "2", "-o", str(out)],
-        lambda: records(out / "statS2.npy") >= 3,
-    )
+    out = whole_and_killed(ini, es, tmp_path, records_at_the_kill=3)
     # The statS rows the checkpoint holds: what a resumed run continues from.
     steps, saved = checkpoint.recorded(str(out / "checkpointS2.zip"))
     assert steps == saved[-1, 0]
@@ -349,12 +356,7 @@ def test_a_resumed_slime_volley_ppo_run_writes_the_files_of_an_uninterrupted_one
     episodes in play (about 600 steps each, across rollouts of 256) and a killed run
     resumes them where they were: the same statistics and the same policy to the bit."""
     ini = write_ini(SLIME_PPO_INI)
-    assert es("-f", ini, "-s", 2, "-o", tmp_path / "whole").returncode == 0
-    out = tmp_path / "killed"
-    kill_when(
-        [sys.executable, ES, "-f", str(ini), "-s", "2", "-o", str(out)],
-        lambda: records(out / "statS2.npy") >= 2,
-    )
+    out = whole_and_killed(ini, es, tmp_path, records_at_the_kill=2)
     with zipfile.ZipFile(out / "checkpointS2.zip") as z:
         assert "episodes.pkl" in z.namelist()
     steps, _ = checkpoint.recorded(str(out / "checkpointS2.zip"))
