@@ -147,16 +147,23 @@ def episodes_state(venv) -> bytes | None:
     )
 
 
-def restore_episodes(venv, data: bytes) -> None:
-    """Put the episodes of :func:`episodes_state` back in ``venv`` (built alike)."""
-    state = pickle.loads(data)
+def restore_episodes(venv, data: bytes) -> bool:
+    """Put the episodes of :func:`episodes_state` back in ``venv``; False (nothing done)
+    when its environments are not in this process (a run checkpointed with ``-w 1``
+    resumed with ``-w n_envs``: fresh episodes then)."""
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
     norm, monitor, inner = _vec_layers(venv)
+    if not isinstance(inner, DummyVecEnv):
+        return False
+    state = pickle.loads(data)
     for env in inner.envs:
         env.close()
     inner.envs = state["envs"]
     monitor.episode_returns, monitor.episode_lengths, monitor.episode_count = state["monitor"]
     if norm is not None:
         norm.returns = state["returns"]
+    return True
 
 
 class RLAgent:
@@ -419,9 +426,7 @@ class RLRun:
             stats.set_venv(venv.venv)
             venv = self.venv = stats
         # With the episodes kept, the model's last observation is theirs: no reset.
-        kept = "episodes.pkl" in parts
-        if kept:
-            restore_episodes(venv, parts["episodes.pkl"])
+        kept = "episodes.pkl" in parts and restore_episodes(venv, parts["episodes.pkl"])
         model = model_class(self.name).load(
             io.BytesIO(parts["model.zip"]),
             env=venv,

@@ -369,6 +369,31 @@ def test_a_resumed_slime_volley_ppo_run_writes_the_files_of_an_uninterrupted_one
         assert policy_parameters(out / name) == policy_parameters(tmp_path / "whole" / name)
 
 
+def test_kept_episodes_are_not_restored_into_environments_in_subprocesses(write_ini, tmp_path):
+    """A Slime Volley checkpoint taken with its environments in the process (``-w 1``)
+    keeps them; resumed with ``-w n_envs`` (subprocesses) they cannot go back, and the run
+    starts fresh episodes as other environments do."""
+    from evorobotpy2 import rl
+
+    config = load_config(write_ini(SLIME_PPO_INI.replace("[ALGO]", "[ALGO]\nn_envs = 2")))
+    first = rl_run(config, tmp_path)
+    try:
+        first.model.learn(total_timesteps=512)
+        first.save_checkpoint()
+    finally:
+        first.close()
+    with zipfile.ZipFile(tmp_path / "checkpointS1.zip") as z:
+        assert "episodes.pkl" in z.namelist()
+    processes = rl.EnvProcesses(subprocesses=True, count=2)
+    second = rl.RLRun(config, 1, str(tmp_path), processes, None)
+    try:
+        second.resume()
+        assert second.model._last_obs is None  # reset at the first rollout
+        assert second.model.num_timesteps == 512
+    finally:
+        second.close()
+
+
 @pytest.mark.slow
 def test_td3_resumes_with_its_replay_buffer(write_ini, tmp_path):
     from evorobotpy2 import rl
