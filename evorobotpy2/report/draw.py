@@ -29,7 +29,8 @@ from .datasets import DATASETS, PROTOCOL2_LABELS, READINGS, Dataset
 
 CURVE_CAPTIONS = {
     "bestgfit": "best post-evaluated fitness so far during training",
-    "avgfit": "population mean fitness during training (the training reward's units)",
+    "avgfit": "mean fitness during training (OpenAI-ES: its population's; PPO: its last 100 "
+    "training episodes'; in the training reward's units)",
 }
 CONFIDENCE = 0.9
 
