@@ -269,7 +269,7 @@ def slime_control() -> Measure:
             f"{RANDOM_SLIME_SCORE} for slimevolleygym's random policy",
             "difference",
             scores[0] > RANDOM_SLIME_SCORE,
-            "none (n = 1)",
+            "none: one replication",
             str(len(scores)),
             None,
             smallest_p=1.0,

@@ -25,6 +25,8 @@ def markdown(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
 
 
 def _seeds(seeds: Sequence[int]) -> str:
+    if len(seeds) == 1:
+        return str(seeds[0])
     if list(seeds) == list(range(seeds[0], seeds[-1] + 1)):
         return f"{seeds[0]}-{seeds[-1]}"
     return ",".join(map(str, seeds))
