@@ -183,6 +183,12 @@ class Recorder:
             self.progress(self.line())
         return improved
 
+    def measure_rate_from(self, steps: int) -> None:
+        """Count the steps/s from ``steps`` and now (an RL checkpoint is taken between
+        records: its model has trained past the last record's steps)."""
+        self._start = time.monotonic()
+        self._steps_at_start = steps
+
     def rate(self) -> float:
         """Environment steps per second of this process's part of the run."""
         elapsed = time.monotonic() - self._start

@@ -439,6 +439,7 @@ class RLRun:
         self.model = self.eval_agent.model = model
         self._attach_logger()
         self.recorder.load_state(state["recorder"])
+        self.recorder.measure_rate_from(model.num_timesteps)
         self.next_eval = int(state["next_eval"])
         _set_rng_state(model, pickle.loads(parts["rng.pkl"]))
         if kept:

@@ -9,8 +9,9 @@ Invariants:
 
 - A row is flushed to disk when its record is made; the CSV is the run's own log, not one of
   evorobotpy2's output files, and is not archived.
-- A resumed run keeps the rows up to its checkpoint and appends from there (the file is
-  rewritten whole, atomically, once at the resume): no record appears twice. Its
+- A resumed run keeps the rows of the records up to its checkpoint (by generation number:
+  the log may begin later than record 1) and appends from there (the file is rewritten
+  whole, atomically, once at the resume): no record appears twice. Its
   TensorBoard events after the checkpoint's step are purged in the same way
   (tensorboardX's ``purge_step``).
 - The events are written by tensorboardX (the ``tensorboard`` extra), the smallest
@@ -115,7 +116,10 @@ class RunLog:
         purge = None
         if self._resumed_at is not None:
             records, steps = self._resumed_at
-            kept = _read(path)[:records]
+            # By generation, not position: a log may begin after record 1 (a checkpoint
+            # restored from the archive, which keeps no live log), and the rows after the
+            # checkpoint belong to the abandoned continuation.
+            kept = [r for r in _read(path) if int(r["generation"]) <= records]
             self._seconds_before = float(kept[-1]["time"]) if kept else 0.0
             _write(path, kept)
             purge = steps + 1

@@ -106,3 +106,31 @@ def test_ppo_writes_its_scalars_and_sb3s_into_one_run(write_ini, ppo_ini, es, tm
     assert {"rollout/ep_rew_mean", "train/loss"} <= tags  # stable-baselines3's own
     stat = read_stat(str(tmp_path / "ppo" / "statS1.npy"))
     assert [e.step for e in events.Scalars("eval/mean_reward")] == stat[:, 0].astype(int).tolist()
+
+
+def test_a_resume_drops_the_rows_after_its_checkpoint_when_the_log_starts_late(tmp_path):
+    """A checkpoint restored from the archive resumes in a folder whose live log starts at
+    a later record (the archive keeps no live log): the rows after the checkpoint go."""
+    from evorobotpy2.files import RunPaths
+    from evorobotpy2.runlog import RunLog
+
+    paths = RunPaths(str(tmp_path), 1)
+    first = RunLog(paths)
+    stat = (1.0, 1.0, 1.0, 1.0, 0.1)
+    for generation in range(61, 66):  # this folder's part of the run began at record 61
+        first.write(
+            generation=generation,
+            steps=generation * 100,
+            stat=stat,
+            postevaluation=1.0,
+            steps_per_s=10.0,
+        )
+    first.close()
+    resumed = RunLog(paths)
+    resumed.resume(63, 6300)  # its checkpoint was taken after record 63
+    resumed.write(generation=64, steps=6400, stat=stat, postevaluation=2.0, steps_per_s=10.0)
+    resumed.close()
+    got = rows(tmp_path / "progressS1.csv")
+    assert [int(r["generation"]) for r in got] == [61, 62, 63, 64]
+    seconds = [float(r["time"]) for r in got]
+    assert seconds == sorted(seconds)  # the resumed part continues the kept part's clock
