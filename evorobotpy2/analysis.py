@@ -465,8 +465,11 @@ def plot_curves(
         ax.fill_between(grid, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
     ax.set_xlabel("environment steps")
     ax.set_ylabel(ylabel)
+    single = all(len(curves) <= 1 for curves in conditions.values())
     ax.set_title(
-        f"mean over replications, shaded: {confidence:.0%} bootstrap CI of the mean",
+        "one replication per condition (no interval)"
+        if single
+        else f"mean over replications, shaded: {confidence:.0%} bootstrap CI of the mean",
         fontsize="small",
     )
     ax.legend()

@@ -15,7 +15,7 @@ from scipy import stats as scipy_stats
 
 from evorobotpy2 import stats
 from evorobotpy2.errors import InputError
-from evorobotpy2.report import claims, measures, page, protocol2
+from evorobotpy2.report import claims, measures, page, protocol2, tables
 from evorobotpy2.report.collect import collect
 from evorobotpy2.report.draw import markdown_pictures
 from evorobotpy2.report.verdicts import Measurement, behaviour, verdict
@@ -293,9 +293,15 @@ def test_collect_draws_each_datasets_pictures_from_run_folders(two_conditions, t
         for kind in (f"box_{column}", "curves")
     ]
     assert str(tmp_path / "data" / "figure2_hopper_posteval.csv") in written
-    shown = markdown_pictures(str(tmp_path / "figures"), "figure2_hopper")
+    replications = tables.most_replications(str(tmp_path / "data"), "figure2_hopper")
+    assert replications == 3
+    shown = markdown_pictures(str(tmp_path / "figures"), "figure2_hopper", replications)
     assert shown.splitlines()[0].startswith("![figure2_hopper: best post-evaluated fitness")
+    assert "(mean over replications, shaded: 90% bootstrap interval)" in shown.splitlines()[0]
     assert shown.splitlines()[1].endswith("(figures/figure2_hopper_box_fitness.png)")
+    # One replication per condition: its curve is that run, and the caption says so.
+    single = markdown_pictures(str(tmp_path / "figures"), "figure2_hopper", 1)
+    assert "(one replication)" in single.splitlines()[0]
     # The archive-only measure re-evaluated both conditions' agents with the noise swapped.
     rows = analysis.read_csv(str(tmp_path / "data" / "robustness_posteval.csv"))
     assert {r["condition"] for r in rows} == {

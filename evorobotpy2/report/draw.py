@@ -60,14 +60,17 @@ def draw(
     return paths
 
 
-def markdown_pictures(figures: str, name: str) -> str:
-    """The Markdown images of dataset ``name`` that ``figures`` holds."""
+def markdown_pictures(figures: str, name: str, replications: int) -> str:
+    """The Markdown images of dataset ``name`` that ``figures`` holds; ``replications``:
+    the most any of its conditions has (one: its curves are single runs)."""
     ds = DATASETS[name]
-    captions = [
-        f"{name}: {CURVE_CAPTIONS.get(c, c)} (mean over replications, shaded: 90% bootstrap "
-        "interval)"
-        for c in ds.curves
-    ] + [f"{name}: post-evaluated {ds.column}, one value per replication"]
+    spread = (
+        "one replication"
+        if replications <= 1
+        else "mean over replications, shaded: 90% bootstrap interval"
+    )
+    captions = [f"{name}: {CURVE_CAPTIONS.get(c, c)} ({spread})" for c in ds.curves]
+    captions.append(f"{name}: post-evaluated {ds.column}, one value per replication")
     shown = [
         f"![{caption}](figures/{file})"
         for file, caption in zip(figure_names(name, ds), captions, strict=True)

@@ -85,7 +85,9 @@ def _register() -> None:
     for name, ds in DATASETS.items():
         BLOCKS[f"{name}_summary"] = lambda d, n=name, u=ds.unit: tables.summary(d, n, u)
         BLOCKS[f"{name}_tests"] = lambda d, n=name: tables.pairwise(d, n)
-        BLOCKS[f"{name}_pictures"] = lambda d, n=name: draw.markdown_pictures(_figures_folder(d), n)
+        BLOCKS[f"{name}_pictures"] = lambda d, n=name: draw.markdown_pictures(
+            _figures_folder(d), n, tables.most_replications(d, n)
+        )
         BLOCKS[f"{name}_unfinished"] = lambda d, n=name: tables.unfinished(d, n)
         if ds.column == "distance":
             BLOCKS[f"{name}_behaviour"] = lambda d, n=name: tables.behaviours(d, n)

@@ -32,6 +32,15 @@ def _seeds(seeds: Sequence[int]) -> str:
     return ",".join(map(str, seeds))
 
 
+def most_replications(data: str, name: str) -> int:
+    """The most replications any condition of dataset ``name`` has in ``data``."""
+    rows = read_csv(os.path.join(data, f"{name}_posteval.csv"))
+    seeds: dict[str, set[str]] = {}
+    for r in rows:
+        seeds.setdefault(r["condition"], set()).add(r["seed"])
+    return max((len(s) for s in seeds.values()), default=0)
+
+
 def summary(data: str, name: str, unit: str = "") -> str:
     """Per condition: n, median, IQR, mean and every replication's value (seed order)."""
     ds = DATASETS[name]
