@@ -30,7 +30,10 @@ Invariants: every replication runs as a command of its own (``python -m evorobot
 ...``), the same command a lone run, ``--print-commands`` or a SLURM task gets, so it writes
 the files a lone run would; re-running skips finished replications, resumes interrupted
 ones from their checkpoints (``--continue``) and post-evaluates only the agents missing
-from the CSVs.
+from the CSVs. A plan's replications go seed by seed (seed 1 of every condition, in the
+figures' order, then seed 2, ...), here, in ``--print-commands`` and in a SLURM array: a
+reproduction stopped part-way leaves its conditions with about as many replications each,
+so that what it compares is balanced.
 """
 
 from __future__ import annotations
@@ -365,6 +368,7 @@ def plan(request: Request, write: bool = True) -> Plan:
                 if kept and not job.done:  # another machine's unfinished run resumes here
                     kept.restore_unfinished(config, c.name, folder, seed)
                 jobs.append(job)
+    jobs.sort(key=lambda j: j.seed)  # stable: within a seed, the figures' order
     if archive is not None:
         kept_jobs = [j for j in jobs if j.archive is not None]
         if kept_jobs:

@@ -8,6 +8,7 @@ import dataclasses
 import importlib.util
 import math
 import os
+import re
 import subprocess
 import sys
 import venv
@@ -249,7 +250,11 @@ def test_print_commands_give_every_replication_and_the_analysis(run_bin, tmp_pat
     assert len(lines) == 2 * 3 + 1
     assert all(x.startswith("python -m evorobotpy2 es -f /") for x in lines[:-1])
     assert all(x.endswith("--continue") for x in lines[:-1])
-    es, ppo = lines[:3], lines[3:6]
+    # Seed by seed across the conditions: stopped part-way, both sides have as many.
+    seeds = [int(re.search(r" -s (\d+) ", x).group(1)) for x in lines[:-1]]
+    assert seeds == [1, 1, 2, 2, 3, 3]
+    es, ppo = lines[0:6:2], lines[1:6:2]
+    assert all("/hopper_v5/" in x for x in es) and all("/hopper_v5_ppo/" in x for x in ppo)
     assert all(" -w 4 " in x for x in es)
     assert all(" -w 2 " in x for x in ppo)  # the smoke budget's n_envs = 2, in processes
     assert lines[-1].startswith("python -m evorobotpy2 reproduce figure3 -o /")
