@@ -32,6 +32,12 @@ def _seeds(seeds: Sequence[int]) -> str:
     return ",".join(map(str, seeds))
 
 
+def _listed(x: float) -> str:
+    """A replication's value in a comma-separated list: the median column's digits, no
+    thousands separator."""
+    return number(x).replace(",", "")
+
+
 def most_replications(data: str, name: str) -> int:
     """The most replications any condition of dataset ``name`` has in ``data``."""
     rows = read_csv(os.path.join(data, f"{name}_posteval.csv"))
@@ -52,7 +58,7 @@ def summary(data: str, name: str, unit: str = "") -> str:
     for c, values in groups.items():
         d = describe(values)
         seeds = sorted({int(r["seed"]) for r in rows if r["condition"] == c})
-        each = ", ".join(f"{v:.1f}" for v in values)
+        each = ", ".join(_listed(v) for v in values)
         out.append(
             [
                 c,
@@ -103,7 +109,7 @@ def behaviours(data: str, name: str) -> str:
             f"{k} {kinds.count(k)}" for k in ("moves", "stands", "falls") if kinds.count(k)
         )
         moves = measures.share_text(stats.share(kinds.count("moves"), len(kinds)))
-        each = "; ".join(f"{s}: {d:.1f}, {n:.0f} steps" for s, d, n in values)
+        each = "; ".join(f"{s}: {_listed(d)}, {n:.0f} steps" for s, d, n in values)
         out.append([c, len(values), found, moves, each])
     header = ["condition", "n", "behaviour", "moves [95% Wilson]", "per replication"]
     return markdown(header, out)
