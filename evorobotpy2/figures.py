@@ -262,11 +262,12 @@ STEPS_PER_SECOND = {
     ("OpenAI-ES", "HopperBulletEnv"): 9170,
     ("OpenAI-ES", "Walker2DBulletEnv"): 5470,
     ("OpenAI-ES", "HumanoidBulletEnv"): 2540,
-    # BipedalWalkerHardcore-v5, the study's setting (10 episodes of up to 2,000 steps per
-    # evaluation), its first 300,000 steps beside two Slime Volley runs on the AMD EPYC
-    # machine (December 2026), from CPU seconds: 2,860 steps/s (104.9 s; 2,293 by the wall
-    # clock); the 6,720 it replaces had no measurement on record.
-    ("OpenAI-ES", "BipedalWalkerHardcore"): 2860,
+    # BipedalWalkerHardcore, the study's setting (10 episodes of up to 2,000 steps per
+    # evaluation): whole 10 M-step runs, bipedal_hardcore_v3 and _v5 seed 1 side by side on
+    # the two cores of the AMD EPYC machine (18 December 2026; their provenance files,
+    # `bench/archive_throughput.py`): 3,704 and 3,588 steps/s, 45-47 minutes a replication.
+    # The 2,860 it replaces was the first 300,000 steps only, beside two Slime Volley runs.
+    ("OpenAI-ES", "BipedalWalkerHardcore"): 3650,
     # Slime Volley: whole 10 M-step runs of the study's setting (the baseline opponent's
     # network runs every step), protocol 2's first replications, two side by side on the AMD
     # EPYC machine (December 2026): 13,500 steps/s (12 minutes a replication). An earlier
