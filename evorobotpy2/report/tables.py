@@ -41,10 +41,8 @@ def _listed(x: float) -> str:
 def most_replications(data: str, name: str) -> int:
     """The most replications any condition of dataset ``name`` has in ``data``."""
     rows = read_csv(os.path.join(data, f"{name}_posteval.csv"))
-    seeds: dict[str, set[str]] = {}
-    for r in rows:
-        seeds.setdefault(r["condition"], set()).add(r["seed"])
-    return max((len(s) for s in seeds.values()), default=0)
+    groups = per_replication(rows, DATASETS[name].column)
+    return max((len(values) for values in groups.values()), default=0)
 
 
 def summary(data: str, name: str, unit: str = "") -> str:
