@@ -240,6 +240,37 @@ def test_a_half_trained_archive_still_makes_a_page(tmp_path):
     assert "game, time | super-symmetric | not run yet" in table
 
 
+def test_bipedal_second_walking_reading_is_shown_beside_the_first_not_instead(tmp_path):
+    # three agents that shuffle (moves by the 1-unit rule), two that cover a tenth of the
+    # course or more: the first rule's count decides, the second's is beside it
+    shuffles_and_walks = [(2.3, 2000), (1.5, 2000), (1.1, 2000), (8.4, 2000), (40.0, 1700)]
+    write_rows(
+        tmp_path / "figures34_bipedal_posteval.csv",
+        {"OpenAI-ES v5": shuffles_and_walks, "OpenAI-ES v3": [(1.2, 2000), (0.4, 2000)]},
+    )
+    (row,) = [
+        r
+        for r in claims.evaluate(str(tmp_path))
+        if "BipedalWalkerHardcore" in r.claim.claim and "walks" in r.claim.claim
+    ]
+    assert row.measurement.text == "moves: 5 of 5 (OpenAI-ES v5)"
+    assert row.measurement.effect.startswith("5 of 5 = 100%")
+    assert row.measurement.beside.startswith(
+        "walks by the second reading (≥ 8.4 units, a tenth of the course): 2 of 5 (OpenAI-ES v5)"
+        ", binomial vs ½ p = 1, 2 of 5 = 40%"
+    )
+    assert row.measurement.beside.endswith("by it (uncorrected): underpowered")
+    table = tables.behaviours(str(tmp_path), "figures34_bipedal")
+    assert "walks, ≥ 8.4 (second reading) [95% Wilson]" in table.splitlines()[0]
+    assert (
+        "\nOpenAI-ES v3 | 2 | moves 1, stands 1 | 1 of 2 = 50% [9%, 91%] | 0 of 2 = 0% [0%, 66%] |"
+        in table
+    )
+    # datasets without a second reading keep their columns
+    write_rows(tmp_path / "figures34_hopper_posteval.csv", HOPPER)
+    assert "second reading" not in tables.behaviours(str(tmp_path), "figures34_hopper")
+
+
 # ---------------------------------------------------------------------- the page
 def test_render_rewrites_only_the_generated_blocks(tmp_path):
     write_rows(

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 from xenvs.slimevolley import SURVIVAL_BONUS
 
+from .verdicts import BIPEDAL_WALKS
+
 
 @dataclass(frozen=True)
 class Dataset:
@@ -26,6 +28,7 @@ class Dataset:
     full_episode: int = 1000  # steps of an episode that ends at the time limit
     survival: float = 0.0  # the reading's bonus per step (its units: score + bonus·steps)
     unit: str = ""  # of its column on the page (" m" for the locomotors' distance)
+    walks_at: float = 0.0  # a second, stricter walking reading's distance (0: none)
 
     def units(self, row: dict) -> float:
         """One game's performance in the reading's units (protocol 2's measure (ii))."""
@@ -86,6 +89,7 @@ def _datasets() -> dict[str, Dataset]:
             ),
             column="distance",
             full_episode=2000,
+            walks_at=BIPEDAL_WALKS,
         ),
         "figure2_hopper": Dataset(
             5,

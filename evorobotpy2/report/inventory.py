@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from . import measures as m
 from . import protocol2
-from .verdicts import Measurement
+from .verdicts import BIPEDAL_WALKS, Measurement
 
 P34_H, P34_W, P34_B = (
     "figures34_hopper_posteval.csv",
@@ -262,7 +262,17 @@ CLAIMS: list[Claim] = [
         "figures 3-4",
         "Every algorithm walks without the incentive, BipedalWalkerHardcore",
         "all algorithms develop walking without it (here: OpenAI-ES only)",
-        m.share(P34_B, "OpenAI-ES v5", "moves", 2000),
+        m.with_second_reading(
+            m.share(P34_B, "OpenAI-ES v5", "moves", 2000),
+            m.share(
+                P34_B,
+                "OpenAI-ES v5",
+                "moves",
+                2000,
+                BIPEDAL_WALKS,
+                f"walks by the second reading (≥ {BIPEDAL_WALKS:.1f} units, a tenth of the course)",
+            ),
+        ),
         _c("figure3", "bipedal_hardcore_v5"),
         TEN_M + ", OpenAI-ES",
     ),

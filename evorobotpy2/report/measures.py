@@ -9,6 +9,7 @@ replications.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Callable, Sequence
 
@@ -17,7 +18,15 @@ import numpy as np
 from .. import stats
 from ..analysis import describe, per_replication, read_csv
 from . import derived
-from .verdicts import Measurement, behaviour, interval, number, p_value
+from .verdicts import (
+    STILL_METRES,
+    Measurement,
+    behaviour,
+    interval,
+    number,
+    p_value,
+    verdict,
+)
 
 Measure = Callable[[str], Measurement]
 
@@ -100,24 +109,34 @@ def replications(data: str, csv: str) -> dict[str, list[tuple[int, float, float]
     return out
 
 
-def count(data: str, csv: str, condition: str, what: str, full: int) -> tuple[int, int] | None:
+def count(
+    data: str, csv: str, condition: str, what: str, full: int, moves_at: float = STILL_METRES
+) -> tuple[int, int] | None:
     reps = replications(data, csv).get(condition)
     if not reps:
         return None
-    return sum(behaviour(d, n, full) == what for _, d, n in reps), len(reps)
+    return sum(behaviour(d, n, full, moves_at) == what for _, d, n in reps), len(reps)
 
 
-def share(csv: str, condition: str, what: str, full: int = 1000) -> Measure:
-    """Most of ``condition``'s replications show behaviour ``what``: the proportion with
-    its Wilson interval, binomial test against ½."""
+def share(
+    csv: str,
+    condition: str,
+    what: str,
+    full: int = 1000,
+    moves_at: float = STILL_METRES,
+    name: str = "",
+) -> Measure:
+    """Most of ``condition``'s replications show behaviour ``what`` (moving from
+    ``moves_at`` on): the proportion with its Wilson interval, binomial test against ½;
+    ``name`` says the behaviour on the page (default ``what``)."""
 
     def measure(data: str) -> Measurement:
-        got = count(data, csv, condition, what, full)
+        got = count(data, csv, condition, what, full, moves_at)
         if got is None:
             return Measurement("", "share", None)
         s = stats.share(*got)
         return Measurement(
-            f"{what}: {got[0]} of {got[1]} ({condition})",
+            f"{name or what}: {got[0]} of {got[1]} ({condition})",
             "share",
             s.proportion > 0.5,
             "binomial vs ½",
@@ -126,6 +145,24 @@ def share(csv: str, condition: str, what: str, full: int = 1000) -> Measure:
             effect=share_text(s),
             smallest_p=s.smallest_p,
         )
+
+    return measure
+
+
+def with_second_reading(main: Measure, second: Measure) -> Measure:
+    """``main``'s measurement, which decides the verdict, with ``second``'s (a stricter
+    reading of the same claim, stated separately) shown beside it: what it measured, its
+    test's p and its effect."""
+
+    def measure(data: str) -> Measurement:
+        first, other = main(data), second(data)
+        if first.direction is None or other.direction is None or other.p is None:
+            return first
+        text = (
+            f"{other.text}, {other.test} p = {p_value(other.p)}, {other.effect}; "
+            f"by it (uncorrected): {verdict(other)}"
+        )
+        return dataclasses.replace(first, beside="; ".join(filter(None, (first.beside, text))))
 
     return measure
 

@@ -95,7 +95,8 @@ def pairwise(data: str, name: str) -> str:
 
 def behaviours(data: str, name: str) -> str:
     """Each replication's distance, episode length and behaviour (the page's rule), with
-    the proportion that moves and its Wilson interval."""
+    the proportion that moves and its Wilson interval (and, where the dataset has a
+    second walking reading, the proportion that walks by it)."""
     ds = DATASETS[name]
     reps = measures.replications(data, f"{name}_posteval.csv")
     if not reps:
@@ -106,11 +107,16 @@ def behaviours(data: str, name: str) -> str:
         found = ", ".join(
             f"{k} {kinds.count(k)}" for k in ("moves", "stands", "falls") if kinds.count(k)
         )
-        moves = measures.share_text(stats.share(kinds.count("moves"), len(kinds)))
+        shares = [measures.share_text(stats.share(kinds.count("moves"), len(kinds)))]
+        if ds.walks_at:
+            walking = sum(d >= ds.walks_at for _, d, _ in values)
+            shares.append(measures.share_text(stats.share(walking, len(values))))
         each = "; ".join(f"{s}: {_listed(d)}, {n:.0f} steps" for s, d, n in values)
-        out.append([c, len(values), found, moves, each])
-    header = ["condition", "n", "behaviour", "moves [95% Wilson]", "per replication"]
-    return markdown(header, out)
+        out.append([c, len(values), found, *shares, each])
+    header = ["condition", "n", "behaviour", "moves [95% Wilson]"]
+    if ds.walks_at:
+        header.append(f"walks, ≥ {ds.walks_at:.1f} (second reading) [95% Wilson]")
+    return markdown([*header, "per replication"], out)
 
 
 def learning(data: str, name: str) -> str:

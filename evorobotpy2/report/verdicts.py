@@ -27,14 +27,22 @@ ALPHA = 0.05
 # episodes run to the time limit unless the robot falls (docs/results.md says when this
 # rule was fixed relative to the runs).
 STILL_METRES = 1.0
+# BipedalWalkerHardcore's course: from the start (x = 4.67) to where gymnasium ends the
+# episode as a success (x = 88.67), TERRAIN_STEP x (TERRAIN_LENGTH - TERRAIN_GRASS -
+# TERRAIN_STARTPAD / 2). Its second, stricter walking reading is a tenth of it (stated
+# before seeds 4-10 of its runs: docs/reproduce.md, figures 3 and 4).
+BIPEDAL_COURSE = 84.0
+BIPEDAL_WALKS = BIPEDAL_COURSE / 10
 
 KINDS = ("difference", "share", "same", "cost", "synthesis")
 
 
-def behaviour(distance: float, steps: float, full_episode: float = 1000) -> str:
-    """stands: less than 1 m and the whole episode; falls: less than 1 m and the episode
-    ended early (a fall); moves: 1 m or more."""
-    if distance >= STILL_METRES:
+def behaviour(
+    distance: float, steps: float, full_episode: float = 1000, moves_at: float = STILL_METRES
+) -> str:
+    """stands: less than ``moves_at`` (1 m) and the whole episode; falls: less than it and
+    the episode ended early (a fall); moves: ``moves_at`` or more."""
+    if distance >= moves_at:
         return "moves"
     return "stands" if steps >= full_episode else "falls"
 
