@@ -260,6 +260,12 @@ def test_bipedal_second_walking_reading_is_shown_beside_the_first_not_instead(tm
         ", binomial vs ½ p = 1, 2 of 5 = 40%"
     )
     assert row.measurement.beside.endswith("by it (uncorrected): underpowered")
+    # the synthesis: walks by the first rule, not by the second, and the incentive lowers
+    # the median distance: agrees by the first, disagrees by the second
+    (synthesis,) = [r for r in claims.evaluate(str(tmp_path)) if "exactly" in r.claim.claim]
+    assert "(5 of 5 move; by the second reading 2 of 5 walk)" in synthesis.measurement.text
+    assert synthesis.measurement.direction
+    assert synthesis.measurement.beside.endswith("second walking reading: 0 of 1 cells agree")
     table = tables.behaviours(str(tmp_path), "figures34_bipedal")
     assert "walks, ≥ 8.4 (second reading) [95% Wilson]" in table.splitlines()[0]
     assert (

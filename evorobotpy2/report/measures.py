@@ -18,6 +18,7 @@ import numpy as np
 from .. import stats
 from ..analysis import describe, per_replication, read_csv
 from . import derived
+from .datasets import DATASETS
 from .verdicts import (
     STILL_METRES,
     Measurement,
@@ -338,7 +339,7 @@ def incentive_helps_where_it_cannot_walk() -> Measure:
     rows above, no test)."""
 
     def measure(data: str) -> Measurement:
-        parts, agree = [], []
+        parts, agree, agree_second = [], [], []
         for algo, problem, name, without, with_, full in CELLS:
             csv = f"{name}_posteval.csv"
             groups = _groups(data, csv, "distance")
@@ -348,9 +349,16 @@ def incentive_helps_where_it_cannot_walk() -> Measure:
             walks = moves[0] > moves[1] / 2
             helps = float(np.median(groups[with_])) > float(np.median(groups[without]))
             agree.append(helps != walks)
+            second = ""
+            walks_at = DATASETS[name].walks_at
+            if walks_at:
+                walking = count(data, csv, without, "moves", full, walks_at) or (0, 0)
+                second = f"; by the second reading {walking[0]} of {walking[1]} walk"
+                walks = walking[0] > walking[1] / 2
+            agree_second.append(helps != walks)
             parts.append(
-                f"{algo} {problem}: {'walks' if walks else 'does not walk'} without "
-                f"({moves[0]} of {moves[1]} move), the incentive "
+                f"{algo} {problem}: {'walks' if moves[0] > moves[1] / 2 else 'does not walk'} "
+                f"without ({moves[0]} of {moves[1]} move{second}), the incentive "
                 f"{'raises' if helps else 'lowers'} the median distance"
             )
         if not parts:
@@ -361,6 +369,12 @@ def incentive_helps_where_it_cannot_walk() -> Measure:
             all(agree),
             "synthesis of the rows above",
             f"{len(agree)} cells",
+            beside=(
+                f"with BipedalWalkerHardcore's second walking reading: {sum(agree_second)} of "
+                f"{len(agree_second)} cells agree"
+            )
+            if agree_second != agree
+            else "",
         )
 
     return measure
