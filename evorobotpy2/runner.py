@@ -63,7 +63,8 @@ class _Progress:
     what its status file said when this run began, or, with no status file then, what it
     first says: a run resumed from a checkpoint brought from elsewhere (the archive's
     unfinished one) reports its steps so far only once it runs, and those steps are not
-    this run's work."""
+    this run's work. A baseline only goes down: a replication that resumes from a
+    checkpoint behind its status file reports fewer steps than the file said."""
 
     jobs: Sequence[Runnable]
     clock: Callable[[], float] = time.monotonic
@@ -75,8 +76,11 @@ class _Progress:
         self.at_start = {id(j): _reported(j) for j in self.jobs if not j.done}
 
     def _baseline(self, job: Runnable) -> int | None:
-        if self.at_start[id(job)] is None:
-            self.at_start[id(job)] = _reported(job)
+        # A run stopped between checkpoints resumes from its last checkpoint, behind what
+        # its status file said: the steps it trains again are this run's work.
+        now, base = _reported(job), self.at_start[id(job)]
+        if base is None or (now is not None and now < base):
+            self.at_start[id(job)] = now
         return self.at_start[id(job)]
 
     def line(self, running: Sequence[Runnable], waiting: int, event: str) -> str:

@@ -149,6 +149,26 @@ def test_time_left_does_not_count_steps_brought_from_elsewhere(tmp_path):
     assert left > 3600
 
 
+def test_time_left_counts_steps_trained_again_after_a_stop_between_checkpoints(tmp_path):
+    """A run stopped at 91% whose last checkpoint was at 68% resumes at 68%: the status
+    file it left says 91% when this run starts, and the steps from 68% on are this run's
+    work (the line said 34 hours for 6 hours of OpenAI-ES, measuring the rate from
+    negative progress)."""
+    from evorobotpy2.results import write_status
+
+    job = _Replication(str(tmp_path / "status"))
+    write_status(job.status, 9_100_000, job.budget)
+    now = [0.0]
+    progress = runner._Progress([job], clock=lambda: now[0])
+    now[0] = 60.0
+    write_status(job.status, 6_800_000, job.budget)  # resumed from its checkpoint
+    assert "time left ?" in progress.line([job], 0, "running")
+    now[0] = 120.0
+    write_status(job.status, 7_100_000, job.budget)
+    left = runner.time_left(3_200_000, 300_000, 120)
+    assert f"time left {format_duration(left)}]" in progress.line([job], 0, "running")
+
+
 def test_reproduce_list_and_bad_selections(run_bin, tmp_path):
     listing = run_bin("reproduce.py", "list")
     assert listing.returncode == 0
