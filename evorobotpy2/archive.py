@@ -52,6 +52,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import provenance
+from .checkpoint import recorded
 from .config import Config, load_config
 from .errors import EvorobotError, InputError
 from .files import FolderLock, save_text, write_atomic
@@ -191,11 +192,14 @@ class Archive:
 
     def keep_unfinished(self, config: Config, condition: str, run_folder: str, seed: int) -> bool:
         """Keep the latest checkpoint of unfinished replication ``seed`` of ``run_folder``
-        and its best agent so far (False: no checkpoint yet, or the one kept is the
-        latest)."""
+        and its best agent so far (False: no checkpoint yet, one taken before any step
+        with no agent yet, or the one kept is the latest)."""
         source = config.run_paths(run_folder, seed).checkpoint
         if not os.path.exists(source) or self.holds(config, condition, seed):
             return False
+        agent = replication_files(run_folder, seed, config.algorithm.agent_suffix)[0]
+        if not os.path.exists(os.path.join(run_folder, agent)) and recorded(source)[0] == 0:
+            return False  # nothing to carry: a fresh start gets as far
         self.check(config, condition)
         kept = os.path.join(self.unfinished(condition, seed), os.path.basename(source))
         if _same_file(source, kept):
@@ -204,7 +208,6 @@ class Archive:
         if self.ini(condition) is None:
             self._write_ini(config, condition, run_folder)
         here = os.path.dirname(kept)
-        agent = replication_files(run_folder, seed, config.algorithm.agent_suffix)[0]
         best = [agent] + [n for n in os.listdir(run_folder) if n.startswith(f"bestgS{seed}_")]
         if not _same_file(os.path.join(run_folder, agent), os.path.join(here, agent)):
             for stale in glob.glob(os.path.join(here, POSTEVAL.format("*"))):
@@ -235,8 +238,6 @@ class Archive:
     def progress(self, condition: str, seed: int) -> tuple[int, np.ndarray]:
         """Unfinished replication ``seed``'s steps so far and its statS rows so far, as its
         kept checkpoint holds them (what a resume continues from)."""
-        from .checkpoint import recorded
-
         return recorded(self._kept_checkpoint(condition, seed))
 
     def evaluate_unfinished(self, condition: str, seed: int, episodes: int) -> list[dict]:

@@ -14,6 +14,7 @@ import signal
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from evorobotpy2 import archive as ar
@@ -422,6 +423,27 @@ def test_a_new_best_agent_so_far_drops_the_rows_of_the_one_before(
     other = tmp_path / "other"
     assert archive.restore_unfinished(config, "cartpole", str(other), 1)
     assert sorted(p.name for p in other.iterdir()) == ["bestgS1.npy", "checkpointS1.npz"]
+
+
+def test_a_checkpoint_before_any_step_is_not_kept(write_ini, cartpole_ini, tmp_path):
+    """A run that has just started (its checkpoint at 0 steps, no agent yet) has nothing
+    to carry: the archive keeps nothing for it (the page showed "0 of 10,000,000 steps,
+    none yet" rows); once it has steps or an agent, its checkpoint is kept."""
+    from evorobotpy2.checkpoint import save_arrays
+    from evorobotpy2.config import load_config
+
+    config = load_config(str(write_ini(cartpole_ini(0.01), "cartpole.ini")))
+    run = tmp_path / "run"
+    run.mkdir()
+    paths = config.run_paths(str(run), 1)
+    archive = ar.Archive(str(tmp_path / "archive"))
+    fresh = {"steps": np.array(0), "stat": np.zeros((0, 6))}
+    save_arrays(paths.checkpoint, config, 1, fresh)
+    assert not archive.keep_unfinished(config, "cartpole", str(run), 1)
+    assert archive.unfinished_seeds("cartpole") == []
+    save_arrays(paths.checkpoint, config, 1, {**fresh, "steps": np.array(4000)})
+    assert archive.keep_unfinished(config, "cartpole", str(run), 1)
+    assert archive.unfinished_seeds("cartpole") == [1]
 
 
 @pytest.mark.slow
