@@ -349,16 +349,16 @@ def incentive_helps_where_it_cannot_walk() -> Measure:
             walks = moves[0] > moves[1] / 2
             helps = float(np.median(groups[with_])) > float(np.median(groups[without]))
             agree.append(helps != walks)
-            second = ""
+            second, walks_second = "", walks
             walks_at = DATASETS[name].walks_at
             if walks_at:
                 walking = count(data, csv, without, "moves", full, walks_at) or (0, 0)
                 second = f"; by the second reading {walking[0]} of {walking[1]} walk"
-                walks = walking[0] > walking[1] / 2
-            agree_second.append(helps != walks)
+                walks_second = walking[0] > walking[1] / 2
+            agree_second.append(helps != walks_second)
             parts.append(
-                f"{algo} {problem}: {'walks' if moves[0] > moves[1] / 2 else 'does not walk'} "
-                f"without ({moves[0]} of {moves[1]} move{second}), the incentive "
+                f"{algo} {problem}: {'walks' if walks else 'does not walk'} without "
+                f"({moves[0]} of {moves[1]} move{second}), the incentive "
                 f"{'raises' if helps else 'lowers'} the median distance"
             )
         if not parts:
