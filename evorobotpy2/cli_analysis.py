@@ -439,8 +439,9 @@ def _reproduce_list(names: Sequence[str]) -> int:
             for c in conditions:
                 config = ex.condition_config(c)
                 own = "".join(f", {k} = {v}" for k, v in c.settings)
+                shown = "" if c.shown in (c.name, config.exp.algo) else f"{c.shown}, "
                 items.append(
-                    f"{c.name} ({c.shown}, {config.exp.algo}, {config.exp.environment}{own}, "
+                    f"{c.name} ({shown}{config.exp.algo}, {config.exp.environment}{own}, "
                     f"{config.algo.maxmsteps:g} M steps)"
                 )
             print(f"  {panel}: " + "; ".join(items))
