@@ -277,6 +277,43 @@ def test_bipedal_second_walking_reading_is_shown_beside_the_first_not_instead(tm
     assert "second reading" not in tables.behaviours(str(tmp_path), "figures34_hopper")
 
 
+def test_one_agent_kept_by_both_conditions_of_a_seed_is_found_and_said(tmp_path):
+    """Seeds whose two conditions kept the same best agent file: found byte for byte,
+    tabled, and said beside the rank-sum row of that pair (only where there is one)."""
+    from evorobotpy2.report import derived
+
+    folders = {c: tmp_path / "archive" / c for c in ("bipedal_hardcore_v5", "bipedal_hardcore_v3")}
+    for seed, (a, b) in {1: (b"x1", b"y1"), 2: (b"z2", b"z2"), 3: (b"w3", b"w3")}.items():
+        for folder, content in zip(folders.values(), (a, b), strict=True):
+            folder.mkdir(parents=True, exist_ok=True)
+            (folder / f"bestgS{seed}.npy").write_bytes(content)
+    (folders["bipedal_hardcore_v5"] / "bestgS4.npy").write_bytes(b"only here")
+    data = tmp_path / "data"
+    data.mkdir()
+    find = lambda c: str(folders[c]) if c in folders else None  # noqa: E731
+    derived.same_agents(find, str(data / derived.SAME_AGENTS))
+    table = tables.same_agents(str(data))
+    assert "\nOpenAI-ES BipedalWalkerHardcore | 3 | 2 | 2, 3\n" in table + "\n"
+    assert "Hopper" not in table
+    write_rows(
+        data / "figures34_bipedal_posteval.csv",
+        {
+            "OpenAI-ES v5": [(2.3, 2000), (1.5, 2000), (1.7, 2000)],
+            "OpenAI-ES v3": [(1.1, 2000), (1.5, 2000), (1.7, 2000)],
+        },
+    )
+    (row,) = [r for r in claims.evaluate(str(data)) if "lowers the distance" in r.claim.claim]
+    assert row.measurement.beside == (
+        "one agent in both conditions on 2 of 3 seeds (2, 3): those pairs of rows are one "
+        "agent measured twice"
+    )
+    (folders["bipedal_hardcore_v3"] / "bestgS2.npy").write_bytes(b"z2 retrained")
+    (folders["bipedal_hardcore_v3"] / "bestgS3.npy").write_bytes(b"w3 retrained")
+    derived.same_agents(find, str(data / derived.SAME_AGENTS))
+    (row,) = [r for r in claims.evaluate(str(data)) if "lowers the distance" in r.claim.claim]
+    assert row.measurement.beside == ""
+
+
 # ---------------------------------------------------------------------- the page
 def test_render_rewrites_only_the_generated_blocks(tmp_path):
     write_rows(

@@ -18,10 +18,17 @@ page, before it was first computed.
   never reaches it within the budget is censored at the budget (ranked above every one
   that does), into ``steps_to_level.csv``. OpenAI-ES counts its post-evaluation steps
   too (evorobotpy2's counter), PPO does not (stable-baselines3's): docs/reproduce.md.
+- **One agent in both conditions** (figures 3-4, OpenAI-ES): a seed gives both reward
+  versions the same initial network and the same first perturbations, so a replication
+  whose best agent dates from its first generation can keep the very agent its twin
+  keeps. Per pair of conditions (without, with the incentive) and per seed both hold, is
+  the best agent file byte for byte the same, into ``same_agents.csv``: such a seed's two
+  rows are one agent measured twice.
 """
 
 from __future__ import annotations
 
+import filecmp
 import os
 from collections.abc import Callable
 
@@ -57,6 +64,15 @@ STEPS_TO_LEVEL = "steps_to_level.csv"
 STEPS_FIELDS = ("condition", "seed", "level", "steps", "reached", "budget")
 LEVEL_CONDITIONS = (("OpenAI-ES v0", "hopper_v0"), ("PPO v0", "hopper_v0_ppo"))
 
+SAME_AGENTS = "same_agents.csv"
+SAME_FIELDS = ("pair", "seed", "same")
+# (the pair on the page, the condition without the incentive, the one with it)
+SAME_AGENT_PAIRS = (
+    ("OpenAI-ES Hopper", "hopper_v5", "hopper_v0"),
+    ("OpenAI-ES Walker2D", "walker2d_v5", "walker2d_v0"),
+    ("OpenAI-ES BipedalWalkerHardcore", "bipedal_hardcore_v5", "bipedal_hardcore_v3"),
+)
+
 
 def collect(
     find: Callable[[str], str | None], data: str, echo: Callable[[str], None] | None = None
@@ -66,6 +82,8 @@ def collect(
         written.append(robustness(find, os.path.join(data, ROBUSTNESS), echo))
     if any(find(c) for _, c in LEVEL_CONDITIONS):
         written.append(steps_to_level(find, os.path.join(data, STEPS_TO_LEVEL)))
+    if any(find(a) and find(b) for _, a, b in SAME_AGENT_PAIRS):
+        written.append(same_agents(find, os.path.join(data, SAME_AGENTS)))
     return written
 
 
@@ -117,4 +135,20 @@ def steps_to_level(find: Callable[[str], str | None], out: str) -> str:
                 }
             )
     write_csv(out, rows, STEPS_FIELDS)
+    return out
+
+
+def same_agents(find: Callable[[str], str | None], out: str) -> str:
+    rows = []
+    for pair, without, with_ in SAME_AGENT_PAIRS:
+        a, b = find(without), find(with_)
+        if a is None or b is None:
+            continue
+        theirs = {seed_of(p): p for p in agent_files(b)}
+        for path in agent_files(a):
+            twin = theirs.get(seed_of(path))
+            if twin is not None:
+                same = filecmp.cmp(path, twin, shallow=False)
+                rows.append({"pair": pair, "seed": seed_of(path), "same": int(same)})
+    write_csv(out, rows, SAME_FIELDS)
     return out

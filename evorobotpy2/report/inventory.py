@@ -160,7 +160,9 @@ CLAIMS: list[Claim] = [
         "figures 3-4",
         "OpenAI-ES fails with the incentive (travels less far), Hopper",
         "ES fails to walk with the incentive",
-        m.rank_sum(P34_H, "OpenAI-ES v5", "OpenAI-ES v0", "distance", " m"),
+        m.with_same_agents(
+            m.rank_sum(P34_H, "OpenAI-ES v5", "OpenAI-ES v0", "distance", " m"), "OpenAI-ES Hopper"
+        ),
         _c("figure4", "hopper_v0"),
         TWO_M,
     ),
@@ -178,7 +180,10 @@ CLAIMS: list[Claim] = [
         "figures 3-4",
         "OpenAI-ES fails with the incentive (travels less far), Walker2D",
         "as for Hopper",
-        m.rank_sum(P34_W, "OpenAI-ES v5", "OpenAI-ES v0", "distance", " m"),
+        m.with_same_agents(
+            m.rank_sum(P34_W, "OpenAI-ES v5", "OpenAI-ES v0", "distance", " m"),
+            "OpenAI-ES Walker2D",
+        ),
         _c("figure4", "walker2d_v0"),
         TWO_M,
     ),
@@ -281,7 +286,10 @@ CLAIMS: list[Claim] = [
         "figures 3-4",
         "The incentive lowers the distance of every algorithm, BipedalWalkerHardcore",
         "lower in all cases (here: OpenAI-ES only)",
-        m.rank_sum(P34_B, "OpenAI-ES v5", "OpenAI-ES v3", "distance"),
+        m.with_same_agents(
+            m.rank_sum(P34_B, "OpenAI-ES v5", "OpenAI-ES v3", "distance"),
+            "OpenAI-ES BipedalWalkerHardcore",
+        ),
         _c("figure4", "bipedal_hardcore_v3"),
         TEN_M + ", OpenAI-ES",
     ),

@@ -168,6 +168,26 @@ def with_second_reading(main: Measure, second: Measure) -> Measure:
     return measure
 
 
+def with_same_agents(main: Measure, pair: str) -> Measure:
+    """``main``'s measurement with, beside it, the seeds of ``pair`` (a
+    :data:`~evorobotpy2.report.derived.SAME_AGENT_PAIRS` name) whose two conditions kept
+    one and the same agent: their rows are one agent measured twice."""
+
+    def measure(data: str) -> Measurement:
+        first = main(data)
+        rows = [r for r in read_csv(os.path.join(data, derived.SAME_AGENTS)) if r["pair"] == pair]
+        same = [r["seed"] for r in rows if int(r["same"])]
+        if first.direction is None or not same:
+            return first
+        text = (
+            f"one agent in both conditions on {len(same)} of {len(rows)} seeds "
+            f"({', '.join(same)}): those pairs of rows are one agent measured twice"
+        )
+        return dataclasses.replace(first, beside="; ".join(filter(None, (first.beside, text))))
+
+    return measure
+
+
 def two_shares(csv: str, more: str, fewer: str, what: str, full: int = 1000) -> Measure:
     """``more``'s replications show ``what`` more often than ``fewer``'s: Fisher's exact
     test; effect: the difference of the proportions (Newcombe's interval)."""

@@ -71,6 +71,7 @@ BLOCKS: dict[str, Callable[[str], str]] = {
     "readings": tables.readings,
     "robustness": tables.robustness,
     "steps_to_level": tables.steps_to_level,
+    "same_agents": tables.same_agents,
     "protocol2_scoring": scoring.table,
     "protocol2_figure5": _picture(
         draw.PROTOCOL2_FIGURE5,

@@ -324,6 +324,21 @@ def steps_to_level(data: str) -> str:
     return markdown(["condition", "n", "reached the level", "steps (seed: steps)"], out)
 
 
+def same_agents(data: str) -> str:
+    """Per pair of conditions (without, with the incentive): the seeds whose best agent
+    is the same file in both."""
+    rows = read_csv(os.path.join(data, derived.SAME_AGENTS))
+    if not rows:
+        return "(not run)"
+    out = []
+    for pair in dict.fromkeys(r["pair"] for r in rows):
+        mine = [r for r in rows if r["pair"] == pair]
+        same = [int(r["seed"]) for r in mine if int(r["same"])]
+        out.append([pair, len(mine), len(same), ", ".join(map(str, same)) or "none"])
+    header = ["pair (without, with the incentive)", "seeds in both", "one agent in both", "seeds"]
+    return markdown(header, out)
+
+
 def costs(data: str) -> str:
     """bench_costs's seconds per million Hopper steps, before and after the speedups."""
     rows = read_csv(os.path.join(data, "costs.csv"))
