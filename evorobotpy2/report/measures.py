@@ -150,42 +150,53 @@ def share(
     return measure
 
 
-def with_second_reading(main: Measure, second: Measure) -> Measure:
-    """``main``'s measurement, which decides the verdict, with ``second``'s (a stricter
-    reading of the same claim, stated separately) shown beside it: what it measured, its
-    test's p and its effect."""
-
-    def measure(data: str) -> Measurement:
-        first, other = main(data), second(data)
-        if first.direction is None or other.direction is None or other.p is None:
-            return first
-        text = (
-            f"{other.text}, {other.test} p = {p_value(other.p)}, {other.effect}; "
-            f"by it (uncorrected): {verdict(other)}"
-        )
-        return dataclasses.replace(first, beside="; ".join(filter(None, (first.beside, text))))
-
-    return measure
-
-
-def with_same_agents(main: Measure, pair: str) -> Measure:
-    """``main``'s measurement with, beside it, the seeds of ``pair`` (a
-    :data:`~evorobotpy2.report.derived.SAME_AGENT_PAIRS` name) whose two conditions kept
-    one and the same agent: their rows are one agent measured twice."""
+def with_beside(main: Measure, note: Callable[[str, Measurement], str]) -> Measure:
+    """``main``'s measurement, which decides the verdict, with ``note(data, it)`` shown
+    beside it (nothing when the note is empty or ``main`` has no data)."""
 
     def measure(data: str) -> Measurement:
         first = main(data)
-        rows = [r for r in read_csv(os.path.join(data, derived.SAME_AGENTS)) if r["pair"] == pair]
-        same = [r["seed"] for r in rows if int(r["same"])]
-        if first.direction is None or not same:
+        text = note(data, first) if first.direction is not None else ""
+        if not text:
             return first
-        text = (
-            f"one agent in both conditions on {len(same)} of {len(rows)} seeds "
-            f"({', '.join(same)}): those pairs of rows are one agent measured twice"
-        )
         return dataclasses.replace(first, beside="; ".join(filter(None, (first.beside, text))))
 
     return measure
+
+
+def with_second_reading(main: Measure, second: Measure) -> Measure:
+    """``main`` with ``second``'s measurement (a stricter reading of the same claim,
+    stated separately) beside it: what it measured, its test's p, its effect and what it
+    would say alone."""
+
+    def note(data: str, _: Measurement) -> str:
+        other = second(data)
+        if other.direction is None or other.p is None:
+            return ""
+        return (
+            f"{other.text}, {other.test} p = {p_value(other.p)}, {other.effect}; "
+            f"by it (uncorrected): {verdict(other)}"
+        )
+
+    return with_beside(main, note)
+
+
+def with_same_agents(main: Measure, pair: str) -> Measure:
+    """``main`` with, beside it, the seeds of ``pair`` (a
+    :data:`~evorobotpy2.report.derived.SAME_AGENT_PAIRS` name) whose two conditions kept
+    one and the same agent: their rows are one agent measured twice."""
+
+    def note(data: str, _: Measurement) -> str:
+        rows = [r for r in read_csv(os.path.join(data, derived.SAME_AGENTS)) if r["pair"] == pair]
+        same = [r["seed"] for r in rows if int(r["same"])]
+        if not same:
+            return ""
+        return (
+            f"one agent in both conditions on {len(same)} of {len(rows)} seeds "
+            f"({', '.join(same)}): those pairs of rows are one agent measured twice"
+        )
+
+    return with_beside(main, note)
 
 
 def two_shares(csv: str, more: str, fewer: str, what: str, full: int = 1000) -> Measure:

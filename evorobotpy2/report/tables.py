@@ -32,6 +32,14 @@ def _seeds(seeds: Sequence[int]) -> str:
     return ",".join(map(str, seeds))
 
 
+def _grouped(rows: Sequence[dict], key: str) -> dict[str, list[dict]]:
+    """The rows by their ``key`` column, in the order each value first appears."""
+    out: dict[str, list[dict]] = {}
+    for r in rows:
+        out.setdefault(r[key], []).append(r)
+    return out
+
+
 def _listed(x: float) -> str:
     """A replication's value in a comma-separated list: the median column's digits, no
     thousands separator."""
@@ -313,8 +321,7 @@ def steps_to_level(data: str) -> str:
     if not rows:
         return "(not run)"
     out = []
-    for condition in dict.fromkeys(r["condition"] for r in rows):
-        mine = [r for r in rows if r["condition"] == condition]
+    for condition, mine in _grouped(rows, "condition").items():
         each = ", ".join(
             f"{r['seed']}: {float(r['steps']):,.0f}"
             + ("" if int(r["reached"]) else " (not reached)")
@@ -331,8 +338,7 @@ def same_agents(data: str) -> str:
     if not rows:
         return "(not run)"
     out = []
-    for pair in dict.fromkeys(r["pair"] for r in rows):
-        mine = [r for r in rows if r["pair"] == pair]
+    for pair, mine in _grouped(rows, "pair").items():
         same = [int(r["seed"]) for r in mine if int(r["same"])]
         out.append([pair, len(mine), len(same), ", ".join(map(str, same)) or "none"])
     header = ["pair (without, with the incentive)", "seeds in both", "one agent in both", "seeds"]
