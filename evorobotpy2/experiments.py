@@ -218,6 +218,10 @@ class Job:
         return status_path(self.folder, self.seed)
 
     @property
+    def checkpoint(self) -> str:
+        return self.config.run_paths(self.folder, self.seed).checkpoint
+
+    @property
     def budget(self) -> int:
         return self.config.maxsteps_budget
 

@@ -4,7 +4,9 @@ one combined progress line.
 
 Progress comes from the replications' own files: the status file every run keeps beside
 its outputs (:meth:`evorobotpy2.results.RunPaths.status`: steps done and budget, rewritten
-at every record), so a resumed replication reports where it is from its first line.
+at every record), so a resumed replication reports where it is from its first line. The
+time left is measured on this run's work only: from the steps each replication resumes at
+(its checkpoint's, read before it starts), not from what its status file said.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 from . import launch
+from .checkpoint import recorded
 from .errors import EvorobotError, InputError
 from .formatting import format_duration
 from .results import read_status
@@ -43,6 +46,7 @@ class Runnable(Protocol):
     log: str
     folder: str
     status: str  # its status file
+    checkpoint: str  # the checkpoint ``--continue`` resumes from, when it exists
     budget: int  # environment steps
     done: bool
 
@@ -60,35 +64,41 @@ def steps_done(job: Runnable) -> int:
 @dataclass
 class _Progress:
     """The combined progress of the replications run here. A replication's baseline is
-    what its status file said when this run began, or, with no status file then, what it
-    first says: a run resumed from a checkpoint brought from elsewhere (the archive's
-    unfinished one) reports its steps so far only once it runs, and those steps are not
-    this run's work. A baseline only goes down: a replication that resumes from a
-    checkpoint behind its status file reports fewer steps than the file said."""
+    the steps it resumes at: its checkpoint's when it has one (brought from the archive
+    or left by a stopped run), else 0. Not its status file's: a run stopped between
+    checkpoints left a status file ahead of its checkpoint, and the steps it trains again
+    from there are this run's work (a baseline from the status file made the line say
+    16 hours for 3). Until a replication writes its first record, the status file is
+    the one it found (none, when its checkpoint came from the archive; a stale one ahead
+    of its checkpoint after a stop), and it stands at its baseline."""
 
     jobs: Sequence[Runnable]
     clock: Callable[[], float] = time.monotonic
     start: float = field(init=False)
-    at_start: dict[int, int | None] = field(default_factory=dict)  # steps done before this run
+    at_start: dict[int, int] = field(default_factory=dict)  # steps done before this run
+    status_found: dict[int, tuple[int, int] | None] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.start = self.clock()
-        self.at_start = {id(j): _reported(j) for j in self.jobs if not j.done}
+        self.at_start = {id(j): _resumes_at(j) for j in self.jobs if not j.done}
+        self.status_found = {id(j): read_status(j.status) for j in self.jobs if not j.done}
 
-    def _baseline(self, job: Runnable) -> int | None:
-        # A run stopped between checkpoints resumes from its last checkpoint, behind what
-        # its status file said: the steps it trains again are this run's work.
-        now, base = _reported(job), self.at_start[id(job)]
-        if base is None or (now is not None and now < base):
-            self.at_start[id(job)] = now
-        return self.at_start[id(job)]
+    def position(self, job: Runnable) -> int:
+        """The steps the replication stands at: its status file's once this run wrote
+        it, its baseline before."""
+        if job.done or id(job) not in self.at_start:
+            return steps_done(job)
+        status = read_status(job.status)
+        if status == self.status_found[id(job)]:
+            return self.at_start[id(job)]
+        return min(status[0], job.budget) if status else 0
 
     def line(self, running: Sequence[Runnable], waiting: int, event: str) -> str:
-        mine = [(j, self._baseline(j)) for j in self.jobs if id(j) in self.at_start]
-        work = sum(j.budget - (base or 0) for j, base in mine)
-        done_here = sum(steps_done(j) - base for j, base in mine if base is not None)
+        mine = [(j, self.at_start[id(j)]) for j in self.jobs if id(j) in self.at_start]
+        work = sum(j.budget - base for j, base in mine)
+        done_here = sum(max(self.position(j) - base, 0) for j, base in mine)
         left = time_left(work, done_here, self.clock() - self.start)
-        now = ", ".join(f"{j.name} {steps_done(j) / j.budget:.0%}" for j in running)
+        now = ", ".join(f"{j.name} {self.position(j) / j.budget:.0%}" for j in running)
         total = len(self.jobs)
         return (
             f"[{sum(j.done for j in self.jobs)}/{total} done, {len(running)} running, "
@@ -97,9 +107,15 @@ class _Progress:
         )
 
 
-def _reported(job: Runnable) -> int | None:
-    """The steps its status file reports, None without one."""
-    return steps_done(job) if read_status(job.status) else None
+def _resumes_at(job: Runnable) -> int:
+    """The steps of the checkpoint ``--continue`` will resume from (0 without one; an
+    unreadable one fails the run itself, which says why)."""
+    if not os.path.exists(job.checkpoint):
+        return 0
+    try:
+        return min(recorded(job.checkpoint)[0], job.budget)
+    except EvorobotError:
+        return 0
 
 
 def run_jobs(

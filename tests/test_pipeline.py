@@ -13,6 +13,7 @@ import subprocess
 import sys
 import venv
 
+import numpy as np
 import pytest
 from scipy.stats import mannwhitneyu
 
@@ -123,21 +124,42 @@ def test_a_protocol2_reproduction_prints_protocol2s_tests_as_the_page_computes_t
 
 @dataclasses.dataclass
 class _Replication:
-    """What the runner reads of a replication: its status file (runner.Runnable)."""
+    """What the runner reads of a replication (runner.Runnable): its status file and the
+    checkpoint it resumes from."""
 
-    status: str
+    folder: str
     name: str = "slimevolley_ppo seed 1"
     budget: int = 10_000_000
     done: bool = False
 
+    @property
+    def status(self) -> str:
+        return os.path.join(self.folder, ".statusS1")
 
-def test_time_left_does_not_count_steps_brought_from_elsewhere(tmp_path):
-    """A replication resumed from the archive's checkpoint writes its status file only
-    once it runs, 3 M steps in: those steps are not this run's work, and the time left
-    comes from the steps done here (the line said 4 minutes for 4 hours of PPO)."""
+    @property
+    def checkpoint(self) -> str:
+        return os.path.join(self.folder, "checkpointS1.npz")
+
+    def checkpoint_at(self, config, steps: int) -> None:
+        """A real OpenAI-ES checkpoint file taken at ``steps``."""
+        from evorobotpy2.checkpoint import save_arrays
+
+        save_arrays(self.checkpoint, config, 1, {"steps": steps, "stat": np.zeros((0, 6))})
+
+
+@pytest.fixture
+def cartpole(write_ini, cartpole_ini):
+    return load_config(str(write_ini(cartpole_ini(0.01), "cartpole.ini")))
+
+
+def test_time_left_does_not_count_steps_brought_from_elsewhere(tmp_path, cartpole):
+    """A replication resumed from the archive's checkpoint (3 M steps in) writes its
+    status file only once it runs: those steps are not this run's work, and the time
+    left comes from the steps done here (the line said 4 minutes for 4 hours of PPO)."""
     from evorobotpy2.results import write_status
 
-    job = _Replication(str(tmp_path / "status"))
+    job = _Replication(str(tmp_path))
+    job.checkpoint_at(cartpole, 3_000_000)
     now = [0.0]
     progress = runner._Progress([job], clock=lambda: now[0])
     now[0] = 60.0  # a minute into the run
@@ -149,24 +171,68 @@ def test_time_left_does_not_count_steps_brought_from_elsewhere(tmp_path):
     assert left > 3600
 
 
-def test_time_left_counts_steps_trained_again_after_a_stop_between_checkpoints(tmp_path):
-    """A run stopped at 91% whose last checkpoint was at 68% resumes at 68%: the status
-    file it left says 91% when this run starts, and the steps from 68% on are this run's
-    work (the line said 34 hours for 6 hours of OpenAI-ES, measuring the rate from
-    negative progress)."""
+def test_time_left_counts_steps_trained_again_after_a_stop_between_checkpoints(tmp_path, cartpole):
+    """A run stopped at 37% whose last checkpoint was at 30% resumes at 30%: the status
+    file it left says 37% when this run starts, and the steps from 30% on are this run's
+    work, also those below 37% (the line said 16 hours for 3 hours of OpenAI-ES, counting
+    only the steps past 37%; before that, 34 hours from negative progress)."""
     from evorobotpy2.results import write_status
 
-    job = _Replication(str(tmp_path / "status"))
-    write_status(job.status, 9_100_000, job.budget)
+    job = _Replication(str(tmp_path))
+    job.checkpoint_at(cartpole, 3_000_000)
+    write_status(job.status, 3_700_000, job.budget)
     now = [0.0]
     progress = runner._Progress([job], clock=lambda: now[0])
     now[0] = 60.0
-    write_status(job.status, 6_800_000, job.budget)  # resumed from its checkpoint
-    assert "time left ?" in progress.line([job], 0, "running")
-    now[0] = 120.0
-    write_status(job.status, 7_100_000, job.budget)
-    left = runner.time_left(3_200_000, 300_000, 120)
+    write_status(job.status, 3_200_000, job.budget)  # its first generation after the resume
+    left = runner.time_left(7_000_000, 200_000, 60)
     assert f"time left {format_duration(left)}]" in progress.line([job], 0, "running")
+    now[0] = 120.0
+    write_status(job.status, 3_800_000, job.budget)  # past where the stopped run was
+    left = runner.time_left(7_000_000, 800_000, 120)
+    assert f"time left {format_duration(left)}]" in progress.line([job], 0, "running")
+
+
+def test_time_left_of_a_fresh_replication_counts_from_zero(tmp_path):
+    """No checkpoint: the run starts from 0, whatever status file an earlier run left."""
+    from evorobotpy2.results import write_status
+
+    job = _Replication(str(tmp_path))
+    write_status(job.status, 5_000_000, job.budget)  # left by a run with no checkpoint
+    now = [0.0]
+    progress = runner._Progress([job], clock=lambda: now[0])
+    now[0] = 60.0
+    write_status(job.status, 100_000, job.budget)
+    left = runner.time_left(10_000_000, 100_000, 60)
+    assert f"time left {format_duration(left)}]" in progress.line([job], 0, "running")
+
+
+def test_a_resumed_replication_stands_at_its_checkpoint_until_its_first_record(tmp_path, cartpole):
+    """Brought from the archive at 40% (no status file on this machine) or stopped at 37%
+    with its checkpoint at 30% (a stale status file): the line shows where the run
+    resumes, not 0% (it said 0% for the minutes of a BipedalWalkerHardcore generation) or
+    the stale 37%, and the stale file counts no work done here."""
+    from evorobotpy2.results import write_status
+
+    brought = _Replication(str(tmp_path / "brought"))
+    os.makedirs(brought.folder)
+    brought.checkpoint_at(cartpole, 4_000_000)
+    stopped = _Replication(str(tmp_path / "stopped"), name="hopper seed 1")
+    os.makedirs(stopped.folder)
+    stopped.checkpoint_at(cartpole, 3_000_000)
+    write_status(stopped.status, 3_700_000, stopped.budget)
+    now = [0.0]
+    progress = runner._Progress([brought, stopped], clock=lambda: now[0])
+    now[0] = 60.0
+    line = progress.line([brought, stopped], 0, "running")
+    assert "slimevolley_ppo seed 1 40%, hopper seed 1 30%" in line
+    assert "time left ?" in line  # nothing done here yet: the stale 37% is not work
+    write_status(stopped.status, 3_200_000, stopped.budget)  # its first record here
+    write_status(brought.status, 4_100_000, brought.budget)
+    line = progress.line([brought, stopped], 0, "running")
+    assert "slimevolley_ppo seed 1 41%, hopper seed 1 32%" in line
+    left = runner.time_left(6_000_000 + 7_000_000, 100_000 + 200_000, 60)
+    assert f"time left {format_duration(left)}]" in line
 
 
 def test_reproduce_list_and_bad_selections(run_bin, tmp_path):
