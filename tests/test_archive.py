@@ -20,6 +20,7 @@ import pytest
 from evorobotpy2 import archive as ar
 from evorobotpy2 import experiments as ex
 from evorobotpy2 import figures
+from evorobotpy2.checkpoint import recorded
 from evorobotpy2.errors import InputError
 
 TINY = figures.Experiment(
@@ -593,10 +594,17 @@ def test_sigterm_stops_a_reproductions_replications_and_keeps_their_checkpoints(
         text=True,
     )
     checkpoints = [work / "cartpole" / f"checkpointS{seed}.npz" for seed in (1, 2)]
+
+    def trained_some(checkpoint):
+        # A run's first checkpoint is taken before any step, and the archive keeps none
+        # of those (nothing to carry): wait for one with steps (a busy machine got its
+        # SIGTERM in before seed 1 had any).
+        return checkpoint.exists() and recorded(str(checkpoint))[0] > 0
+
     children = []
     try:
         deadline = time.monotonic() + 120
-        while not all(c.exists() for c in checkpoints):
+        while not all(trained_some(c) for c in checkpoints):
             assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read()
             time.sleep(0.05)
         children = _children(proc.pid)
