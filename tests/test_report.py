@@ -14,6 +14,7 @@ import pytest
 from scipy import stats as scipy_stats
 
 from evorobotpy2 import stats
+from evorobotpy2.analysis import read_csv
 from evorobotpy2.errors import InputError
 from evorobotpy2.report import claims, measures, page, protocol2, tables
 from evorobotpy2.report.collect import collect
@@ -240,6 +241,27 @@ def test_a_half_trained_archive_still_makes_a_page(tmp_path):
     assert "game, time | super-symmetric | not run yet" in table
 
 
+def test_synthesis_takes_the_rows_direction_not_the_medians(tmp_path):
+    """Equal medians are no direction: the synthesis reads the rank-sum rows' own (the
+    Hodges-Lehmann shift, then P(superiority)); it once printed "the incentive lowers the
+    median distance" beside medians of 1.53 and 1.53. A cell neutral by both agrees with
+    neither side of the claim."""
+    path = tmp_path / "figures34_bipedal_posteval.csv"
+
+    def synthesis(without, with_):
+        write_rows(path, {"OpenAI-ES v5": without, "OpenAI-ES v3": with_})
+        (row,) = [r for r in claims.evaluate(str(tmp_path)) if "exactly" in r.claim.claim]
+        return row.measurement
+
+    walking = [(1.0, 2000), (2.0, 2000), (3.0, 2000)]  # all move: the cell walks without
+    lower = synthesis(walking, [(0.4, 2000), (2.0, 2000), (2.2, 2000)])  # medians 2 and 2
+    assert "the incentive lowers the distance (shift -0.60, P(superiority) 0.39)" in lower.text
+    assert lower.text.startswith("1 of 1 cells agree") and lower.direction
+    neutral = synthesis(walking, [(0.5, 2000), (2.0, 2000), (3.5, 2000)])  # shift 0, P ½
+    assert "the incentive does not change the distance (shift 0" in neutral.text
+    assert neutral.text.startswith("0 of 1 cells agree") and not neutral.direction
+
+
 def test_bipedal_second_walking_reading_is_shown_beside_the_first_not_instead(tmp_path):
     # three agents that shuffle (moves by the 1-unit rule), two that cover a tenth of the
     # course or more: the first rule's count decides, the second's is beside it
@@ -261,7 +283,7 @@ def test_bipedal_second_walking_reading_is_shown_beside_the_first_not_instead(tm
     )
     assert row.measurement.beside.endswith("by it (uncorrected): underpowered")
     # the synthesis: walks by the first rule, not by the second, and the incentive lowers
-    # the median distance: agrees by the first, disagrees by the second
+    # the distance: agrees by the first, disagrees by the second
     (synthesis,) = [r for r in claims.evaluate(str(tmp_path)) if "exactly" in r.claim.claim]
     assert "(5 of 5 move; by the second reading 2 of 5 walk)" in synthesis.measurement.text
     assert synthesis.measurement.direction
@@ -312,6 +334,46 @@ def test_one_agent_kept_by_both_conditions_of_a_seed_is_found_and_said(tmp_path)
     derived.same_agents(find, str(data / derived.SAME_AGENTS))
     (row,) = [r for r in claims.evaluate(str(data)) if "lowers the distance" in r.claim.claim]
     assert row.measurement.beside == ""
+
+
+def test_training_course_names_the_generation_each_kept_agent_dates_from(tmp_path):
+    """From statS as the recorder writes it: the kept agent's generation is the first
+    record at the final bestgfit (not the last, nor the best sample's), its steps, and
+    the population means of the first and last generations per condition; the "all"
+    row pools counts but not the two rewards' means."""
+    from evorobotpy2.files import save_npy
+    from evorobotpy2.report import derived
+
+    def stat(best_post_evaluated, means):
+        records = []
+        for g, (best, mean) in enumerate(zip(best_post_evaluated, means, strict=True)):
+            # steps, bestfit, bestgfit, bestsam, avgfit, weightsize
+            records.append([100_000.0 * (g + 1), 50.0 - g, best, 0.0, mean, 1.0])
+        return np.asarray(records).ravel()
+
+    folders = {c: tmp_path / c for c in ("bipedal_hardcore_v5", "bipedal_hardcore_v3")}
+    for folder in folders.values():
+        folder.mkdir()
+    twelve = [-80.0] * 5 + [-60.0] * 2 + [-20.0] * 5
+    save_npy(
+        str(folders["bipedal_hardcore_v5"] / "statS1.npy"), stat([-9, -9, -3] + [-3] * 9, twelve)
+    )
+    save_npy(str(folders["bipedal_hardcore_v5"] / "statS2.npy"), stat([-4] * 12, twelve))
+    save_npy(str(folders["bipedal_hardcore_v3"] / "statS1.npy"), stat([-7] * 12, [-1.0] * 12))
+    find = lambda c: str(folders[c]) if c in folders else None  # noqa: E731
+    data = tmp_path / "data"
+    data.mkdir()
+    derived.training_course(find, str(data / derived.TRAINING_COURSE))
+    rows = read_csv(str(data / derived.TRAINING_COURSE))
+    assert [(r["seed"], r["kept_generation"], r["kept_steps"]) for r in rows] == [
+        ("1", "3", "300000.0"),
+        ("2", "1", "100000.0"),
+        ("1", "1", "100000.0"),
+    ]
+    table = tables.training_course(str(data)).splitlines()
+    assert table[2] == "OpenAI-ES v5 | 2 | 12 | 3, 1 | 1 of 2 | 0.10 to 0.30 | -80.00 | -20.00"
+    assert table[3] == "OpenAI-ES v3 | 1 | 12 | 1 | 1 of 1 | 0.10 | -1.00 | -1.00"
+    assert table[4] == "all | 3 | 12 |  | 2 of 3 | 0.10 to 0.30 |  | "
 
 
 # ---------------------------------------------------------------------- the page

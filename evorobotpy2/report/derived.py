@@ -24,6 +24,12 @@ page, before it was first computed.
   keeps. Per pair of conditions (without, with the incentive) and per seed both hold, is
   the best agent file byte for byte the same, into ``same_agents.csv``: such a seed's two
   rows are one agent measured twice.
+- **The course of training** (figures 3-4, BipedalWalkerHardcore): per replication, from
+  its ``statS``: how many generations the budget bought, the generation (and steps) of
+  its best post-evaluated agent (the first record at which ``bestgfit`` reaches its final
+  value: the agent the archive keeps), and the population mean (``avgfit``) over the
+  first and the last :data:`COURSE_WINDOW` generations, into ``training_course.csv``. A
+  description, no test.
 """
 
 from __future__ import annotations
@@ -31,6 +37,8 @@ from __future__ import annotations
 import filecmp
 import os
 from collections.abc import Callable
+
+import numpy as np
 
 from ..agents import ini_in_folder
 from ..analysis import (
@@ -84,6 +92,8 @@ def collect(
         written.append(steps_to_level(find, os.path.join(data, STEPS_TO_LEVEL)))
     if any(find(a) and find(b) for _, a, b in SAME_AGENT_PAIRS):
         written.append(same_agents(find, os.path.join(data, SAME_AGENTS)))
+    if any(find(c) for _, c in COURSE_CONDITIONS):
+        written.append(training_course(find, os.path.join(data, TRAINING_COURSE)))
     return written
 
 
@@ -111,6 +121,24 @@ def robustness(
     rows.sort(key=lambda r: (order.index(r["condition"]), int(r["seed"]), int(r["episode"])))
     write_csv(out, rows, CSV_FIELDS)
     return out
+
+
+TRAINING_COURSE = "training_course.csv"
+COURSE_FIELDS = (
+    "condition",
+    "seed",
+    "generations",
+    "steps",
+    "kept_generation",
+    "kept_steps",
+    "first_mean",
+    "last_mean",
+)
+COURSE_CONDITIONS = (
+    ("OpenAI-ES v5", "bipedal_hardcore_v5"),
+    ("OpenAI-ES v3", "bipedal_hardcore_v3"),
+)
+COURSE_WINDOW = 5
 
 
 def steps_to_level(find: Callable[[str], str | None], out: str) -> str:
@@ -151,4 +179,32 @@ def same_agents(find: Callable[[str], str | None], out: str) -> str:
                 same = filecmp.cmp(path, twin, shallow=False)
                 rows.append({"pair": pair, "seed": seed_of(path), "same": int(same)})
     write_csv(out, rows, SAME_FIELDS)
+    return out
+
+
+def training_course(find: Callable[[str], str | None], out: str) -> str:
+    rows = []
+    steps, best, mean = (STAT_COLUMNS.index(c) for c in ("steps", "bestgfit", "avgfit"))
+    for label, condition in COURSE_CONDITIONS:
+        folder = find(condition)
+        if folder is None:
+            continue
+        for path in stat_files(folder):
+            stat = read_stat(path)
+            if not len(stat):
+                continue
+            kept = int(np.argmax(stat[:, best]))  # the first record at the final value
+            rows.append(
+                {
+                    "condition": label,
+                    "seed": seed_of(path),
+                    "generations": len(stat),
+                    "steps": float(stat[-1, steps]),
+                    "kept_generation": kept + 1,
+                    "kept_steps": float(stat[kept, steps]),
+                    "first_mean": float(np.mean(stat[:COURSE_WINDOW, mean])),
+                    "last_mean": float(np.mean(stat[-COURSE_WINDOW:, mean])),
+                }
+            )
+    write_csv(out, rows, COURSE_FIELDS)
     return out

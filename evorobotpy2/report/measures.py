@@ -67,6 +67,12 @@ def share_text(s: stats.Share) -> str:
     return f"{s.k} of {s.n} = {s.proportion:.0%} [{s.interval.low:.0%}, {s.interval.high:.0%}]"
 
 
+def leaning(test: stats.RankSum) -> float:
+    """Which way a rank-sum comparison leans: the Hodges-Lehmann shift, or P(superiority)
+    - ½ when the shift is 0 (positive: the first sample above; 0: neither way)."""
+    return test.superiority - 0.5 if test.shift == 0 else test.shift
+
+
 def rank_sum(
     csv: str, higher: str, lower: str, column: str, unit: str = "", kind: str = "difference"
 ) -> Measure:
@@ -87,7 +93,7 @@ def rank_sum(
         return Measurement(
             text,
             kind,
-            test.shift > 0 or (test.shift == 0 and test.superiority > 0.5),
+            leaning(test) > 0,
             "rank-sum",
             f"{len(a)} vs {len(b)}",
             test.pvalue,
@@ -365,9 +371,11 @@ CELLS = (
 
 
 def incentive_helps_where_it_cannot_walk() -> Measure:
-    """Across the cells measured here: the incentive raises the median distance exactly
-    in the cells where most replications do not move without it (a synthesis of the
-    rows above, no test)."""
+    """Across the cells measured here: the incentive raises the distance exactly in the
+    cells where most replications do not move without it (a synthesis of the rows above,
+    no test). "Raises" is the rows' own direction: the Hodges-Lehmann shift of with minus
+    without, P(superiority) when the shift is 0; a cell where both are neutral agrees
+    with neither side of the claim."""
 
     def measure(data: str) -> Measurement:
         parts, agree, agree_second = [], [], []
@@ -378,19 +386,24 @@ def incentive_helps_where_it_cannot_walk() -> Measure:
             if without not in groups or with_ not in groups or moves is None:
                 continue
             walks = moves[0] > moves[1] / 2
-            helps = float(np.median(groups[with_])) > float(np.median(groups[without]))
-            agree.append(helps != walks)
+            # the direction the rank-sum rows above use (their shift, then P(superiority)),
+            # not the medians: equal medians say nothing, and the rows would disagree
+            test = stats.rank_sum(groups[with_], groups[without])
+            effect = leaning(test)
+            helps = effect > 0
+            agree.append(effect != 0 and helps != walks)
             second, walks_second = "", walks
             walks_at = DATASETS[name].walks_at
             if walks_at:
                 walking = count(data, csv, without, "moves", full, walks_at) or (0, 0)
                 second = f"; by the second reading {walking[0]} of {walking[1]} walk"
                 walks_second = walking[0] > walking[1] / 2
-            agree_second.append(helps != walks_second)
+            agree_second.append(effect != 0 and helps != walks_second)
+            change = "does not change" if effect == 0 else "raises" if helps else "lowers"
             parts.append(
                 f"{algo} {problem}: {'walks' if walks else 'does not walk'} without "
-                f"({moves[0]} of {moves[1]} move{second}), the incentive "
-                f"{'raises' if helps else 'lowers'} the median distance"
+                f"({moves[0]} of {moves[1]} move{second}), the incentive {change} the "
+                f"distance (shift {number(test.shift)}, P(superiority) {test.superiority:.2f})"
             )
         if not parts:
             return Measurement("", "synthesis", None)

@@ -72,6 +72,7 @@ BLOCKS: dict[str, Callable[[str], str]] = {
     "robustness": tables.robustness,
     "steps_to_level": tables.steps_to_level,
     "same_agents": tables.same_agents,
+    "training_course": tables.training_course,
     "protocol2_scoring": scoring.table,
     "protocol2_figure5": _picture(
         draw.PROTOCOL2_FIGURE5,

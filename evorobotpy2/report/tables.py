@@ -7,7 +7,7 @@ the CPU-hour estimates, and the archive's own table.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -342,6 +342,54 @@ def same_agents(data: str) -> str:
         same = [int(r["seed"]) for r in mine if int(r["same"])]
         out.append([pair, len(mine), len(same), ", ".join(map(str, same)) or "none"])
     header = ["pair (without, with the incentive)", "seeds in both", "one agent in both", "seeds"]
+    return markdown(header, out)
+
+
+def training_course(data: str) -> str:
+    """Per condition of :data:`derived.COURSE_CONDITIONS` (and all of them): the
+    generations the budget bought, the generation of each replication's best agent, and
+    the population mean of the first and last generations, each in its own reward (so
+    not pooled in the "all" row)."""
+    rows = read_csv(os.path.join(data, derived.TRAINING_COURSE))
+    if not rows:
+        return "(not run)"
+
+    def spread(mine: list[dict], column: str, show: Callable[[float], str] = number) -> str:
+        values = [float(r[column]) for r in mine]
+        low, high = show(min(values)), show(max(values))
+        return low if low == high else f"{low} to {high}"
+
+    groups = _grouped(rows, "condition")
+    pooled = len(groups) > 1
+    if pooled:
+        groups["all"] = list(rows)
+    out = []
+    for condition, mine in groups.items():
+        kept = [int(r["kept_generation"]) for r in mine]
+        own = condition != "all"
+        out.append(
+            [
+                condition,
+                len(mine),
+                spread(mine, "generations", lambda g: f"{g:.0f}"),
+                ", ".join(map(str, kept)) if own else "",
+                f"{kept.count(1)} of {len(kept)}",
+                spread(mine, "kept_steps", lambda steps: f"{steps / 1e6:.2f}"),
+                spread(mine, "first_mean") if own else "",
+                spread(mine, "last_mean") if own else "",
+            ]
+        )
+    window = derived.COURSE_WINDOW
+    header = [
+        "condition",
+        "n",
+        "generations",
+        "best agent's generation (by seed)",
+        "from generation 1",
+        "its steps (10⁶)",
+        f"population mean, first {window} generations",
+        f"last {window}",
+    ]
     return markdown(header, out)
 
 
