@@ -263,11 +263,11 @@ STEPS_PER_SECOND = {
     ("OpenAI-ES", "Walker2DBulletEnv"): 5470,
     ("OpenAI-ES", "HumanoidBulletEnv"): 2540,
     # BipedalWalkerHardcore, the study's setting (10 episodes of up to 2,000 steps per
-    # evaluation): whole 10 M-step runs, bipedal_hardcore_v3 and _v5 seed 1 side by side on
-    # the two cores of the AMD EPYC machine (18 December 2026; their provenance files,
-    # `bench/archive_throughput.py`): 3,704 and 3,588 steps/s, 45-47 minutes a replication.
-    # The 2,860 it replaces was the first 300,000 steps only, beside two Slime Volley runs.
-    ("OpenAI-ES", "BipedalWalkerHardcore"): 3650,
+    # evaluation): all 20 whole 10 M-step runs of figures 3-4 (bipedal_hardcore_v3 and _v5,
+    # seeds 1-10), two side by side on the two cores of the AMD EPYC machine (18-19 December
+    # 2026; their provenance files, `bench/archive_throughput.py`): median 3,726 steps/s
+    # (2,882 to 4,993; the slow ones beside CI runs), about 45 minutes a replication.
+    ("OpenAI-ES", "BipedalWalkerHardcore"): 3730,
     # Slime Volley: whole 10 M-step runs of the study's setting (the baseline opponent's
     # network runs every step), protocol 2's first replications, two side by side on the AMD
     # EPYC machine (December 2026): 13,500 steps/s (12 minutes a replication). An earlier
@@ -281,6 +281,11 @@ STEPS_PER_SECOND = {
     # A whole 2 M-step Hopper run of the study's setting, two runs side by side on the two
     # cores (hopper_v5_ppo and hopper_v0_ppo seed 1, December 2026): 46.5 minutes, 717 steps/s.
     ("PPO", "HopperBulletEnv"): 717,
+    # Whole 2 M-step Walker2D runs of the study's setting, walker2d_v5_ppo and _v0_ppo seed
+    # 1 side by side on the two cores of the AMD EPYC machine (19 December 2026; their
+    # provenance files, `bench/archive_throughput.py`): 648 and 672 steps/s, 51 minutes.
+    # Seed 2's pair, beside a CI run for 30 of its 57 minutes, went at 577 and 602.
+    ("PPO", "Walker2DBulletEnv"): 660,
     # Slime Volley, slimevolley_ppo seed 1 from 3.95 M to 5.55 M steps, its one process on
     # one core of the AMD EPYC machine beside light work (18 December 2026, its live log):
     # 614 steps/s (the 256-unit networks' gradient steps are 60% of it). Its first 1.5 M
