@@ -281,10 +281,11 @@ STEPS_PER_SECOND = {
     # A whole 2 M-step Hopper run of the study's setting, two runs side by side on the two
     # cores (hopper_v5_ppo and hopper_v0_ppo seed 1, December 2026): 46.5 minutes, 717 steps/s.
     ("PPO", "HopperBulletEnv"): 717,
-    # Whole 2 M-step Walker2D runs of the study's setting, walker2d_v5_ppo and _v0_ppo seed
-    # 1 side by side on the two cores of the AMD EPYC machine (19 December 2026; their
-    # provenance files, `bench/archive_throughput.py`): 648 and 672 steps/s, 51 minutes.
-    # Seed 2's pair, beside a CI run for 30 of its 57 minutes, went at 577 and 602.
+    # Whole 2 M-step Walker2D runs of the study's setting, all six of figures 3-4
+    # (walker2d_v5_ppo and _v0_ppo seeds 1-3), the two conditions of a seed side by side on
+    # the two cores of the AMD EPYC machine (19-20 December 2026; their provenance files,
+    # `bench/archive_throughput.py`): median 660 steps/s (577 to 789; the slowest pair
+    # beside a CI run), about 50 minutes a replication.
     ("PPO", "Walker2DBulletEnv"): 660,
     # Slime Volley, slimevolley_ppo seed 1 from 3.95 M to 5.55 M steps, its one process on
     # one core of the AMD EPYC machine beside light work (18 December 2026, its live log):
