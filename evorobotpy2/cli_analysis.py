@@ -211,6 +211,10 @@ def print_report(report: analysis.ComparisonReport) -> None:
         print(f"  {row['condition']}: n={row['n']} median {row['median']:.3f} IQR {row['iqr']:.3f}")
     from .report.verdicts import interval, number
 
+    if not report.tests:
+        # one condition (a figure drawn from --only one of its conditions): nothing to compare
+        print(f"no test: {len(report.summary)} condition(s), a rank-sum test needs two")
+        return
     print(
         "two-sided Mann-Whitney U (Wilcoxon rank-sum), one value per replication; p adjusted "
         f"by Holm over these {len(report.tests)} pairwise tests; the effect: the "

@@ -114,6 +114,10 @@ def test_compare_draws_and_tests(two_conditions, run_bin, tmp_path):
     assert float(tests[0]["superiority"]) == pytest.approx(ref.statistic / 9)  # 3 vs 3 seeds
     assert f"sym vs std (3 vs 3): U={ref.statistic:.1f}" in proc.stdout
     assert "shift" in proc.stdout and "Holm over these 1 pairwise tests" in proc.stdout
+    lone = run_bin("compare.py", folders[0], "--csv", post, "--column", "fitness", "-o", prefix)
+    assert lone.returncode == 0, lone.stderr
+    assert "no test: 1 condition(s), a rank-sum test needs two" in lone.stdout
+    assert "Holm" not in lone.stdout
     bad = run_bin("compare.py", *folders, "--curve", "nope", "-o", prefix)
     assert bad.returncode == 2 and "unknown statS column" in bad.stderr
 
