@@ -95,10 +95,12 @@ class _Progress:
 
     def line(self, running: Sequence[Runnable], waiting: int, event: str) -> str:
         mine = [(j, self.at_start[id(j)]) for j in self.jobs if id(j) in self.at_start]
+        # each status file read once per line: the total and the running ones' shares agree
+        at = {id(j): self.position(j) for j in (*(j for j, _ in mine), *running)}
         work = sum(j.budget - base for j, base in mine)
-        done_here = sum(max(self.position(j) - base, 0) for j, base in mine)
+        done_here = sum(max(at[id(j)] - base, 0) for j, base in mine)
         left = time_left(work, done_here, self.clock() - self.start)
-        now = ", ".join(f"{j.name} {self.position(j) / j.budget:.0%}" for j in running)
+        now = ", ".join(f"{j.name} {at[id(j)] / j.budget:.0%}" for j in running)
         total = len(self.jobs)
         return (
             f"[{sum(j.done for j in self.jobs)}/{total} done, {len(running)} running, "
