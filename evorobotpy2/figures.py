@@ -136,6 +136,67 @@ def _protocol2(reading: str) -> Experiment:
 
 PROTOCOL2_READINGS = ("survival-lives", "game-lives")
 
+# PPO reading 2 of docs/reproduce.md ("PPO reading 2"): the appendix's rollout per
+# environment, in the zoo's number of environments; its conditions are reading 1's inis
+# with this suffix.
+PPO_ZOO = "_ppo_zoo"
+PPO_ZOO_LABEL = "PPO (reading 2)"
+
+
+def _ppo_readings(stem: str) -> tuple[Condition, ...]:
+    """PPO on ``stem`` under reading 1 and reading 2, the pair a control compares."""
+    return (_study(stem + "_ppo", "PPO (reading 1)"), _study(stem + PPO_ZOO, PPO_ZOO_LABEL))
+
+
+def _ppo_experiments() -> list[Experiment]:
+    """Reading 2's controls, then its campaign (docs/reproduce.md, "PPO reading 2")."""
+    return [
+        Experiment(
+            "ppo-control-locomotion",
+            "PPO reading 2's locomotion control: Walker2D with the upright bonus, beside "
+            "reading 1",
+            {"walker2d_v0": _ppo_readings("walker2d_v0")},
+            column="distance",
+            replications=3,
+        ),
+        Experiment(
+            "ppo-control-slime",
+            "PPO reading 2's Slime Volley control, beside reading 1 and slimevolleygym's own "
+            "PPO settings (the pipeline's control)",
+            {
+                "standard": (
+                    *_ppo_readings("slimevolley"),
+                    _study("slimevolley_ppo_slimevolleygym", "slimevolleygym's PPO"),
+                )
+            },
+            replications=3,
+            **SLIME,
+        ),
+        Experiment(
+            "ppo-zoo-locomotion",
+            "PPO reading 2 on Hopper and Walker2D without and with the upright incentive",
+            {
+                problem: (
+                    _study(f"{problem}_v5{PPO_ZOO}", "without the incentive"),
+                    _study(f"{problem}_v0{PPO_ZOO}", "with the incentive"),
+                )
+                for problem in ("hopper", "walker2d")
+            },
+            column="distance",
+        ),
+        Experiment(
+            "ppo-zoo-slime",
+            "PPO reading 2 on the standard and the symmetrical Slime Volley",
+            {
+                "slime": (
+                    _study(f"slimevolley{PPO_ZOO}", "standard game"),
+                    _study(f"slimevolley_symmetric{PPO_ZOO}", "symmetrical game"),
+                )
+            },
+            **SLIME,
+        ),
+    ]
+
 
 def _algorithms(problem: str, version: str) -> tuple[Condition, ...]:
     es = problem + "_" + version
@@ -232,6 +293,7 @@ EXPERIMENTS: dict[str, Experiment] = {
         ),
         *(e for r in list(SLIME_READINGS)[1:] for e in _slime_figures(r)),
         *(_protocol2(r) for r in PROTOCOL2_READINGS),
+        *_ppo_experiments(),
     )
 }
 

@@ -9,6 +9,7 @@ Schema only: nothing here imports an optimiser, a training loop, stable-baseline
 
 from __future__ import annotations
 
+import math
 import typing
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -77,12 +78,17 @@ def parse_schedule(text: str) -> tuple[str, float]:
     return kind, float(number)
 
 
-def schedule(text: str) -> float | Callable[[float], float]:
-    """A constant, or stable-baselines3's schedule of the remaining progress (1 -> 0)."""
+def schedule(text: str, stretch: float = 1.0) -> float | Callable[[float], float]:
+    """A constant, or stable-baselines3's schedule of the remaining progress (1 -> 0 over
+    the budget). ``stretch`` = budget / horizon: a linear schedule reaches 0 at the
+    horizon (1: at the end of the budget; below 1: later, as for a longer run stopped
+    early)."""
     kind, value = parse_schedule(text)
     if kind == "constant":
         return value
-    return lambda progress_remaining: progress_remaining * value
+    if stretch == 1.0:
+        return lambda progress_remaining: progress_remaining * value
+    return lambda progress_remaining: value * max(0.0, 1.0 - (1.0 - progress_remaining) * stretch)
 
 
 def _check_schedule(value: str) -> str | None:
@@ -152,6 +158,12 @@ class RLCommonConfig:
     learning_rate: str = key(
         "0.0003", "a number, or lin_NUMBER for a linear schedule down to 0", check=_check_schedule
     )
+    schedule_msteps: float = key(
+        0.0,
+        "where the linear schedules (lin_NUMBER) reach 0, in millions of steps; 0: at the "
+        "budget (maxmsteps). Larger than maxmsteps: the first part of a longer run's schedule",
+        low=0,
+    )
     gamma: float = key(0.99, "discount factor", low=0, high=1)
     batch_size: int = key(64, "minibatch size", low=1)
     net_arch: str = key(
@@ -176,6 +188,11 @@ class RLCommonConfig:
         choices=(0, 1),
     )
 
+    @property
+    def schedule_stretch(self) -> float:
+        """The budget over the schedules' horizon (1 when the horizon is the budget)."""
+        return self.maxmsteps / self.schedule_msteps if self.schedule_msteps else 1.0
+
     def sb3_kwargs(self, activations: dict[str, Any]) -> dict[str, Any]:
         """stable-baselines3's keyword arguments (``activations`` maps activation names to
         torch classes, so that this module needs no torch)."""
@@ -192,7 +209,7 @@ class RLCommonConfig:
         if optimizer:
             policy_kwargs["optimizer_kwargs"] = optimizer
         return {
-            "learning_rate": schedule(self.learning_rate),
+            "learning_rate": schedule(self.learning_rate, self.schedule_stretch),
             "gamma": self.gamma,
             "batch_size": self.batch_size,
             "policy_kwargs": policy_kwargs,
@@ -214,7 +231,9 @@ class PPOConfig(RLCommonConfig):
     clip_range_vf: float = key(0.0, "clipping of the value function (critic); 0: none", low=0)
     ent_coef: float = key(0.0, "entropy coefficient", low=0)
     vf_coef: float = key(0.5, "value loss coefficient", low=0)
-    max_grad_norm: float = key(0.5, "gradient clipping", low=0, low_open=True)
+    max_grad_norm: float = key(
+        0.5, "clipping of the gradient's norm (0: none, as in stable-baselines' PPO1)", low=0
+    )
     log_std_init: float = key(0.0, "initial log std of the gaussian policy")
     ortho_init: int = key(1, "1: orthogonal initialisation", choices=(0, 1))
 
@@ -230,11 +249,12 @@ class PPOConfig(RLCommonConfig):
             n_steps=self.n_steps,
             n_epochs=self.n_epochs,
             gae_lambda=self.gae_lambda,
-            clip_range=schedule(self.clip_range),
+            clip_range=schedule(self.clip_range, self.schedule_stretch),
             clip_range_vf=self.clip_range_vf or None,
             ent_coef=self.ent_coef,
             vf_coef=self.vf_coef,
-            max_grad_norm=self.max_grad_norm,
+            # An infinite norm: clip_grad_norm_ then scales by exactly 1.
+            max_grad_norm=self.max_grad_norm or math.inf,
         )
         return kw
 
