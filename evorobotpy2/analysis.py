@@ -124,8 +124,9 @@ def stat_files(folder: str) -> list[str]:
 
 
 def seed_of(path: str) -> int:
-    """The seed in a run file's name (``bestgS3.npy`` -> 3), -1 when there is none."""
-    m = re.search(r"S(\d+)\.(npy|fit|zip)$", os.path.basename(path))
+    """The seed in a run file's name (``bestgS3.npy`` -> 3, a milestone agent's
+    ``bestgS3_at3M.zip`` -> 3), -1 when there is none."""
+    m = re.search(r"S(\d+)(?:_at\d+(?:\.\d+)?M)?\.(npy|fit|zip)$", os.path.basename(path))
     return int(m.group(1)) if m else -1
 
 

@@ -44,12 +44,15 @@ def train(
     workers: int = 1,
     resume: bool = False,
     progress: Callable[[str], None] | None = None,
+    pause_at: int | None = None,
 ) -> RunResult:
     """Train one replication as ``es.py -f INI -s SEED -o OUTDIR -w WORKERS`` does: the same
     files (bestS, bestgS, statS, S.fit, the checkpoint, a copy of the ini). ``progress``
     gets the progress line of every generation (or post-evaluation of an RL run);
-    ``resume`` continues from the folder's checkpoint. With ``workers > 1``, OpenAI-ES runs
-    under MPI as es.py does (a child ``mpiexec``), RL runs its environments in processes."""
+    ``resume`` continues from the folder's checkpoint; ``pause_at`` stops at about that
+    many steps, with a checkpoint to resume from (es.py --pause-at). With ``workers > 1``,
+    OpenAI-ES runs under MPI as es.py does (a child ``mpiexec``), RL runs its environments
+    in processes."""
     from .algorithms import Helper
     from .checkpoint import keep_ini_copy
     from .results import RunResult, read_stat
@@ -62,13 +65,20 @@ def train(
     keep_ini_copy(config, outdir)
     argv = ["-f", config.path, "-s", str(seed), "-o", outdir, "-w", str(workers)]
     argv += ["--resume"] if resume else []
+    argv += ["--pause-at", f"{pause_at / 1e6:g}"] if pause_at is not None else []
     implementation = config.algorithm.implementation()
     with implementation.workers(config, workers, argv) as role:
         if isinstance(role, Helper):  # other processes trained: report from the files
             steps = int(read_stat(config.run_paths(outdir, seed).stat)[-1, 0])
             return RunResult(seed=seed, steps=steps, steps_here=steps, seconds=0.0)
         return implementation.train(
-            config, seed, outdir, workers=role.workers, progress=progress, resume=resume
+            config,
+            seed,
+            outdir,
+            workers=role.workers,
+            progress=progress,
+            resume=resume,
+            pause_at=pause_at,
         )
 
 

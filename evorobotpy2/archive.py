@@ -13,7 +13,9 @@ replay, film or audit the agent behind a number of docs/results.md.
   that no number is computed from; replications stored before it have none);
 - ``posteval_e{K}.csv`` (and ``posteval_init_e{K}.csv``): the post-evaluation rows of its
   agents (of its initial networks), K episodes each, sorted by seed and episode, exactly as
-  the pipeline computes them (:func:`evorobotpy2.analysis.postevaluate`).
+  the pipeline computes them (:func:`evorobotpy2.analysis.postevaluate`);
+  ``posteval_at{X}M_e{K}.csv``: those of its milestone agents (``[ALGO] milestones``: the
+  best agent so far at X million steps, ``bestgS{seed}_at{X}M``), where it has them.
 
 Invariants:
 
@@ -64,8 +66,9 @@ from .runlog import progress_path
 # networks, Atari's convolutional genotypes): the archive stays a few MB per condition.
 MAX_AGENT_BYTES = 2 * 1024 * 1024
 
-# Settings that do not change what a run computes.
-IGNORED = {("ALGO", "saveeach"), ("EXP", "tensorboard")}
+# Settings that do not change what a run computes (milestones only keeps copies of the
+# best agent so far beside it).
+IGNORED = {("ALGO", "saveeach"), ("EXP", "tensorboard"), ("ALGO", "milestones")}
 
 # How long a store waits for another process's store into the same condition (a few
 # seconds at most: copying a replication's files) before it gives up, finished run intact.
@@ -74,6 +77,9 @@ STORE_WAIT_SECONDS = 600.0
 POSTEVAL = "posteval_e{}.csv"
 LEFT_OUT = "left_out.txt"  # the agent files not archived for their size, one per line
 POSTEVAL_INIT = "posteval_init_e{}.csv"
+# The rows of a milestone agent (``[ALGO] milestones``: ``bestgS{seed}_at{X}M``), by tag.
+POSTEVAL_MILESTONE = "posteval_{}_e{}.csv"
+MILESTONE_TAG = re.compile(r"at\d+(?:\.\d+)?M")
 PROVENANCE = "provenanceS{}.json"
 
 
@@ -123,6 +129,17 @@ def _copy(source: str, target: str) -> None:
     with open(source, "rb") as fh:
         data = fh.read()
     write_atomic(target, lambda out: out.write(data))
+
+
+def milestone_agents(folder: str, seed: int, agent_suffix: str) -> dict[str, str]:
+    """Replication ``seed``'s milestone agents in ``folder``: tag (``at3M``) -> path."""
+    out = {}
+    stem = os.path.join(folder, glob.escape(f"bestgS{seed}_"))
+    for path in sorted(glob.glob(stem + "*" + agent_suffix)):
+        tag = os.path.basename(path)[len(f"bestgS{seed}_") : -len(agent_suffix)]
+        if MILESTONE_TAG.fullmatch(tag):
+            out[tag] = path
+    return out
 
 
 def replication_files(folder: str, seed: int, agent_suffix: str) -> list[str]:
@@ -257,6 +274,27 @@ class Archive:
             write_csv(csv_path, rows, CSV_FIELDS)
         return read_csv(csv_path)
 
+    def milestone_rows(self, condition: str, seed: int, tag: str, episodes: int) -> list[dict]:
+        """The post-evaluation rows (``episodes`` episodes) of replication ``seed``'s
+        milestone agent ``tag`` (``at3M``): the archived ones of a held replication; for
+        an unfinished one, computed once and kept beside its checkpoint (a milestone agent
+        never changes). None kept: []."""
+        from .analysis import read_csv
+
+        name = POSTEVAL_MILESTONE.format(tag, episodes)
+        suffix = load_config(self.ini(condition)).algorithm.agent_suffix
+        for here in (self.folder(condition), self.unfinished(condition, seed)):
+            agent = milestone_agents(here, seed, suffix).get(tag)
+            if agent is None:
+                continue
+            csv_path = os.path.join(here, name)
+            rows = [r for r in read_csv(csv_path) if int(r["seed"]) == seed]
+            if rows:
+                return rows
+            add_rows(csv_path, condition, self.ini(condition), agent, episodes)
+            return [r for r in read_csv(csv_path) if int(r["seed"]) == seed]
+        return []
+
     def restore_unfinished(
         self, config: Config, condition: str, run_folder: str, seed: int
     ) -> bool:
@@ -359,6 +397,15 @@ class Archive:
         ini = self.ini(condition)
         for k in episodes:
             add_rows(os.path.join(folder, POSTEVAL.format(k)), condition, ini, best, k)
+        for tag, agent in milestone_agents(folder, seed, suffix).items():
+            for k in episodes:
+                add_rows(
+                    os.path.join(folder, POSTEVAL_MILESTONE.format(tag, k)),
+                    condition,
+                    ini,
+                    agent,
+                    k,
+                )
         if os.path.exists(initial):
             for k in initial_episodes:
                 add_rows(os.path.join(folder, POSTEVAL_INIT.format(k)), condition, ini, initial, k)
@@ -454,12 +501,29 @@ def verify(
                     )
                     continue
                 found += _compare(rows, evaluate(condition, ini, agent, len(rows)), name)
+        found += _verify_milestones(folder, condition, ini, s, config.algorithm.agent_suffix)
         problems += [Problem(folder, s, what) for what in found]
         echo(
             f"verified {n}/{len(chosen)}: {condition} seed {s}: "
             + (f"{len(found)} problem(s)" if found else "reproduces")
         )
     return problems + _verify_unfinished(archive, echo)
+
+
+def _verify_milestones(folder: str, condition: str, ini: str, seed: int, suffix: str) -> list[str]:
+    """The rows of replication ``seed``'s milestone agents in ``folder``, replayed."""
+    from .analysis import read_csv
+
+    found = []
+    for tag, agent in milestone_agents(folder, seed, suffix).items():
+        for csv_path in sorted(
+            glob.glob(os.path.join(folder, POSTEVAL_MILESTONE.format(tag, "*")))
+        ):
+            rows = [r for r in read_csv(csv_path) if int(r["seed"]) == seed]
+            if rows:
+                replayed = evaluate(condition, ini, agent, len(rows))
+                found += _compare(rows, replayed, os.path.basename(csv_path))
+    return found
 
 
 def _verify_unfinished(archive: Archive, echo: Callable[[str], None]) -> list[Problem]:
@@ -478,6 +542,14 @@ def _verify_unfinished(archive: Archive, echo: Callable[[str], None]) -> list[Pr
                 problems += [Problem(here, s, what) for what in found]
                 echo(
                     f"verified unfinished {condition} seed {s} ({name}): "
+                    + (f"{len(found)} problem(s)" if found else "reproduces")
+                )
+            suffix = load_config(ini).algorithm.agent_suffix
+            found = _verify_milestones(here, condition, ini, s, suffix)
+            problems += [Problem(here, s, what) for what in found]
+            if milestone_agents(here, s, suffix):
+                echo(
+                    f"verified unfinished {condition} seed {s} (milestone agents): "
                     + (f"{len(found)} problem(s)" if found else "reproduces")
                 )
     return problems

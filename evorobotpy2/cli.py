@@ -147,6 +147,14 @@ def es_parser() -> argparse.ArgumentParser:
         "(as [EXP] tensorboard = DIR; the tensorboard extra)",
     )
     p.add_argument(
+        "--pause-at",
+        type=float,
+        metavar="MSTEPS",
+        help="stop each replication at about MSTEPS million steps (OpenAI-ES: after the "
+        "generation that reaches them; RL: at the next update), below the ini's budget, "
+        "with its checkpoint: --resume continues it to the budget as if it had not stopped",
+    )
+    p.add_argument(
         "--continue",
         dest="continue_",
         action="store_true",
@@ -174,6 +182,8 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
         raise InputError(f"-n {args.nreplications}: the number of replications must be >= 1")
     if args.workers < 1:
         raise InputError(f"-w {args.workers}: the number of workers must be >= 1")
+    if args.pause_at is not None and args.pause_at <= 0:
+        raise InputError(f"--pause-at {args.pause_at:g}: millions of steps, > 0")
     if args.postevaluate and not args.genotype:
         raise InputError("-p needs the agent file: es.py -f INI -p -g FILE")
     testfile = args.testfile or args.genotype
@@ -209,9 +219,21 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
                     workers=role.workers,
                     progress=lambda line: print(line, flush=True),
                     resume=resume,
+                    pause_at=pause_steps(args.pause_at),
                 )
             print(result.line(), flush=True)
+            if result.steps < config.maxsteps_budget:
+                print(
+                    f"Seed {seed}: paused at {result.steps} steps of {config.maxsteps_budget} "
+                    "(--resume continues it)",
+                    flush=True,
+                )
     return EXIT_OK
+
+
+def pause_steps(msteps: float | None) -> int | None:
+    """``--pause-at MSTEPS`` in steps (None: no pause)."""
+    return None if msteps is None else round(msteps * 1e6)
 
 
 def _replay(args: argparse.Namespace, path: str) -> int:

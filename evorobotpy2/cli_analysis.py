@@ -406,6 +406,14 @@ def reproduce_main(argv: Sequence[str] | None = None) -> int:
         "seed: tensorboard --logdir DIR shows the figure live; the tensorboard extra)",
     )
     p.add_argument(
+        "--pause-at",
+        type=float,
+        metavar="MSTEPS",
+        help="train every replication to about MSTEPS million steps only (es.py --pause-at), "
+        "keeping its checkpoint (in the archive too); no analysis. Run again without it to "
+        "continue them to their budgets",
+    )
+    p.add_argument(
         "--archive",
         metavar="DIR",
         default=None,
@@ -494,6 +502,7 @@ def _reproduce(args) -> int:
         video_size=args.video_size,
         archive=os.path.abspath(archive) if archive and elsewhere else archive,
         tensorboard=os.path.abspath(args.tensorboard) if args.tensorboard else "",
+        pause_at=args.pause_at,
     )
     if args.tensorboard:
         from .runlog import check_extra

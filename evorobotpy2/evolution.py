@@ -278,14 +278,18 @@ class EvolutionRun:
             self.policy.set_normalization(self.normalization)
 
     # ------------------------------------------------------------------ the loop
-    def run(self) -> RunResult:
+    def run(self, pause_at: int | None = None) -> RunResult:
         """Train until the step budget is spent; save the files and a checkpoint every
         ``saveeach`` minutes and at the end (and a checkpoint before the first generation,
-        so that a run is always resumable)."""
+        so that a run is always resumable). ``pause_at``: stop after the first generation
+        that reaches that many steps, saved as at a periodic checkpoint (a resumed run
+        continues it)."""
         last_save = time.monotonic()
         save_every = self.config.algo.saveeach * 60.0
         self.save_checkpoint()
         while not self.finished:
+            if pause_at is not None and self.recorder.steps >= pause_at:
+                break
             self.generation()
             if time.monotonic() - last_save > save_every:
                 self.flush()  # a checkpoint is taken between two whole generations
@@ -390,14 +394,22 @@ class OpenAIESAlgorithm(Algorithm):
         workers: Workers | None = None,
         progress: Callable[[str], None] | None = None,
         resume: bool = False,
+        pause_at: int | None = None,
     ) -> RunResult:
-        """Train one replication; without ``workers``, on one process."""
+        """Train one replication; without ``workers``, on one process; ``pause_at``: stop
+        at about that many steps (:meth:`EvolutionRun.run`)."""
         if workers is None:
             policy = make_policy(config)
             try:
                 pool = Workers(policy, SerialEvaluator(policy))
                 return self.train(
-                    config, seed, outdir, workers=pool, progress=progress, resume=resume
+                    config,
+                    seed,
+                    outdir,
+                    workers=pool,
+                    progress=progress,
+                    resume=resume,
+                    pause_at=pause_at,
                 )
             finally:
                 policy.close()
@@ -411,7 +423,7 @@ class OpenAIESAlgorithm(Algorithm):
         )
         if resume:
             run.resume()
-        return run.run()
+        return run.run(pause_at)
 
     def load_agent(
         self,

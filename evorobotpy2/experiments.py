@@ -47,7 +47,7 @@ from dataclasses import dataclass, field
 
 from . import analysis, launch, runner
 from .archive import POSTEVAL, POSTEVAL_INIT, Archive, differences
-from .checkpoint import folder_ini
+from .checkpoint import folder_ini, recorded
 from .config import Config, load_config
 from .errors import InputError
 from .figures import EXPERIMENTS, SMOKE, Condition, Experiment, steps_per_second
@@ -98,6 +98,7 @@ class Request:
     video_size: str = "640x480"
     archive: str = ""  # the archive's root ("": none)
     tensorboard: str = ""  # TensorBoard folder of every replication ("": none)
+    pause_at: float | None = None  # es.py --pause-at: stop every replication there (M steps)
 
     def __post_init__(self) -> None:
         unknown = [n for n in self.figures if n not in EXPERIMENTS]
@@ -106,6 +107,8 @@ class Request:
         for flag, value in (("-e", self.episodes), ("-w", self.cpus)):
             if value is not None and value < 1:
                 raise InputError(f"{flag} {value}: must be >= 1")
+        if self.pause_at is not None and self.pause_at <= 0:
+            raise InputError(f"--pause-at {self.pause_at:g}: millions of steps, > 0")
         parse_overrides(self.settings)
 
     @property
@@ -204,6 +207,7 @@ class Job:
     episodes: tuple[int, ...] = ()  # post-evaluations stored with it: its agent's
     initial_episodes: tuple[int, ...] = ()  # and its initial network's
     tensorboard: str = ""  # its es.py --tensorboard
+    pause_at: float | None = None  # its es.py --pause-at (millions of steps)
 
     @property
     def name(self) -> str:
@@ -228,6 +232,7 @@ class Job:
     def command(self, python: str = sys.executable) -> list[str]:
         args = ["-f", self.ini, "-s", self.seed, "-o", self.folder, "-w", self.workers]
         args += ["--tensorboard", self.tensorboard] if self.tensorboard else []
+        args += ["--pause-at", f"{self.pause_at:g}"] if self.pause_at is not None else []
         return launch.command("es", [*args, "--continue"], python)
 
     @property
@@ -239,6 +244,20 @@ class Job:
     def finished(self) -> bool:
         """Trained: held by the archive, or its budget spent in its run folder."""
         return self.archived or finished(self.config, self.folder, self.seed)
+
+    def paused(self) -> bool:
+        """Unfinished and at or past its ``pause_at``: its checkpoint (in the run folder,
+        else the one the archive keeps) says so."""
+        if self.pause_at is None or self.finished():
+            return False
+        steps = -1
+        if os.path.exists(self.checkpoint):
+            steps = recorded(self.checkpoint)[0]
+        elif self.archive is not None and self.seed in self.archive.unfinished_seeds(
+            self.condition.name
+        ):
+            steps = self.archive.progress(self.condition.name, self.seed)[0]
+        return steps >= round(self.pause_at * 1e6)
 
     def keep_unfinished(self) -> bool:
         """Keep the replication's latest checkpoint in the archive while it trains."""
@@ -368,7 +387,8 @@ def plan(request: Request, write: bool = True) -> Plan:
             for seed in request.seeds or range(1, e.replications + 1):
                 job = Job(c, seed, ini, folder, config, workers, False, kept, episodes, initial)
                 job.tensorboard = request.tensorboard
-                job.done = write and job.finished()
+                job.pause_at = request.pause_at
+                job.done = write and (job.finished() or job.paused())
                 if kept and not job.done:  # another machine's unfinished run resumes here
                     kept.restore_unfinished(config, c.name, folder, seed)
                 jobs.append(job)
@@ -411,6 +431,13 @@ def reproduce(
             on_finish=_store_now(echo),
             on_running=lambda job: job.keep_unfinished(),
         )
+    if the_plan.request.pause_at is not None:
+        # Paused replications are not what a figure compares: analyse them once finished.
+        echo(
+            f"paused at {the_plan.request.pause_at:g} M steps: no analysis (run again without "
+            "--pause-at to continue every replication to its budget, then the analysis)"
+        )
+        return {}
     reports = analyse(the_plan, parallel, echo)
     _positions(the_plan, echo)
     if the_plan.request.videos:
@@ -436,6 +463,11 @@ def store_finished(the_plan: Plan, echo: Callable[[str], None] = print) -> int:
 
 def _store_now(echo: Callable[[str], None]) -> Callable[[Job], None]:
     def store(job: Job) -> None:
+        if job.pause_at is not None and not job.finished():
+            job.keep_unfinished()
+            where = f" (its checkpoint kept in {job.archive.root})" if job.archive else ""
+            echo(f"paused {job.name} at {job.pause_at:g} M steps{where}")
+            return
         if job.store(echo):
             echo(f"archived {job.name} in {job.archive.folder(job.condition.name)}")
 

@@ -153,8 +153,7 @@ def _ppo_experiments() -> list[Experiment]:
     return [
         Experiment(
             "ppo-control-locomotion",
-            "PPO reading 2's locomotion control: Walker2D with the upright bonus, beside "
-            "reading 1",
+            "PPO reading 2's locomotion control: Walker2D with the upright bonus, beside reading 1",
             {"walker2d_v0": _ppo_readings("walker2d_v0")},
             column="distance",
             replications=3,

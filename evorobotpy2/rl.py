@@ -199,6 +199,18 @@ def normalization_path(model_path: str) -> str:
     return model_path[: -len(".zip")] + "_vecnormalize.pkl"
 
 
+def milestone_path(bestg_path: str, msteps: float) -> str:
+    """Where ``[ALGO] milestones`` keeps the best agent so far at ``msteps`` million steps:
+    ``bestgS1.zip`` -> ``bestgS1_at3M.zip``."""
+    from .algorithms.sections import milestone_name
+
+    return f"{bestg_path[: -len('.zip')]}_{milestone_name(msteps)}.zip"
+
+
+class Paused(Exception):
+    """Raised between two rollouts once a run has reached its ``pause_at`` steps."""
+
+
 # ---------------------------------------------------------------------- workers
 @dataclass(frozen=True)
 class EnvProcesses:
@@ -367,7 +379,27 @@ class RLRun:
         )
         if improved.bestg:
             self.save_model(self.paths.bestg)
+        self.keep_milestones()
         rec.save()
+
+    def keep_milestones(self) -> None:
+        """At the first post-evaluation at or past each milestone, the best agent so far
+        (its model and normalisation) copied beside it; kept once, never replaced."""
+        from .algorithms.sections import parse_milestones
+
+        steps = int(self.model.num_timesteps)
+        for msteps in parse_milestones(self.a.milestones):
+            target = milestone_path(self.paths.bestg, msteps)
+            if steps < msteps * 1e6 or os.path.exists(target):
+                continue
+            for source, copy in (
+                (self.paths.bestg, target),
+                (normalization_path(self.paths.bestg), normalization_path(target)),
+            ):
+                if os.path.exists(source):
+                    with open(source, "rb") as fh:
+                        data = fh.read()
+                    write_atomic(copy, lambda out, data=data: out.write(data))
 
     def save_model(self, path: str) -> None:
         os.makedirs(self.outdir, exist_ok=True)
@@ -450,15 +482,22 @@ class RLRun:
         venv.seed(int(restart[0]))
 
     # ------------------------------------------------------------ the loop
-    def run(self) -> RunResult:
+    def run(self, pause_at: int | None = None) -> RunResult:
+        """Train to the budget; with ``pause_at``, stop at the first rollout's start at or
+        past that many steps (below the budget) with a checkpoint only, from which a
+        resumed run continues as if it had not stopped."""
         from stable_baselines3.common.callbacks import BaseCallback
 
         run = self
         save_every = self.a.saveeach * 60.0
+        budget = self.config.maxsteps_budget
+        pause = pause_at if pause_at is not None and pause_at < budget else None
 
         class Hooks(BaseCallback):
             def _on_rollout_start(self) -> None:
                 # Between two rollouts (after an update): the state is whole.
+                if pause is not None and self.num_timesteps >= pause:
+                    raise Paused
                 if time.monotonic() - run.last_checkpoint > save_every:
                     run.save_checkpoint()
 
@@ -474,11 +513,21 @@ class RLRun:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", UserWarning)  # sb3's advice on CPU/GPU use
                 if remaining > 0:
+                    # The budget, not the pause, is learn's total: the schedules see the
+                    # whole run whether or not it pauses.
                     model.learn(
                         total_timesteps=remaining,
                         callback=Hooks(),
                         reset_num_timesteps=model.num_timesteps == 0,
                     )
+        except Paused:
+            self.save_checkpoint()
+            self.recorder.close()
+            return self.recorder.result()
+        except (RuntimeError, ValueError) as exc:
+            self.recorder.close()
+            raise EvorobotError(f"{self.name} training failed: {exc}") from exc
+        try:
             last = self.recorder.stat[-6] if self.recorder.stat else -1
             if last < model.num_timesteps:
                 self.post_evaluate()
@@ -519,15 +568,16 @@ class StableBaselinesAlgorithm(Algorithm):
         workers: EnvProcesses | None = None,
         progress: Callable[[str], None] | None = None,
         resume: bool = False,
+        pause_at: int | None = None,
     ) -> RunResult:
         """Train one replication with stable-baselines3; without ``workers``, in one
-        process."""
+        process; ``pause_at``: stop at about that many steps (:meth:`RLRun.run`)."""
         processes = workers or EnvProcesses(subprocesses=False, count=config.algo.n_envs)
         run = RLRun(config, seed, outdir, processes, progress)
         try:
             if resume:
                 run.resume()
-            return run.run()
+            return run.run(pause_at)
         finally:
             run.close()
 

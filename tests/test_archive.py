@@ -487,6 +487,78 @@ def test_an_rl_replication_is_archived_with_its_model_and_audited(monkeypatch, t
     assert ar.verify(str(root), echo=lambda _: None) == []
 
 
+SLIME_PPO_SETTINGS = (
+    ("maxmsteps", "0.006"),
+    ("n_steps", "256"),
+    ("batch_size", "64"),
+    ("n_epochs", "2"),
+    ("evaleach", "1024"),
+    ("net_arch", "16,16"),
+    ("milestones", "0.003"),
+)
+
+
+@pytest.mark.slow
+def test_a_paused_reproduction_keeps_its_milestone_agent_and_continues_to_the_budget(
+    monkeypatch, tmp_path
+):
+    """reproduce --pause-at: each replication stops there, its checkpoint and agents kept
+    in the archive (the milestone agent too, post-evaluated once and audited); run again
+    without it, the replications go on to their budget, are stored with the milestone's
+    rows, and write what an uninterrupted reproduction writes."""
+    slime = figures.Experiment(
+        "tinyslime",
+        "a Slime Volley PPO figure for the tests",
+        {
+            "slime": (
+                figures.Condition("ppo", "study/slimevolley_ppo.ini", "PPO", SLIME_PPO_SETTINGS),
+            )
+        },
+        column="fitness",
+        replications=1,
+        episodes=2,
+    )
+    monkeypatch.setitem(figures.EXPERIMENTS, "tinyslime", slime)
+    root = tmp_path / "archive"
+    lines = []
+    paused = ex.Request(("tinyslime",), str(tmp_path / "work"), archive=str(root), pause_at=0.003)
+    ex.reproduce(ex.plan(paused), echo=lines.append)
+    assert any("paused ppo seed 1 at 0.003 M steps" in line for line in lines)
+    assert any("no analysis" in line for line in lines)
+    archive = ar.Archive(str(root))
+    assert archive.unfinished_seeds("ppo") == [1] and archive.seeds("ppo") == []
+    assert archive.progress("ppo", 1)[0] == 3072
+    kept = root / "ppo" / "unfinished" / "S1"
+    assert (kept / "bestgS1_at0.003M.zip").exists()
+    rows = archive.milestone_rows("ppo", 1, "at0.003M", 2)
+    assert [int(r["episode"]) for r in rows] == [0, 1] and (
+        kept / "posteval_at0.003M_e2.csv"
+    ).exists()
+    assert ar.verify(str(root), echo=lambda _: None) == []
+    assert ex.plan(paused).left() == []  # paused: nothing more to do at this pause
+    ex.reproduce(
+        ex.plan(ex.Request(("tinyslime",), str(tmp_path / "work"), archive=str(root))),
+        echo=lines.append,
+    )
+    assert archive.seeds("ppo") == [1] and not (root / "ppo" / "unfinished").exists()
+    assert (root / "ppo" / "bestgS1_at0.003M.zip").exists()
+    assert archive.milestone_rows("ppo", 1, "at0.003M", 2) == rows  # the same agent, the same rows
+    assert ar.verify(str(root), echo=lambda _: None) == []
+    csv_path = root / "ppo" / "posteval_at0.003M_e2.csv"
+    text = csv_path.read_text()
+    csv_path.write_text(text.replace(rows[0]["fitness"], rows[0]["fitness"] + "1", 1))
+    (problem,) = ar.verify(str(root), echo=lambda _: None)
+    assert "posteval_at0.003M_e2.csv episode 0 fitness" in problem.what
+    csv_path.write_text(text)
+    whole = tmp_path / "whole_archive"
+    ex.reproduce(
+        ex.plan(ex.Request(("tinyslime",), str(tmp_path / "whole"), archive=str(whole))),
+        echo=lambda _: None,
+    )
+    for name in ("statS1.npy", "S1.fit", "posteval_e2.csv", "posteval_at0.003M_e2.csv"):
+        assert (root / "ppo" / name).read_bytes() == (whole / "ppo" / name).read_bytes(), name
+
+
 def _reproduce_one_seed(seed, work, root, log):
     """A user's reproduce.py of the tiny figure, seed ``seed`` only, into archive ``root``
     (run in a process of its own); its lines go to ``log`` as they are printed."""

@@ -102,6 +102,34 @@ def test_linear_schedules_go_from_their_value_down_to_zero(write_ini, ppo_ini, t
     np.testing.assert_allclose(seen + [end], [0.004, 0.003, 0.002, 0.001, 0.0], atol=1e-12)
 
 
+def test_a_schedule_horizon_past_the_budget_is_the_first_part_of_a_longer_runs_schedule(
+    write_ini, ppo_ini, tmp_path
+):
+    """slimevolleygym's PPO decays over 2e7 steps and is judged at 3e6: schedule_msteps
+    = 20 with maxmsteps = 3 ends the run at 85% of the starting values."""
+    stretched = schedule("lin_0.004", 3 / 20)
+    assert (stretched(1.0), stretched(0.0)) == (0.004, pytest.approx(0.004 * 0.85))
+    text = ppo_ini(0.003).replace(
+        "learning_rate = 0.001",
+        "learning_rate = lin_0.0003\nclip_range = lin_0.2\nschedule_msteps = 0.02\n"
+        "max_grad_norm = 0",
+    )
+    config = load_config(write_ini(text))
+    assert config.algo.schedule_stretch == pytest.approx(0.15)
+    run = rl_run(config, tmp_path)
+    try:
+        model = run.model
+        assert model.lr_schedule(0.0) == pytest.approx(0.0003 * 0.85)
+        assert model.clip_range(0.0) == pytest.approx(0.2 * 0.85)
+        assert model.max_grad_norm == float("inf")  # 0: no clipping (PPO1 has none)
+    finally:
+        run.close()
+    default = load_config(write_ini(ppo_ini(0.003), "default.ini"))
+    assert default.algo.schedule_stretch == 1.0
+    with pytest.raises(ConfigError, match=r"max_grad_norm = -1"):
+        load_config(write_ini(ppo_ini(0.003), "x.ini"), {"max_grad_norm": "-1"})
+
+
 @pytest.mark.slow
 def test_w_runs_the_environments_elsewhere_and_changes_nothing_else(
     write_ini, ppo_ini, es, tmp_path
@@ -367,6 +395,67 @@ def test_a_resumed_slime_volley_ppo_run_writes_the_files_of_an_uninterrupted_one
         assert (out / name).read_bytes() == (tmp_path / "whole" / name).read_bytes(), name
     for name in ("bestgS2.zip", "bestS2.zip"):
         assert policy_parameters(out / name) == policy_parameters(tmp_path / "whole" / name)
+
+
+@pytest.mark.slow
+def test_a_paused_run_resumes_to_an_uninterrupted_ones_files_and_keeps_its_milestone(
+    write_ini, es, tmp_path
+):
+    """``--pause-at`` stops at the first update past it with a checkpoint only; resumed,
+    the run writes what an uninterrupted one writes (Slime Volley keeps its episodes), the
+    milestone agent included: the best agent so far at the first post-evaluation past
+    3,000 steps (the one at 3,072)."""
+    ini = write_ini(SLIME_PPO_INI.replace("saveeach = 0.0005", "saveeach = 10\nmilestones = 0.003"))
+    whole = es("-f", ini, "-o", tmp_path / "whole")
+    assert whole.returncode == 0, whole.stderr
+    out = tmp_path / "paused"
+    paused = es("-f", ini, "-o", out, "--pause-at", "0.003")
+    assert paused.returncode == 0, paused.stderr
+    assert "Seed 1: paused at 3072 steps of 6000 (--resume continues it)" in paused.stdout
+    assert checkpoint.recorded(str(out / "checkpointS1.zip"))[0] == 3072
+    assert read_stat(str(out / "statS1.npy"))[:, 0].tolist() == [1024, 2048, 3072]
+    assert not (out / "bestS1.zip").exists()  # the model at the end: not yet
+    kept = policy_parameters(out / "bestgS1_at0.003M.zip")
+    assert (out / "bestgS1_at0.003M_vecnormalize.pkl").exists()
+    again = es("-f", ini, "-o", out, "--pause-at", "0.003", "--continue")
+    assert again.returncode == 0 and "paused at 3072" in again.stdout  # nothing more to do
+    resumed = es("-f", ini, "-o", out, "--resume")
+    assert resumed.returncode == 0, resumed.stderr and "paused" not in resumed.stdout
+    for name in ("statS1.npy", "S1.fit"):
+        assert (out / name).read_bytes() == (tmp_path / "whole" / name).read_bytes(), name
+    for name in ("bestgS1.zip", "bestS1.zip", "bestgS1_at0.003M.zip"):
+        assert policy_parameters(out / name) == policy_parameters(tmp_path / "whole" / name)
+    assert policy_parameters(out / "bestgS1_at0.003M.zip") == kept  # kept once, never replaced
+    bad = es("-f", ini, "-o", tmp_path / "bad", "--pause-at", "0")
+    assert bad.returncode == 2 and "--pause-at 0: millions of steps, > 0" in bad.stderr
+
+
+@pytest.mark.slow
+def test_a_reading_2_run_gives_the_same_files_twice_and_with_a_process_per_environment(
+    es, tmp_path
+):
+    """Walker2D with the zoo's 16 environments (a short budget: two rollouts of 16 x 512
+    steps): -w 1 twice and -w 16 (one subprocess per environment) write the same files."""
+    config = load_config(
+        str(Path(ES).parent.parent / "ini" / "study" / "walker2d_v0_ppo_zoo.ini"),
+        {"maxmsteps": "0.016384", "evaleach": "8000", "pepisodes": "1", "maxsteps": "200"},
+    )
+    assert config.algo.n_envs == 16
+    ini = tmp_path / "walker2d_v0_ppo_zoo.ini"
+    ini.write_text(config.ini_text())
+    runs = {"w1": 1, "w1_again": 1, "w16": 16}
+    for name, w in runs.items():
+        proc = es("-f", ini, "-w", w, "-o", tmp_path / name)
+        assert proc.returncode == 0, proc.stderr
+        where = "subprocesses" if w > 1 else "this process"
+        assert f"environments 16 in {where}" in proc.stdout
+    first = tmp_path / "w1"
+    assert read_stat(str(first / "statS1.npy"))[:, 0].tolist() == [8000, 16000, 16384]
+    for name in ("w1_again", "w16"):
+        for f in ("statS1.npy", "S1.fit"):
+            assert (tmp_path / name / f).read_bytes() == (first / f).read_bytes(), (name, f)
+        for f in ("bestgS1.zip", "bestS1.zip"):
+            assert policy_parameters(tmp_path / name / f) == policy_parameters(first / f)
 
 
 def test_kept_episodes_are_not_restored_into_environments_in_subprocesses(write_ini, tmp_path):

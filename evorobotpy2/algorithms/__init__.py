@@ -13,7 +13,7 @@ An :class:`Algorithm` plays three roles:
   role: a :class:`Trainer` (it trains, with the evaluators or environment processes it
   holds) or a :class:`Helper` (it has nothing more to do: an MPI worker rank once the root
   is done, or the parent of a relaunched command);
-- ``train(config, seed, outdir, *, workers, progress, resume) -> RunResult``;
+- ``train(config, seed, outdir, *, workers, progress, resume, pause_at) -> RunResult``;
 - ``load_agent(config, path, render_mode=None, render_kwargs=None) -> Agent`` (see
   :mod:`evorobotpy2.agents`);
 
@@ -79,8 +79,11 @@ class Algorithm(abc.ABC):
         workers: Any = None,
         progress: Callable[[str], None] | None = None,
         resume: bool = False,
+        pause_at: int | None = None,
     ) -> RunResult:
-        """Train one replication (``workers``: a :class:`Trainer`'s; None: one process)."""
+        """Train one replication (``workers``: a :class:`Trainer`'s; None: one process);
+        ``pause_at``: stop at about that many steps with a checkpoint (below the budget),
+        for a resumed run to continue as if it had not stopped."""
 
     @abc.abstractmethod
     def load_agent(

@@ -99,6 +99,26 @@ def _check_schedule(value: str) -> str | None:
     return None if v > 0 else "must be > 0"
 
 
+def parse_milestones(text: str) -> list[float]:
+    """'3' -> [3.0]; '1, 3' -> [1.0, 3.0]; '' -> [] (millions of steps, increasing)."""
+    return sorted({float(x) for x in text.replace(" ", "").split(",") if x})
+
+
+def milestone_name(msteps: float) -> str:
+    """The tag of a milestone's files: 3 -> 'at3M', 0.5 -> 'at0.5M'."""
+    return f"at{msteps:g}M"
+
+
+def _check_milestones(value: str) -> str | None:
+    try:
+        found = parse_milestones(value)
+    except ValueError:
+        found = [0.0]
+    if any(m <= 0 for m in found):
+        return "expected millions of steps > 0 separated by commas, e.g. 3 or 1,3 (or empty)"
+    return None
+
+
 def parse_net_arch(text: str) -> list[int]:
     """'256,256' -> [256, 256]; 'none' -> [] (no layer after a convolutional extractor)."""
     if text.strip().lower() == "none":
@@ -157,6 +177,13 @@ class RLCommonConfig:
     )
     learning_rate: str = key(
         "0.0003", "a number, or lin_NUMBER for a linear schedule down to 0", check=_check_schedule
+    )
+    milestones: str = key(
+        "",
+        "keep the best agent so far at these budgets, in millions of steps separated by "
+        "commas (e.g. 3): at the first post-evaluation at or past each, bestgS{seed}.zip is "
+        "copied to bestgS{seed}_at{X}M.zip (with its normalisation); nothing else changes",
+        check=_check_milestones,
     )
     schedule_msteps: float = key(
         0.0,
