@@ -471,6 +471,11 @@ def _reproduce(args) -> int:
         return _reproduce_list(names[1:])
     if args.jobs < 1:
         raise InputError(f"-j {args.jobs}: must be >= 1")
+    if args.pause_at is not None and args.slurm:
+        raise InputError(
+            "--pause-at with --slurm: a SLURM array runs to the budget (its tasks resume "
+            "with --continue); pause here or with --print-commands"
+        )
     if args.nreplications is not None and args.seeds:
         raise InputError("give -n or --seeds, not both")
     if args.nreplications is not None and args.nreplications < 1:

@@ -524,10 +524,14 @@ def analysis_command(the_plan: Plan, parallel: int, python: str = "python") -> l
 
 def commands(the_plan: Plan, parallel: int = 1, python: str = "python") -> list[list[str]]:
     """The command of every replication left, then the analysis command (for GNU parallel,
-    HTCondor, ...), with ``python`` from the environment the user activates."""
-    return [j.command(python) for j in the_plan.left()] + [
-        analysis_command(the_plan, parallel, python)
-    ]
+    HTCondor, ...), with ``python`` from the environment the user activates; paused
+    replications (``--pause-at``) have no analysis."""
+    analysis = (
+        []
+        if the_plan.request.pause_at is not None
+        else [analysis_command(the_plan, parallel, python)]
+    )
+    return [j.command(python) for j in the_plan.left()] + analysis
 
 
 # ---------------------------------------------------------------------- analysis

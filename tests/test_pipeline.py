@@ -348,6 +348,18 @@ def test_print_commands_give_every_replication_and_the_analysis(run_bin, tmp_pat
         assert flag in lines[-1], flag
 
 
+def test_paused_commands_carry_the_pause_and_no_analysis(run_bin, tmp_path):
+    base = ["figure3", "--only", "hopper_v5", "--seeds", "1-2", "--smoke", "-o", tmp_path / "o"]
+    proc = run_bin("reproduce.py", *base, "--print-commands", "--pause-at", "0.002")
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert len(lines) == 2 and all(" --pause-at 0.002 --continue" in x for x in lines)
+    refused = run_bin("reproduce.py", *base, "--slurm", "--pause-at", "0.002")
+    assert refused.returncode == 2 and "--pause-at with --slurm" in refused.stderr
+    bad = run_bin("reproduce.py", *base, "--pause-at", "-1")
+    assert bad.returncode == 2 and "--pause-at -1: millions of steps, > 0" in bad.stderr
+
+
 @pytest.mark.slow
 def test_slurm_arrays_per_workers_rule_and_an_rl_task_that_trains(run_bin, tmp_path):
     out = tmp_path / "repro"
