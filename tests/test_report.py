@@ -545,3 +545,79 @@ def test_figure5_draws_the_ppo_controls_training_games_finished_or_still_trainin
     assert state == "training: 100%" and len(curves) == 1
     np.testing.assert_array_equal(curves[0][1], stat[:, STAT_COLUMNS.index("avgfit")])
     assert draw.control_curves(None) == ([], "")
+
+
+def _controls_csv(folder, rows):
+    from evorobotpy2.analysis import write_csv
+    from evorobotpy2.report import controls
+
+    full = [
+        {
+            "control": c,
+            "reading": r,
+            "condition": "x",
+            "seed": s,
+            "judged_at": 3_000_000,
+            "episodes": 50 if mean != "" else 0,
+            "mean": mean,
+            "passes": ""
+            if mean == ""
+            else int(float(mean) >= (5.0 if c == "locomotion" else -4.0)),
+            "first_at_level": "",
+        }
+        for c, r, s, mean in rows
+    ]
+    write_csv(str(folder / controls.CONTROLS_CSV), full, controls.FIELDS)
+
+
+def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
+    """A reading passes with enough passing replications, fails once too few can, is
+    incomplete otherwise; a family reads reading 2 only when its control passes."""
+    from evorobotpy2.report import controls
+
+    _controls_csv(
+        tmp_path,
+        [
+            ("locomotion", 1, 1, "0.3"),
+            ("locomotion", 1, 2, "0.5"),
+            ("locomotion", 1, 3, "0.1"),
+            ("locomotion", 2, 1, "12.0"),
+            ("locomotion", 2, 2, "4.9"),  # below 5 m: fails its replication
+            ("locomotion", 2, 3, ""),  # still training
+            ("slime", 1, 1, "-4.84"),
+            ("slime", 2, 1, "-3.2"),
+            ("slime", 2, 2, "-1.0"),
+            ("pipeline", 0, 1, "-4.5"),
+            ("pipeline", 0, 2, "-4.6"),
+        ],
+    )
+    status = {(o.control.name, o.reading): o.status for o in controls.outcomes(str(tmp_path))}
+    assert status == {
+        ("locomotion", 1): "fails",
+        ("locomotion", 2): "incomplete",  # 1 of 2 judged pass: seed 3 decides
+        ("slime", 1): "incomplete",
+        ("slime", 2): "passes",
+        ("pipeline", 0): "fails",
+    }
+    assert controls.chosen(str(tmp_path), "locomotion") == 1
+    assert controls.chosen(str(tmp_path), "slime") == 2
+    assert "until reading 2's locomotion control is complete" in controls.choice_text(
+        str(tmp_path), "locomotion"
+    )
+    table = controls.table(str(tmp_path))
+    assert "2: 4.90 m ✗" in table and "3: training" in table and "1: -3.20 ✓" in table
+    # The claims rows follow the choice: the slime row measures reading 2's replications.
+    got = measures.by_ppo_reading("slime", measures.slime_learns)(str(tmp_path))
+    assert got.text.startswith("at 3·10⁶ steps, 2 of 2 score -4 per game or more")
+    assert "PPO: reading 2 (its slime control passes: 2 of 2)" in got.beside
+    assert "reading 1: at 3·10⁶ steps, 0 of 1" in got.beside
+
+
+def test_the_first_step_at_the_level_reads_the_training_mean_up_to_the_judging_step():
+    from evorobotpy2.report.controls import _first_at_level
+
+    stat = np.array(
+        [[1e6, 0, 0, 0, -4.5, 0], [2e6, 0, 0, 0, -3.9, 0], [4e6, 0, 0, 0, -2.0, 0]], dtype=float
+    )
+    assert _first_at_level(stat, -4.0, 3_000_000) == 2e6
+    assert _first_at_level(stat[[0, 2]], -4.0, 3_000_000) is None  # reached after 3·10⁶ only

@@ -67,6 +67,8 @@ def _datasets() -> dict[str, Dataset]:
                 ("OpenAI-ES v0", "hopper_v0"),
                 ("PPO v5", "hopper_v5_ppo"),
                 ("PPO v0", "hopper_v0_ppo"),
+                ("PPO-zoo v5", "hopper_v5_ppo_zoo"),
+                ("PPO-zoo v0", "hopper_v0_ppo_zoo"),
             ),
             column="distance",
             unit=" m",
@@ -78,6 +80,8 @@ def _datasets() -> dict[str, Dataset]:
                 ("OpenAI-ES v0", "walker2d_v0"),
                 ("PPO v5", "walker2d_v5_ppo"),
                 ("PPO v0", "walker2d_v0_ppo"),
+                ("PPO-zoo v5", "walker2d_v5_ppo_zoo"),
+                ("PPO-zoo v0", "walker2d_v0_ppo_zoo"),
             ),
             column="distance",
             unit=" m",
@@ -107,9 +111,16 @@ def _datasets() -> dict[str, Dataset]:
                 ("diagonal gaussian", "walker2d_noise2"),
             ),
         ),
-        # Figure 5's control: PPO on the standard game (the package's), 50 standard games.
+        # Figure 5's control: PPO on the standard game (the package's), 50 standard games,
+        # under both PPO readings, beside the pipeline's control (slimevolleygym's PPO).
         "slime_ppo_standard": Dataset(
-            50, _pairs(("PPO, standard game", "slimevolley_ppo")), curves=SLIME_CURVES
+            50,
+            _pairs(
+                ("PPO, standard game", "slimevolley_ppo"),
+                ("PPO-zoo, standard game", "slimevolley_ppo_zoo"),
+                ("slimevolleygym's PPO, standard game", "slimevolley_ppo_slimevolleygym"),
+            ),
+            curves=SLIME_CURVES,
         ),
     }
     for reading, suffix, bonus in READINGS:

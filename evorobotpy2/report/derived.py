@@ -70,7 +70,11 @@ EPISODES = 5
 LEVEL = 1000.0
 STEPS_TO_LEVEL = "steps_to_level.csv"
 STEPS_FIELDS = ("condition", "seed", "level", "steps", "reached", "budget")
-LEVEL_CONDITIONS = (("OpenAI-ES v0", "hopper_v0"), ("PPO v0", "hopper_v0_ppo"))
+LEVEL_CONDITIONS = (
+    ("OpenAI-ES v0", "hopper_v0"),
+    ("PPO v0", "hopper_v0_ppo"),
+    ("PPO-zoo v0", "hopper_v0_ppo_zoo"),
+)
 
 SAME_AGENTS = "same_agents.csv"
 SAME_FIELDS = ("pair", "seed", "same")
@@ -94,6 +98,10 @@ def collect(
         written.append(same_agents(find, os.path.join(data, SAME_AGENTS)))
     if any(find(c) for _, c in COURSE_CONDITIONS):
         written.append(training_course(find, os.path.join(data, TRAINING_COURSE)))
+    from . import controls
+
+    if any(find(c) for control in controls.CONTROLS for c in control.conditions.values()):
+        written.append(controls.collect(find, os.path.join(data, controls.CONTROLS_CSV)))
     return written
 
 

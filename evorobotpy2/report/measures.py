@@ -276,24 +276,51 @@ def robust(robot: str) -> Measure:
     return measure
 
 
-def more_steps() -> Measure:
-    """OpenAI-ES needs more environment steps than PPO to reach :data:`derived.LEVEL` on
-    Hopper v0 (rank-sum on the steps, censored replications at the budget)."""
+# The PPO readings' labels in the page's datasets (docs/reproduce.md, "PPO reading 2").
+PPO_LABELS = {1: "PPO", 2: "PPO-zoo"}
+
+
+def by_ppo_reading(family: str, make: Callable[[str], Measure]) -> Measure:
+    """``make(label)``'s measurement under ``family``'s PPO reading, the one its control
+    chooses (:func:`~evorobotpy2.report.controls.chosen`), which decides the verdict; the
+    other reading's beside it, with the reason for the choice."""
+    from . import controls
+
+    def measure(data: str) -> Measurement:
+        reading = controls.chosen(data, family)
+        main = make(PPO_LABELS[reading])(data)
+        other = make(PPO_LABELS[3 - reading])(data)
+        notes = [f"PPO: {controls.choice_text(data, family)}"]
+        if other.direction is None:
+            notes.append(f"reading {3 - reading}: no replication yet")
+        else:
+            p = f", {other.test} p = {p_value(other.p)}" if other.p is not None else ""
+            effect = f", {other.effect}" if other.effect else ""
+            notes.append(f"reading {3 - reading}: {other.text}{p}{effect}")
+        return dataclasses.replace(main, beside="; ".join(filter(None, (main.beside, *notes))))
+
+    return measure
+
+
+def more_steps(ppo: str = "PPO") -> Measure:
+    """OpenAI-ES needs more environment steps than PPO (the datasets' label ``ppo``) to
+    reach :data:`derived.LEVEL` on Hopper v0 (rank-sum on the steps, censored
+    replications at the budget)."""
 
     def measure(data: str) -> Measurement:
         rows = read_csv(os.path.join(data, derived.STEPS_TO_LEVEL))
         es = [r for r in rows if r["condition"] == "OpenAI-ES v0"]
-        ppo = [r for r in rows if r["condition"] == "PPO v0"]
-        if not es or not ppo:
+        ppo_rows = [r for r in rows if r["condition"] == f"{ppo} v0"]
+        if not es or not ppo_rows:
             return Measurement("", "difference", None)
         a = [float(r["steps"]) + (0 if int(r["reached"]) else 1) for r in es]
-        b = [float(r["steps"]) + (0 if int(r["reached"]) else 1) for r in ppo]
+        b = [float(r["steps"]) + (0 if int(r["reached"]) else 1) for r in ppo_rows]
         test = stats.rank_sum(a, b)
         reached = lambda rs: sum(int(r["reached"]) for r in rs)  # noqa: E731
         text = (
             f"steps to a best return of {derived.LEVEL:.0f}, Hopper v0: median "
             f"{np.median(a):,.0f} (OpenAI-ES, reached {reached(es)} of {len(es)}) vs "
-            f"{np.median(b):,.0f} (PPO, reached {reached(ppo)} of {len(ppo)})"
+            f"{np.median(b):,.0f} ({ppo}, reached {reached(ppo_rows)} of {len(ppo_rows)})"
         )
         return Measurement(
             text,
@@ -330,24 +357,45 @@ def cost(csv: str, cheaper: str, dearer: Sequence[str]) -> Measure:
     return measure
 
 
-def slime_control() -> Measure:
-    """PPO learns the standard game: its 50-game score against the package's random
-    policy's (n = 1: no test can hold)."""
+def slime_learns(ppo: str = "PPO") -> Measure:
+    """PPO (the label ``ppo``) learns the standard game quickly: the share of its control
+    replications (docs/reproduce.md, "PPO reading 2") whose agent at 3·10⁶ steps scores
+    −4 per game or more over 50 games, binomial test against ½, with their scores and the
+    random policy's beside."""
+    from . import controls
+
+    reading = next(r for r, label in PPO_LABELS.items() if label == ppo)
 
     def measure(data: str) -> Measurement:
-        groups = _groups(data, "slime_ppo_standard_posteval.csv", "fitness")
-        scores = groups.get("PPO, standard game")
-        if not scores:
-            return Measurement("", "difference", None)
+        rows = [
+            r
+            for r in read_csv(os.path.join(data, controls.CONTROLS_CSV))
+            if r["control"] == "slime" and int(r["reading"]) == reading and r["mean"] != ""
+        ]
+        if not rows:
+            return Measurement("", "share", None)
+        k = sum(int(r["passes"]) for r in rows)
+        s = stats.share(k, len(rows))
+        scores = ", ".join(
+            f"{r['seed']}: {number(float(r['mean']))}"
+            + (
+                ""
+                if int(r["judged_at"]) == controls.JUDGED_AT
+                else f" (at {int(r['judged_at']):,})"
+            )
+            for r in rows
+        )
         return Measurement(
-            f"{number(scores[0])} points per game over 50 games at 10⁷ steps, against "
-            f"{RANDOM_SLIME_SCORE} for slimevolleygym's random policy",
-            "difference",
-            scores[0] > RANDOM_SLIME_SCORE,
-            "none: one replication",
-            str(len(scores)),
-            None,
-            smallest_p=1.0,
+            f"at 3·10⁶ steps, {k} of {len(rows)} score {controls.SLIME_LEVEL:g} per game or "
+            f"more over 50 games ({ppo}; seed: score {scores}; random policy "
+            f"{RANDOM_SLIME_SCORE})",
+            "share",
+            s.proportion > 0.5,
+            "binomial vs ½",
+            str(s.n),
+            s.pvalue,
+            effect=share_text(s),
+            smallest_p=s.smallest_p,
         )
 
     return measure
@@ -370,6 +418,26 @@ CELLS = (
 )
 
 
+def _ppo_cells(data: str) -> tuple[tuple[str, str, str, str, str, int], ...]:
+    """:data:`CELLS` with the PPO cells under the locomotion family's chosen reading."""
+    from . import controls
+
+    label = PPO_LABELS[controls.chosen(data, "locomotion")]
+    return tuple(
+        (
+            algo,
+            problem,
+            name,
+            without.replace("PPO", label, 1),
+            with_.replace("PPO", label, 1),
+            full,
+        )
+        if algo == "PPO"
+        else (algo, problem, name, without, with_, full)
+        for algo, problem, name, without, with_, full in CELLS
+    )
+
+
 def incentive_helps_where_it_cannot_walk() -> Measure:
     """Across the cells measured here: the incentive raises the distance exactly in the
     cells where most replications do not move without it (a synthesis of the rows above,
@@ -379,7 +447,7 @@ def incentive_helps_where_it_cannot_walk() -> Measure:
 
     def measure(data: str) -> Measurement:
         parts, agree, agree_second = [], [], []
-        for algo, problem, name, without, with_, full in CELLS:
+        for algo, problem, name, without, with_, full in _ppo_cells(data):
             csv = f"{name}_posteval.csv"
             groups = _groups(data, csv, "distance")
             moves = count(data, csv, without, "moves", full)

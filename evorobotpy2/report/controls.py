@@ -1,0 +1,301 @@
+"""PPO's positive controls and the choice of PPO reading they make (docs/reproduce.md, "PPO
+reading 2", fixed before the runs): the rules are here as code, so that the page's choice
+is the protocol's.
+
+- **Locomotion**: PPO on Walker2D with the upright bonus, seeds 1-3 of each reading; a
+  replication passes when its best agent travels :data:`WALKS_METRES` or more on average
+  over its 5 post-evaluation episodes; a reading passes with 2 of 3.
+- **Slime Volley**: PPO on the standard game, seeds 1-3 of each reading, judged at 3·10⁶
+  steps: the best agent kept at that step (``[ALGO] milestones = 3``: ``bestgS{seed}_at3M``)
+  over 50 standard games; a replication passes at :data:`SLIME_LEVEL` (−4) per game or
+  more; a reading passes with 2 of 3. Reading 1's seed 1 kept no agent at 3·10⁶ steps: its
+  final agent (10⁷ steps) stands for it.
+- **The pipeline**: slimevolleygym's own PPO settings, seeds 1-2, 3·10⁶ steps; passes with
+  1 of 2 at −4 or more.
+
+Each replication's row in ``ppo_controls.csv``: the control, the reading, the condition,
+the seed, the steps its agent is judged at, the mean over its episodes (empty while it
+trains), whether it passes, and, for Slime Volley, the first step at which the mean of its
+last 100 training games reached −4 (empty: not by the judging step).
+
+A control is *passed* when enough replications pass, *failed* when too few can still pass,
+*incomplete* otherwise. :func:`chosen` applies the choice rule per problem family: reading 2
+if it passes, else reading 1 if it passes, else reading 1 (and the page says that neither
+reproduces the study's PPO).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..analysis import read_csv, write_csv
+from ..config import load_config
+from ..results import STAT_COLUMNS, read_stat
+
+CONTROLS_CSV = "ppo_controls.csv"
+FIELDS = (
+    "control",
+    "reading",
+    "condition",
+    "seed",
+    "judged_at",
+    "episodes",
+    "mean",
+    "passes",
+    "first_at_level",
+)
+
+WALKS_METRES = 5.0
+SLIME_LEVEL = -4.0
+JUDGED_AT = 3_000_000
+MILESTONE = "at3M"
+# The labels of the two readings on the page.
+READING_LABELS = {1: "reading 1 (one environment)", 2: "reading 2 (the zoo's environments)"}
+
+
+@dataclass(frozen=True)
+class Control:
+    name: str  # locomotion, slime, pipeline
+    family: str  # the claims rows it decides: locomotion, slime (the pipeline: none)
+    conditions: dict[int, str]  # reading -> condition
+    seeds: tuple[int, ...]
+    needed: int  # replications that must pass
+    column: str  # distance, fitness
+    episodes: int
+    level: float  # a replication passes at this mean or more
+    milestone: str = ""  # judged at a milestone agent (empty: the final one)
+
+
+CONTROLS = (
+    Control(
+        "locomotion",
+        "locomotion",
+        {1: "walker2d_v0_ppo", 2: "walker2d_v0_ppo_zoo"},
+        (1, 2, 3),
+        2,
+        "distance",
+        5,
+        WALKS_METRES,
+    ),
+    Control(
+        "slime",
+        "slime",
+        {1: "slimevolley_ppo", 2: "slimevolley_ppo_zoo"},
+        (1, 2, 3),
+        2,
+        "fitness",
+        50,
+        SLIME_LEVEL,
+        MILESTONE,
+    ),
+    Control(
+        "pipeline",
+        "",
+        {0: "slimevolley_ppo_slimevolleygym"},
+        (1, 2),
+        1,
+        "fitness",
+        50,
+        SLIME_LEVEL,
+    ),
+)
+
+
+def _first_at_level(stat: np.ndarray, level: float, until: int) -> float | None:
+    """The first record's steps at which the mean of the last 100 training episodes
+    (``avgfit``) reached ``level``, up to ``until`` steps."""
+    steps, mean = stat[:, 0], stat[:, STAT_COLUMNS.index("avgfit")]
+    hits = steps[(mean >= level) & (steps <= until)]
+    return float(hits[0]) if len(hits) else None
+
+
+def _replication(control: Control, reading: int, folder: str, seed: int) -> dict:
+    """One replication's row (``mean`` empty when it has no agent to judge yet)."""
+    from ..archive import POSTEVAL, Archive
+
+    condition = os.path.basename(folder)
+    archive = Archive(os.path.dirname(folder))
+    config = load_config(archive.ini(condition))
+    row = {"control": control.name, "reading": reading, "condition": condition, "seed": seed}
+    held = archive.holds(config, condition, seed)
+    stat = None
+    if held:
+        stat = read_stat(config.run_paths(folder, seed).stat)
+    elif seed in archive.unfinished_seeds(condition):
+        stat = archive.progress(condition, seed)[1]
+    rows: list[dict] = []
+    judged_at = config.maxsteps_budget
+    if control.milestone and (held or stat is not None):
+        rows = archive.milestone_rows(condition, seed, control.milestone, control.episodes)
+        judged_at = JUDGED_AT
+        if not rows and held:  # a run that kept no agent at the milestone: its final one
+            rows = [r for r in read_csv(os.path.join(folder, POSTEVAL.format(control.episodes)))]
+            rows = [r for r in rows if int(r["seed"]) == seed]
+            judged_at = config.maxsteps_budget
+    elif held:
+        rows = read_csv(os.path.join(folder, POSTEVAL.format(control.episodes)))
+        rows = [r for r in rows if int(r["seed"]) == seed]
+    mean = float(np.mean([float(r[control.column]) for r in rows])) if rows else None
+    first = None
+    if control.column == "fitness" and stat is not None and len(stat):
+        first = _first_at_level(stat, control.level, JUDGED_AT)
+    row.update(
+        judged_at=judged_at,
+        episodes=len(rows),
+        mean=repr(mean) if mean is not None else "",
+        passes=int(mean >= control.level) if mean is not None else "",
+        first_at_level=repr(first) if first is not None else "",
+    )
+    return row
+
+
+def collect(find: Callable[[str], str | None], out: str) -> str:
+    """``ppo_controls.csv``: every control replication the archive holds or trains."""
+    rows = []
+    for control in CONTROLS:
+        for reading, condition in control.conditions.items():
+            folder = find(condition)
+            if folder is None:
+                continue
+            folder = os.path.abspath(folder)
+            for seed in control.seeds:
+                row = _replication(control, reading, folder, seed)
+                if row["episodes"] or row["first_at_level"] or _exists(folder, seed):
+                    rows.append(row)
+    write_csv(out, rows, FIELDS)
+    return out
+
+
+def _exists(folder: str, seed: int) -> bool:
+    """The replication is held or training in the archive."""
+    from ..archive import Archive
+
+    archive = Archive(os.path.dirname(folder))
+    condition = os.path.basename(folder)
+    return seed in archive.seeds(condition) or seed in archive.unfinished_seeds(condition)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    control: Control
+    reading: int
+    passing: int  # replications that pass
+    judged: int  # replications judged
+    status: str  # passes, fails, incomplete
+
+    @property
+    def text(self) -> str:
+        need = f"{self.control.needed} of {len(self.control.seeds)} needed"
+        return f"{self.passing} of {self.judged} judged pass ({need}): {self.status}"
+
+
+def outcomes(data: str) -> list[Outcome]:
+    rows = read_csv(os.path.join(data, CONTROLS_CSV))
+    out = []
+    for control in CONTROLS:
+        for reading in control.conditions:
+            mine = [
+                r
+                for r in rows
+                if r["control"] == control.name
+                and int(r["reading"]) == reading
+                and r["passes"] != ""
+            ]
+            passing = sum(int(r["passes"]) for r in mine)
+            left = len(control.seeds) - len(mine)
+            if passing >= control.needed:
+                status = "passes"
+            elif passing + left < control.needed:
+                status = "fails"
+            else:
+                status = "incomplete"
+            out.append(Outcome(control, reading, passing, len(mine), status))
+    return out
+
+
+def outcome(data: str, control: str, reading: int) -> Outcome:
+    return next(o for o in outcomes(data) if o.control.name == control and o.reading == reading)
+
+
+def chosen(data: str, family: str) -> int:
+    """The PPO reading of ``family``'s claims rows (the choice rule)."""
+    control = next(c.name for c in CONTROLS if c.family == family)
+    if outcome(data, control, 2).status == "passes":
+        return 2
+    return 1
+
+
+def choice_text(data: str, family: str) -> str:
+    """Why ``family`` reads the reading it reads, in a clause."""
+    control = next(c.name for c in CONTROLS if c.family == family)
+    first, second = outcome(data, control, 1), outcome(data, control, 2)
+    if second.status == "passes":
+        return f"reading 2 (its {control} control passes: {second.passing} of {second.judged})"
+    if first.status == "passes":
+        return f"reading 1 (its {control} control passes; reading 2's {second.status})"
+    if second.status == "incomplete":
+        return f"reading 1 until reading 2's {control} control is complete"
+    return f"reading 1, though neither reading passes the {control} control"
+
+
+def _value(row: dict, control: Control) -> str:
+    from .verdicts import number
+
+    if row["mean"] == "":
+        return f"{row['seed']}: training"
+    unit = " m" if control.column == "distance" else ""
+    at = int(row["judged_at"])
+    when = "" if at == JUDGED_AT or control.column == "distance" else f" (at {at:,} steps)"
+    mark = "✓" if int(row["passes"]) else "✗"
+    return f"{row['seed']}: {number(float(row['mean']))}{unit}{when} {mark}"
+
+
+def table(data: str) -> str:
+    """The controls, per reading: each replication's value (✓ passes), the step at which
+    its training games first reached −4 (Slime Volley), and the outcome."""
+    from .tables import markdown
+
+    rows = read_csv(os.path.join(data, CONTROLS_CSV))
+    if not rows:
+        return "(no control replication in the archive yet)"
+    out = []
+    names = {1: "reading 1", 2: "reading 2", 0: "slimevolleygym's settings"}
+    for o in outcomes(data):
+        c = o.control
+        mine = [r for r in rows if r["control"] == c.name and int(r["reading"]) == o.reading]
+        if not mine:
+            out.append(
+                [c.name, names[o.reading], c.conditions[o.reading], "(none yet)", "", o.text]
+            )
+            continue
+        first = ""
+        if c.column == "fitness":
+            first = "; ".join(
+                f"{r['seed']}: {float(r['first_at_level']):,.0f}"
+                if r["first_at_level"]
+                else f"{r['seed']}: not by {JUDGED_AT:,}"
+                for r in mine
+            )
+        out.append(
+            [
+                c.name,
+                names[o.reading],
+                c.conditions[o.reading],
+                "; ".join(_value(r, c) for r in mine),
+                first,
+                o.text,
+            ]
+        )
+    header = [
+        "control",
+        "PPO",
+        "condition",
+        "per replication (seed: value, ✓ passes)",
+        "training games first at −4 (steps)",
+        "outcome",
+    ]
+    return markdown(header, out)
