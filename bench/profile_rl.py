@@ -6,6 +6,8 @@ DummyVecEnv), the torch forward passes that choose actions, the gradient steps (
 backward, optimiser) and the rest (stable-baselines3's rollout bookkeeping, start-up).
 
     python bench/profile_rl.py [ppo|sac|td3 ...] [--steps N] [--speedups 0|1]
+                               [--ini hopper_v5_ppo_zoo]   (another study ini, e.g. 16
+                                                            environments: PPO reading 2)
 """
 
 import argparse
@@ -40,12 +42,12 @@ def cumulative(stats: pstats.Stats, fragment: str, name: str) -> float:
     )
 
 
-def profile(algo: str, steps: int, speedups: int) -> dict[str, float]:
+def profile(algo: str, steps: int, speedups: int, ini: str = "") -> dict[str, float]:
     extra = {"evaleach": "100000000", "speedups": str(speedups)}
     if algo != "ppo":
         extra["learning_starts"] = "1000"
     config = load_config(
-        os.path.join(HERE, "ini", "study", f"hopper_v5_{algo}.ini"),
+        os.path.join(HERE, "ini", "study", f"{ini or f'hopper_v5_{algo}'}.ini"),
         {"maxmsteps": str(steps / 1e6), **extra},
     )
     prof = cProfile.Profile()
@@ -84,13 +86,18 @@ def main() -> None:
     p.add_argument("algos", nargs="*", default=["ppo", "sac"])
     p.add_argument("--steps", type=int, default=20000)
     p.add_argument("--speedups", type=int, default=1, choices=(0, 1))
+    p.add_argument("--ini", default="", help="a study ini's name (default hopper_v5_ALGO)")
     args = p.parse_args()
     print(machine_line())
     for algo in args.algos:
         steps = args.steps if algo == "ppo" else max(args.steps // 5, 2000)
-        parts = profile(algo, steps, args.speedups)
+        parts = profile(algo, steps, args.speedups, args.ini)
         total = parts.pop("total")
-        print(f"{algo.upper()}: {steps} steps, speedups = {args.speedups}, {total:.1f} s profiled")
+        name = f" ({args.ini})" if args.ini else ""
+        print(
+            f"{algo.upper()}{name}: {steps} steps, speedups = {args.speedups}, "
+            f"{total:.1f} s profiled"
+        )
         for name, seconds in parts.items():
             print(f"  {name:32s} {seconds:7.1f} s  {seconds / total:6.1%}")
 

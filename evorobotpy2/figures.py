@@ -365,6 +365,14 @@ STEPS_PER_SECOND = {
 
 
 def steps_per_second(config: Config) -> float:
+    """The measured throughput of ``config``'s algorithm on its environment: an entry for
+    its number of environments (RL's ``n_envs`` above 1: PPO reading 2), else for the
+    environment, else the algorithm's default."""
     env = config.exp.environment.split("-v")[0].split("/")[-1]
     algo = config.exp.algo
-    return STEPS_PER_SECOND.get((algo, env)) or STEPS_PER_SECOND[(algo, None)]
+    n_envs = getattr(config.algo, "n_envs", 1)
+    return (
+        STEPS_PER_SECOND.get((algo, env, n_envs))
+        or STEPS_PER_SECOND.get((algo, env))
+        or STEPS_PER_SECOND[(algo, None)]
+    )

@@ -604,7 +604,7 @@ def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
     assert "until reading 2's locomotion control is complete" in controls.choice_text(
         str(tmp_path), "locomotion"
     )
-    table = controls.table(str(tmp_path))
+    table = tables.ppo_controls(str(tmp_path))
     assert "2: 4.90 m ✗" in table and "3: training" in table and "1: -3.20 ✓" in table
     # The claims rows follow the choice: the slime row measures reading 2's replications.
     got = measures.by_ppo_reading("slime", measures.slime_learns)(str(tmp_path))

@@ -11,7 +11,7 @@ import re
 from collections.abc import Callable, Sequence
 
 from ..errors import InputError
-from . import claims, controls, draw, scoring, tables
+from . import claims, draw, scoring, tables
 from .datasets import DATASETS
 
 STUDY_FIGURES = ("figure1", "figure2", "figure3", "figure4", "figure5", "figure6")
@@ -74,7 +74,7 @@ BLOCKS: dict[str, Callable[[str], str]] = {
     "same_agents": tables.same_agents,
     "training_course": tables.training_course,
     "protocol2_scoring": scoring.table,
-    "ppo_controls": controls.table,
+    "ppo_controls": tables.ppo_controls,
     "protocol2_figure5": _picture(
         draw.PROTOCOL2_FIGURE5,
         "protocol 2, figure 5: standard OpenAI-ES's population mean during training, per game "

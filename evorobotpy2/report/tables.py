@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import stats
 from ..analysis import describe, per_replication, rank_sum_tests, read_csv
-from . import derived, measures, protocol2
+from . import controls, derived, measures, protocol2
 from .datasets import DATASETS, READING_NAMES
 from .verdicts import behaviour, number, p_value, verdict
 
@@ -449,3 +449,58 @@ def unfinished(data: str, name: str) -> str:
             caption = f"{name}: {draw.CURVE_CAPTIONS.get(column, column)}, still training"
             table += f"\n\n![{caption}](figures/{file})"
     return table
+
+
+def _control_value(row: dict, control: controls.Control) -> str:
+    if row["mean"] == "":
+        return f"{row['seed']}: training"
+    unit = " m" if control.column == "distance" else ""
+    at = int(row["judged_at"])
+    when = "" if at == controls.JUDGED_AT or control.column == "distance" else f" (at {at:,} steps)"
+    mark = "✓" if int(row["passes"]) else "✗"
+    return f"{row['seed']}: {number(float(row['mean']))}{unit}{when} {mark}"
+
+
+def ppo_controls(data: str) -> str:
+    """The controls, per reading: each replication's value (✓ passes), the step at which
+    its training games first reached −4 (Slime Volley), and the outcome."""
+    rows = read_csv(os.path.join(data, controls.CONTROLS_CSV))
+    if not rows:
+        return "(no control replication in the archive yet)"
+    out = []
+    names = {1: "reading 1", 2: "reading 2", 0: "slimevolleygym's settings"}
+    for o in controls.outcomes(data):
+        c = o.control
+        mine = [r for r in rows if r["control"] == c.name and int(r["reading"]) == o.reading]
+        if not mine:
+            out.append(
+                [c.name, names[o.reading], c.conditions[o.reading], "(none yet)", "", o.text]
+            )
+            continue
+        first = ""
+        if c.column == "fitness":
+            first = "; ".join(
+                f"{r['seed']}: {float(r['first_at_level']):,.0f}"
+                if r["first_at_level"]
+                else f"{r['seed']}: not by {controls.JUDGED_AT:,}"
+                for r in mine
+            )
+        out.append(
+            [
+                c.name,
+                names[o.reading],
+                c.conditions[o.reading],
+                "; ".join(_control_value(r, c) for r in mine),
+                first,
+                o.text,
+            ]
+        )
+    header = [
+        "control",
+        "PPO",
+        "condition",
+        "per replication (seed: value, ✓ passes)",
+        "training games first at −4 (steps)",
+        "outcome",
+    ]
+    return markdown(header, out)
