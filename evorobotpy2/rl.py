@@ -115,6 +115,28 @@ def rl_env(
     return gym.wrappers.TimeLimit(env, config.policy.maxsteps)
 
 
+def as_in_process(venv):
+    """Environments in subprocesses, with the arrays the in-process ones give: stable-
+    baselines3's DummyVecEnv writes rewards into float32 buffers and observations into
+    buffers of the observation space's dtype, SubprocVecEnv stacks what the environments
+    return (rewards as float64). Without this cast the monitor's returns and the reward
+    normaliser see other roundings, and ``-w n_envs`` trains otherwise than ``-w 1``."""
+    from stable_baselines3.common.vec_env import VecEnvWrapper
+
+    class InProcessArrays(VecEnvWrapper):
+        def _obs(self, obs):
+            return np.asarray(obs, dtype=self.observation_space.dtype)
+
+        def reset(self):
+            return self._obs(self.venv.reset())
+
+        def step_wait(self):
+            obs, rewards, dones, infos = self.venv.step_wait()
+            return self._obs(obs), np.asarray(rewards, dtype=np.float32), dones, infos
+
+    return InProcessArrays(venv)
+
+
 def _vec_layers(venv) -> tuple[Any, Any, Any]:
     """(VecNormalize or None, VecMonitor, the vec env of the environments) of a training
     venv as :meth:`RLRun._make_venv` builds it."""
@@ -303,7 +325,10 @@ class RLRun:
     def _make_venv(self, processes: EnvProcesses):
         config, vec_env = self.config, self.vec_env
         fns = [lambda: rl_env(config, training=True) for _ in range(self.a.n_envs)]
-        venv = vec_env.SubprocVecEnv(fns) if processes.subprocesses else vec_env.DummyVecEnv(fns)
+        if processes.subprocesses:
+            venv = as_in_process(vec_env.SubprocVecEnv(fns))
+        else:
+            venv = vec_env.DummyVecEnv(fns)
         venv = vec_env.VecMonitor(venv)
         if self.a.normalize or self.a.normalize_reward:
             venv = vec_env.VecNormalize(
