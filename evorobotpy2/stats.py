@@ -68,9 +68,17 @@ class SignedRank:
     median_difference: float
     interval: Interval
     smallest_p: float
+    w_plus: float = 0.0  # the signed ranks' sums: of the positive differences
+    w_minus: float = 0.0  # and of the negative ones (zeros dropped, as the test does)
 
     def confidence_interval(self) -> Interval:
         return self.interval
+
+    @property
+    def leaning(self) -> float:
+        """Which way the test leans: W+ − W−, and the median difference when they tie
+        (positive: the first sample above)."""
+        return self.w_plus - self.w_minus or self.median_difference
 
 
 @dataclass(frozen=True)
@@ -189,7 +197,7 @@ def signed_rank(
     first: Sequence[float], second: Sequence[float], level: float = LEVEL
 ) -> SignedRank:
     """``first[i]`` paired with ``second[i]`` (the same seed)."""
-    from scipy.stats import wilcoxon
+    from scipy.stats import rankdata, wilcoxon
 
     d = np.asarray(first, float) - np.asarray(second, float)
     if len(d) == 0:
@@ -200,6 +208,8 @@ def signed_rank(
     else:
         test = wilcoxon(d, alternative="two-sided", zero_method="wilcox")
         statistic, p = float(test.statistic), float(test.pvalue)
+    kept = d[d != 0]
+    ranks = rankdata(np.abs(kept)) if len(kept) else np.zeros(0)
     return SignedRank(
         statistic,
         p,
@@ -207,6 +217,8 @@ def signed_rank(
         float(np.median(d)),
         median_interval(d, level),
         min(1.0, 2.0 / 2 ** max(nonzero, 1)) if nonzero else 1.0,
+        float(ranks[kept > 0].sum()),
+        float(ranks[kept < 0].sum()),
     )
 
 

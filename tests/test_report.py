@@ -59,6 +59,67 @@ def test_median_paired_difference_and_its_interval():
     assert stats.signed_rank([1, 2], [1, 2]).pvalue == 1.0  # no difference at all
 
 
+def test_a_signed_rank_rows_direction_is_the_tests_own_when_the_median_is_zero():
+    """Game-lives L2's shape: 4 positive, 4 zero and 2 negative differences, median exactly
+    0, W+ 11 against W- 10: the row leans up (the median alone said "the other way")."""
+    first = [0.01, 0.02, 0.03, 0.05, 0, 0, 0, 0, 0, 0]
+    second = [0, 0, 0, 0, 0, 0, 0, 0, 0.04, 0.06]
+    t = stats.signed_rank(first, second)
+    assert t.median_difference == 0.0
+    assert (t.w_plus, t.w_minus) == (11.0, 10.0)
+    assert t.statistic == min(t.w_plus, t.w_minus)  # scipy's statistic: the smaller sum
+    assert t.leaning > 0 and protocol2._direction(t)
+    assert not protocol2._direction(stats.signed_rank(second, first))
+    tied = stats.signed_rank([1, 0, 0], [0, 1, 0])  # W+ = W-: the median (0) decides
+    assert tied.leaning == 0 and not protocol2._direction(tied)
+
+
+def test_steps_to_the_level_print_censoring_and_compare_training_steps_with_training_steps(
+    tmp_path,
+):
+    """The sample-efficiency row: a median that falls on a run that never reached the
+    level is "beyond the budget" (not the budget plus the one the ranks use), and
+    OpenAI-ES's steps less its post-evaluations (which PPO's counter does not hold) are
+    compared beside."""
+    from evorobotpy2.analysis import write_csv
+    from evorobotpy2.report import derived
+
+    rows = [
+        {
+            "condition": "OpenAI-ES v0",
+            "seed": s,
+            "level": 1000.0,
+            "steps": st,
+            "reached": r,
+            "budget": 2000000,
+            "post_steps_max": post,
+        }
+        for s, st, r, post in (
+            (1, 2000000, 0, 261000),
+            (2, 2000000, 0, 246000),
+            (3, 199884.0, 1, 90000),
+        )
+    ] + [
+        {
+            "condition": "PPO v0",
+            "seed": s,
+            "level": 1000.0,
+            "steps": st,
+            "reached": 1,
+            "budget": 2000000,
+            "post_steps_max": 0,
+        }
+        for s, st in ((1, 180000.0), (2, 560000.0))
+    ]
+    write_csv(str(tmp_path / derived.STEPS_TO_LEVEL), rows, derived.STEPS_FIELDS)
+    m = measures.more_steps()(str(tmp_path))
+    assert "2,000,001" not in m.text + m.effect + m.beside
+    assert "OpenAI-ES reached it in 1 of 3 (median beyond the budget (2,000,000))" in m.text
+    assert "PPO in 2 of 2 (median 370,000)" in m.text
+    assert "post-evaluations taken out at their most: median beyond the budget" in m.beside
+    assert m.effect.startswith("P(superiority) 0.83; shift at least")
+
+
 def test_wilson_newcombe_and_holm():
     w = stats.wilson(9, 10)
     ci = scipy_stats.binomtest(9, 10).proportion_ci(method="wilson")
@@ -621,3 +682,16 @@ def test_the_first_step_at_the_level_reads_the_training_mean_up_to_the_judging_s
     )
     assert _first_at_level(stat, -4.0, 3_000_000) == 2e6
     assert _first_at_level(stat[[0, 2]], -4.0, 3_000_000) is None  # reached after 3·10⁶ only
+
+
+def test_importing_the_reports_main_module_runs_nothing():
+    """A documentation tool or a pkgutil walk imports every module: importing
+    evorobotpy2.report.__main__ must not run the command line (it exited 2)."""
+    proc = subprocess.run(
+        [sys.executable, "-c", "import evorobotpy2.report.__main__; print('imported')"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "imported"

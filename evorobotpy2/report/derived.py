@@ -17,7 +17,10 @@ page, before it was first computed.
   1000-step episode (the alive bonus, +1 per step) with no net cost. A replication that
   never reaches it within the budget is censored at the budget (ranked above every one
   that does), into ``steps_to_level.csv``. OpenAI-ES counts its post-evaluation steps
-  too (evorobotpy2's counter), PPO does not (stable-baselines3's): docs/reproduce.md.
+  too (evorobotpy2's counter), PPO does not (stable-baselines3's): docs/reproduce.md; so
+  each row also gives the most steps its post-evaluations can have taken by then
+  (``post_steps_max``: pepisodes × maxsteps per generation for OpenAI-ES, 0 for PPO),
+  for a comparison of training steps with training steps.
 - **One agent in both conditions** (figures 3-4, OpenAI-ES): a seed gives both reward
   versions the same initial network and the same first perturbations, so a replication
   whose best agent dates from its first generation can keep the very agent its twin
@@ -69,7 +72,7 @@ EPISODES = 5
 
 LEVEL = 1000.0
 STEPS_TO_LEVEL = "steps_to_level.csv"
-STEPS_FIELDS = ("condition", "seed", "level", "steps", "reached", "budget")
+STEPS_FIELDS = ("condition", "seed", "level", "steps", "reached", "budget", "post_steps_max")
 LEVEL_CONDITIONS = (
     ("OpenAI-ES v0", "hopper_v0"),
     ("PPO v0", "hopper_v0_ppo"),
@@ -156,18 +159,26 @@ def steps_to_level(find: Callable[[str], str | None], out: str) -> str:
         folder = find(condition)
         if folder is None:
             continue
-        budget = load_config(ini_in_folder(folder)).maxsteps_budget
+        config = load_config(ini_in_folder(folder))
+        budget = config.maxsteps_budget
+        # OpenAI-ES's counter holds its post-evaluations (pepisodes episodes of at most
+        # maxsteps each generation), stable-baselines3's does not: the most they can be.
+        per_record = (
+            config.post_episodes * config.policy.maxsteps if config.exp.algo == "OpenAI-ES" else 0
+        )
         for path in stat_files(folder):
             stat = read_stat(path)
-            reached = stat[stat[:, column] >= LEVEL, 0]
+            at = np.flatnonzero(stat[:, column] >= LEVEL)
+            records = int(at[0]) + 1 if len(at) else len(stat)
             rows.append(
                 {
                     "condition": label,
                     "seed": seed_of(path),
                     "level": LEVEL,
-                    "steps": float(reached[0]) if len(reached) else budget,
-                    "reached": int(len(reached) > 0),
+                    "steps": float(stat[at[0], 0]) if len(at) else budget,
+                    "reached": int(len(at) > 0),
                     "budget": budget,
+                    "post_steps_max": per_record * records,
                 }
             )
     write_csv(out, rows, STEPS_FIELDS)

@@ -10,6 +10,7 @@ replications.
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 from collections.abc import Callable, Sequence
 
@@ -302,10 +303,26 @@ def by_ppo_reading(family: str, make: Callable[[str], Measure]) -> Measure:
     return measure
 
 
+def _censored_median(rows: Sequence[dict], steps: Callable[[dict], float]) -> str:
+    """The median steps of replications some of which never reached the level (their
+    steps at least the budget): a number, or "beyond the budget" when the median one is
+    censored."""
+    values = sorted((steps(r) if int(r["reached"]) else math.inf) for r in rows)
+    n = len(values)
+    middle = values[(n - 1) // 2 : n // 2 + 1]
+    if any(math.isinf(v) for v in middle):
+        return f"beyond the budget ({float(rows[0]['budget']):,.0f})"
+    return f"{float(np.mean(middle)):,.0f}"
+
+
 def more_steps(ppo: str = "PPO") -> Measure:
     """OpenAI-ES needs more environment steps than PPO (the datasets' label ``ppo``) to
-    reach :data:`derived.LEVEL` on Hopper v0 (rank-sum on the steps, censored
-    replications at the budget)."""
+    reach :data:`derived.LEVEL` on Hopper v0: rank-sum on the steps, a replication that
+    never reaches it ranked above every one that does (censored at the budget); effect:
+    P(superiority), and the Hodges-Lehmann shift as a lower bound (a censored value is
+    at least the budget). Training steps against training steps: OpenAI-ES's counter
+    holds its post-evaluations, so its steps less the most they can be
+    (``post_steps_max``), beside."""
 
     def measure(data: str) -> Measurement:
         rows = read_csv(os.path.join(data, derived.STEPS_TO_LEVEL))
@@ -313,24 +330,45 @@ def more_steps(ppo: str = "PPO") -> Measure:
         ppo_rows = [r for r in rows if r["condition"] == f"{ppo} v0"]
         if not es or not ppo_rows:
             return Measurement("", "difference", None)
-        a = [float(r["steps"]) + (0 if int(r["reached"]) else 1) for r in es]
-        b = [float(r["steps"]) + (0 if int(r["reached"]) else 1) for r in ppo_rows]
-        test = stats.rank_sum(a, b)
+
+        def training(r: dict) -> float:
+            return float(r["steps"]) - float(r.get("post_steps_max") or 0)
+
+        def ranked(rs: Sequence[dict], steps: Callable[[dict], float]) -> list[float]:
+            # censored: at the budget plus one, above every value a run can reach
+            return [steps(r) if int(r["reached"]) else float(r["budget"]) + 1 for r in rs]
+
+        counted = lambda r: float(r["steps"])  # noqa: E731
+        test = stats.rank_sum(ranked(es, counted), ranked(ppo_rows, counted))
+        bounded = stats.rank_sum(
+            [float(r["steps"]) for r in es], [float(r["steps"]) for r in ppo_rows]
+        )
+        fair = stats.rank_sum(ranked(es, training), ranked(ppo_rows, training))
         reached = lambda rs: sum(int(r["reached"]) for r in rs)  # noqa: E731
         text = (
-            f"steps to a best return of {derived.LEVEL:.0f}, Hopper v0: median "
-            f"{np.median(a):,.0f} (OpenAI-ES, reached {reached(es)} of {len(es)}) vs "
-            f"{np.median(b):,.0f} ({ppo}, reached {reached(ppo_rows)} of {len(ppo_rows)})"
+            f"steps to a best return of {derived.LEVEL:.0f}: OpenAI-ES reached it in "
+            f"{reached(es)} of {len(es)} (median {_censored_median(es, counted)}), {ppo} in "
+            f"{reached(ppo_rows)} of {len(ppo_rows)} (median "
+            f"{_censored_median(ppo_rows, counted)})"
+        )
+        beside = (
+            "each tool's own counter (OpenAI-ES's includes its post-evaluations, "
+            "PPO's does not); OpenAI-ES's training steps alone, its post-evaluations taken "
+            f"out at their most: median {_censored_median(es, training)}, rank-sum p = "
+            f"{p_value(fair.pvalue)}, P(superiority) {fair.superiority:.2f}"
         )
         return Measurement(
             text,
             "difference",
-            test.shift > 0,
+            test.superiority > 0.5,
             "rank-sum",
-            f"{len(a)} vs {len(b)}",
+            f"{len(es)} vs {len(ppo_rows)}",
             test.pvalue,
-            effect=rank_sum_text(test, " steps"),
+            effect=f"P(superiority) {test.superiority:.2f}; shift at least "
+            f"{number(bounded.shift)} steps (95% lower bound {number(bounded.interval.low)}; "
+            "runs that never reach it counted at the budget)",
             smallest_p=test.smallest_p,
+            beside=beside,
         )
 
     return measure

@@ -146,7 +146,9 @@ def tests_of(reps: Mapping[str, list[Replication]], measure: str = "ii") -> list
 def _direction(result: stats.RankSum | stats.SignedRank) -> bool:
     if isinstance(result, stats.RankSum):
         return result.shift > 0 or (result.shift == 0 and result.superiority > 0.5)
-    return result.median_difference > 0
+    # The test's own lean (W+ against W−), not the median alone: a median of exactly 0
+    # with 4 positive and 2 negative differences leans up.
+    return result.leaning > 0
 
 
 def claim(name: str, also: tuple[str, ...] = ()) -> Callable[[str], Measurement]:
