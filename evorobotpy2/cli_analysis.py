@@ -537,13 +537,34 @@ def _reproduce(args) -> int:
 
 
 def _print_protocol1(panel: str, report) -> None:
-    """The readings sweep's learning criterion (protocol 1, as committed)."""
+    """As the results page computes it: per condition, its best agents against their own
+    initial networks, one value per replication (the mean standard-game score of its 50
+    games), two-sided signed-rank by seed, with the median paired difference and its
+    interval; then protocol 1's criterion as committed (pooled games, one-sided), named
+    as such, for the sweep's history."""
+    from . import stats
+    from .report.measures import by_seed, signed_rank_text
+    from .report.verdicts import p_value
+
+    score = lambda r: float(r["fitness"])  # noqa: E731
+    for condition in dict.fromkeys(r["condition"] for r in report.rows):
+        best = by_seed(report.rows, condition, score)
+        initial = by_seed(report.initial_rows, condition, score)
+        seeds = sorted(set(best) & set(initial))
+        if not seeds:
+            continue
+        t = stats.signed_rank([best[s] for s in seeds], [initial[s] for s in seeds])
+        print(
+            f"learning, {condition}: best agents vs their initial networks, standard-game "
+            f"score per replication: {signed_rank_text(t)}, two-sided signed-rank p = "
+            f"{p_value(t.pvalue)} ({t.n} pairs; smallest possible p {p_value(t.smallest_p)})"
+        )
     for v in report.verdicts:
         print(
-            f"learning, {v.condition}: last generations above the first in {v.improved} of "
-            f"{v.seeds} seeds (p < 0.05; untested: {v.improved_bare}); best agents minus "
-            f"initial networks {v.best_minus_initial:+.3f}, one-sided p = {v.p_games:.3g}: "
-            + ("learns" if v.learns else "does not learn")
+            f"  protocol 1's criterion as committed (pooled games, one-sided), {v.condition}: "
+            f"last generations above the first in {v.improved} of {v.seeds} seeds; best minus "
+            f"initial {v.best_minus_initial:+.3f}, p = {v.p_games:.3g}: "
+            + ("qualifies" if v.learns else "does not qualify")
         )
 
 

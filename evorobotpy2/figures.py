@@ -262,6 +262,23 @@ EXPERIMENTS: dict[str, Experiment] = {
             },
             column="distance",
         ),
+        Experiment(
+            "figures34",
+            "the upright incentive's effect, figures 3 and 4 together: each robot's OpenAI-ES "
+            "without it against with it (the incentive's rank-sum test)",
+            {
+                "hopper": (_study("hopper_v5", "without (v5)"), _study("hopper_v0", "with (v0)")),
+                "walker2d": (
+                    _study("walker2d_v5", "without (v5)"),
+                    _study("walker2d_v0", "with (v0)"),
+                ),
+                "bipedal_hardcore": (
+                    _study("bipedal_hardcore_v5", "without (v5)"),
+                    _study("bipedal_hardcore_v3", "with (v3)"),
+                ),
+            },
+            column="distance",
+        ),
         *_slime_figures("game-lives"),
         Experiment(
             "figure6-gamepairs",

@@ -567,3 +567,27 @@ def test_an_installed_wheel_finds_its_inis_from_an_empty_folder(root, tmp_path):
         train.wait()
     assert first[0].startswith("OpenAI-ES: seed 1 environment HopperBulletEnv-v5"), first
     assert first[1].startswith("Seed 1 (") and " gen 1 " in first[1], first
+
+
+def test_a_readings_reproduction_prints_the_pages_two_sided_tests_first(run_bin, root, tmp_path):
+    """reproduce.py figure6-survival judges learning as the results page does: per
+    replication, best agents against their initial networks, two-sided signed-rank; the
+    sweep's own criterion (pooled games, one-sided) only after it, named as protocol 1's."""
+    from evorobotpy2 import stats
+    from evorobotpy2.analysis import read_csv
+    from evorobotpy2.report.verdicts import p_value
+
+    argv = ["figure6-survival", "--analysis-only", "--seeds", "1-3", "-o", tmp_path]
+    proc = run_bin("reproduce.py", *argv)
+    assert proc.returncode == 0, proc.stderr
+    lines = [x for x in proc.stdout.splitlines() if x.startswith("learning, ")]
+    assert len(lines) == 2 and all("two-sided signed-rank" in x for x in lines)
+    rows = read_csv(str(root / "docs" / "data" / "readings_survival_lives_learning.csv"))
+    mine = [r for r in rows if r["condition"] == "standard"]
+    t = stats.signed_rank(
+        [float(r["best_score"]) for r in mine], [float(r["initial_score"]) for r in mine]
+    )
+    assert f"signed-rank p = {p_value(t.pvalue)} (3 pairs" in lines[0]
+    assert "learns" not in proc.stdout
+    first_criterion = proc.stdout.index("protocol 1's criterion as committed")
+    assert first_criterion > proc.stdout.index(lines[0])

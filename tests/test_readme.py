@@ -40,8 +40,10 @@ def test_the_quick_start_runs_as_written(root, tmp_path):
         assert proc.returncode == 0, (line, proc.stderr)
     assert (tmp_path / "runs" / "cartpole" / "bestgS1.npy").exists()
     # The figures came from the archive: nothing was trained for them.
-    for figure in ("figure3", "figure4"):
-        assert (tmp_path / "runs" / "study" / figure / "hopper_box_distance.png").exists()
+    out = tmp_path / "runs" / "study" / "figures34"
+    assert (out / "hopper_box_distance.png").exists()
+    tests = (out / "hopper_tests_distance.csv").read_text()
+    assert "without (v5),with (v0),10,10" in tests  # the incentive's own test, 10 vs 10
     assert not list((tmp_path / "runs" / "study").glob("hopper_v*/statS*"))
 
 

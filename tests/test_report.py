@@ -198,8 +198,14 @@ def test_claims_are_measured_from_the_data_and_corrected_within_their_family(tmp
     assert [r.adjusted for r in family] == pytest.approx(stats.holm(raw))
     assert len(family) == 3  # walks, fails with, stands (the synthesis has no test)
     table = claims.table(str(tmp_path), lambda conditions, held: 1.0)
-    assert len(table.splitlines()) == 2 + len(claims.CLAIMS)
-    assert "| not run" in table and "CPU-hours" in table
+    grid, notes = table.split("\n\nNotes to the table:\n\n")
+    assert len(grid.splitlines()) == 2 + len(claims.CLAIMS)
+    assert "| not run" in grid and "CPU-hours" in grid
+    # What a cell does not hold is a numbered note under the table, linked from its row.
+    for k, note in enumerate(notes.splitlines(), 1):
+        assert note.startswith(f'{k}. <a id="claims-note-{k}"></a>')
+        assert f"([note {k}](#claims-note-{k}))" in grid
+    assert max(len(cell) for line in grid.splitlines() for cell in line.split(" | ")) <= 250
 
 
 def test_protocol2_tests_a_reading_as_its_protocol_says(tmp_path):
@@ -316,10 +322,10 @@ def test_synthesis_takes_the_rows_direction_not_the_medians(tmp_path):
 
     walking = [(1.0, 2000), (2.0, 2000), (3.0, 2000)]  # all move: the cell walks without
     lower = synthesis(walking, [(0.4, 2000), (2.0, 2000), (2.2, 2000)])  # medians 2 and 2
-    assert "the incentive lowers the distance (shift -0.60, P(superiority) 0.39)" in lower.text
+    assert "the incentive lowers the distance (shift -0.60, P(superiority) 0.39)" in lower.beside
     assert lower.text.startswith("1 of 1 cells agree") and lower.direction
     neutral = synthesis(walking, [(0.5, 2000), (2.0, 2000), (3.5, 2000)])  # shift 0, P ½
-    assert "the incentive does not change the distance (shift 0" in neutral.text
+    assert "the incentive does not change the distance (shift 0" in neutral.beside
     assert neutral.text.startswith("0 of 1 cells agree") and not neutral.direction
 
 
@@ -334,9 +340,14 @@ def test_bipedal_second_walking_reading_is_shown_beside_the_first_not_instead(tm
     (row,) = [
         r
         for r in claims.evaluate(str(tmp_path))
-        if "BipedalWalkerHardcore" in r.claim.claim and "walks" in r.claim.claim
+        if r.claim.claim == "Every algorithm walks without the incentive, BipedalWalkerHardcore"
     ]
     assert row.measurement.text == "moves: 5 of 5 (OpenAI-ES v5)"
+    # The plain answer looks at the walking: a tenth of the course and lasting (the 40-unit
+    # agent's episode ends early: it fell); at n = 5 no test decides.
+    assert row.answer.word == "inconclusive"
+    assert row.answer.reason.startswith("1 of 5 travel 8.4 units")
+    assert row.answer.reason.endswith("n = 5: no test can reach p < 0.05")
     assert row.measurement.effect.startswith("5 of 5 = 100%")
     assert row.measurement.beside.startswith(
         "walks by the second reading (≥ 8.4 units, a tenth of the course): 2 of 5 (OpenAI-ES v5)"
@@ -346,7 +357,7 @@ def test_bipedal_second_walking_reading_is_shown_beside_the_first_not_instead(tm
     # the synthesis: walks by the first rule, not by the second, and the incentive lowers
     # the distance: agrees by the first, disagrees by the second
     (synthesis,) = [r for r in claims.evaluate(str(tmp_path)) if "exactly" in r.claim.claim]
-    assert "(5 of 5 move; by the second reading 2 of 5 walk)" in synthesis.measurement.text
+    assert "(5 of 5 move; by the second reading 2 of 5 walk)" in synthesis.measurement.beside
     assert synthesis.measurement.direction
     assert synthesis.measurement.beside.endswith("second walking reading: 0 of 1 cells agree")
     table = tables.behaviours(str(tmp_path), "figures34_bipedal")
@@ -695,3 +706,63 @@ def test_importing_the_reports_main_module_runs_nothing():
     )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == "imported"
+
+
+def _episodes(folder, name, agents):
+    """A locomotor dataset's CSV: per (condition, seed), its episodes' (distance, steps)."""
+    from evorobotpy2.analysis import CSV_FIELDS, write_csv
+
+    rows = [
+        {"condition": c, "seed": s, "episode": k, "fitness": 0, "steps": steps, "distance": d}
+        for c, s, episodes in agents
+        for k, (d, steps) in enumerate(episodes)
+    ]
+    write_csv(str(folder / name), rows, CSV_FIELDS)
+
+
+def test_a_walking_claim_is_answered_by_agents_that_travel_and_last(tmp_path):
+    """Travelling 1 m is not walking when the agent falls: a lunge of 1.5 m that ends
+    each episode after 120 steps counts against "walks"; the answer follows the counts,
+    and at n = 3 it is inconclusive whatever they are."""
+    from evorobotpy2.report import answers
+
+    walker = [(1.6, 120)] * 5  # lunges and falls
+    hopper = [(15.0, 1000)] * 4 + [(2.0, 300)]  # travels, lasts in 4 of 5
+    _episodes(
+        tmp_path,
+        "d.csv",
+        [("ES", s, walker) for s in (1, 2, 3, 4)]
+        + [("ES", s, hopper) for s in (5, 6, 7)]
+        + [("PPO", s, [(0.03, 5)] * 5) for s in (1, 2, 3)],
+    )
+    enough = Measurement("x", "share", True, "binomial", "7", 0.5, smallest_p=0.016)
+    got = answers.behaviour("d.csv", "ES", "walks", verb="walk and last")(
+        str(tmp_path), enough, "no (direction only)", 0.5
+    )
+    assert got == answers.Answer("no", "3 of 7 walk and last (median 1.60 m); 4 lunge and fall")
+    few = Measurement("x", "share", True, "binomial", "3", 0.25, smallest_p=0.25)
+    falls = answers.behaviour("d.csv", "PPO", "falls", verb="fall")(str(tmp_path), few, "", None)
+    assert falls.word == "inconclusive" and falls.reason.startswith("3 of 3 fall")
+    nothing = answers.neither_walks("d.csv", ("ES", "PPO"), 1000, 20.0, " m")
+    assert nothing(str(tmp_path), enough, "", None).word == "not testable here"
+    assert answers.neither_walks("d.csv", ("ES", "PPO"), 1000, 1.0, " m")(
+        str(tmp_path), enough, "yes", 0.01
+    ) == answers.Answer("yes", "p = 0.01 after Holm")
+
+
+def test_the_generic_answer_follows_the_test_verdict():
+    from evorobotpy2.report.answers import generic
+
+    same = Measurement("x", "same", True, "rank-sum", "10 vs 10", 0.7, effect="shift 3 [-45, 47]")
+    assert (
+        generic("", same, "", None).text
+        == "**inconclusive**: no difference found; open: shift 3 [-45, 47]"
+    )
+    weak = Measurement("x", "difference", False, "rank-sum", "10 vs 10", 0.3, smallest_p=1e-5)
+    assert generic("", weak, "", 0.6).reason == "leans the other way, p = 0.6 after Holm"
+    small = Measurement("x", "difference", True, "rank-sum", "3 vs 3", 0.1, smallest_p=0.1)
+    assert generic("", small, "", None).reason == "n = 3 and 3: no test can reach p < 0.05"
+    assert generic("", NOT_RUN_MEASUREMENT, "training", None).reason == "training here"
+
+
+NOT_RUN_MEASUREMENT = Measurement("", "difference", None)

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 from ..analysis import read_csv
 from ..stats import holm
+from .answers import WORDS, Answer
 from .inventory import CLAIMS, Claim
 from .verdicts import Measurement, p_value, verdict
 
@@ -25,12 +26,14 @@ HEADER = [
     "claim",
     "figure",
     "the study reports",
+    "reproduced here?",
     "measured here",
     "test (n)",
     "p: raw / Holm",
     "effect [95% interval]",
-    "holds here?",
+    "test verdict",
 ]
+NOTES_ANCHOR = "claims-note-{}"
 
 
 @dataclass(frozen=True)
@@ -39,6 +42,7 @@ class Row:
     measurement: Measurement
     adjusted: float | None
     verdict: str
+    answer: Answer
 
 
 def evaluate(data: str, claims: Sequence[Claim] = CLAIMS) -> list[Row]:
@@ -58,8 +62,17 @@ def evaluate(data: str, claims: Sequence[Claim] = CLAIMS) -> list[Row]:
         says = verdict(g, a)
         if says == "not run" and _training(data, c.conditions):
             says = "training"
-        rows.append(Row(c, g, a, says))
+        answer = c.answer(data, g, says, a)
+        if answer.word == "not run" and not answer.reason:
+            answer = Answer("not run", "training here" if says == "training" else _not_run(c))
+        rows.append(Row(c, g, a, says, answer))
     return rows
+
+
+def _not_run(claim: Claim) -> str:
+    if claim.family == "literature":
+        return "a claim about the literature"
+    return "not run here" if claim.conditions else claim.note
 
 
 def _training(data: str, conditions: Sequence[tuple[str, str]]) -> str:
@@ -72,53 +85,69 @@ def _training(data: str, conditions: Sequence[tuple[str, str]]) -> str:
     )
 
 
-def _costed(row: Row, hours: Callable[[Sequence[tuple[str, str]], int], float], data: str) -> str:
+def _costed(
+    row: Row, hours: Callable[[Sequence[tuple[str, str]], int], float], data: str
+) -> tuple[str, str]:
+    """The "measured here" cell and the note under the table (empty: none)."""
     if row.verdict == "training":
         training = _training(data, row.claim.conditions)
-        return f"training here ({training}; each run resumes from the archive)"
+        return "training here", f"{training}; each run resumes from the archive"
     if row.verdict == "not run":
+        if row.claim.family == "literature":
+            return "a literature claim, not tested here", row.claim.note
         if not row.claim.conditions:
-            return f"not run here: {row.claim.note}"
+            return "not run here", row.claim.note
         figures = dict.fromkeys(f for f, _ in row.claim.conditions)
         names = " ".join(n for _, n in row.claim.conditions)
         command = f"`reproduce.py {' '.join(figures)} --only {names} -o runs/study`"
-        text = f"not run here: about {hours(row.claim.conditions, 0):,.0f} CPU-hours, {command}"
-        return text + (f"; {row.claim.note}" if row.claim.note else "")
-    return row.measurement.text + (f" ({row.measurement.beside})" if row.measurement.beside else "")
+        text = f"not run here: about {hours(row.claim.conditions, 0):,.0f} CPU-hours"
+        return text, command + (f"; {row.claim.note}" if row.claim.note else "")
+    return row.measurement.text, row.measurement.beside
 
 
 def table(data: str, hours: Callable[[Sequence[tuple[str, str]], int], float]) -> str:
-    """The claims table; ``hours(conditions, held)`` estimates the CPU-hours of bringing
-    those conditions to 10 replications from ``held``."""
+    """The claims table, then its notes (what a cell would not hold: other readings,
+    secondary measures, commands), each linked from its row; ``hours(conditions, held)``
+    estimates the CPU-hours of bringing those conditions to 10 replications from
+    ``held``."""
     from .tables import markdown
 
-    out = []
+    out, notes = [], []
     for row in evaluate(data):
         g = row.measurement
         holds = row.verdict
         if holds == "underpowered":
             n = _held(g.n)
             more = hours(row.claim.conditions, n) if row.claim.conditions else 0.0
-            holds = (
-                f"underpowered (smallest possible p {p_value(g.smallest_p)}; n = 10 each: "
-                f"about {more:,.0f} CPU-hours more)"
-            )
+            holds = f"underpowered (n = 10 each: about {more:,.0f} CPU-hours more)"
         p = "" if g.p is None else p_value(g.p)
         if g.p is not None and row.adjusted is not None:
             p += f" / {p_value(row.adjusted)}"
+        measured, note = _costed(row, hours, data)
+        answer = row.answer
+        if answer.word == "not run" and row.claim.conditions and row.verdict == "not run":
+            answer = Answer("not run", f"about {hours(row.claim.conditions, 0):,.0f} CPU-hours")
+        if note:
+            notes.append(note)
+            k = len(notes)
+            measured += f" ([note {k}](#{NOTES_ANCHOR.format(k)}))"
         out.append(
             [
                 row.claim.claim,
                 row.claim.figure,
                 row.claim.reported,
-                _costed(row, hours, data),
+                answer.text,
+                measured,
                 f"{g.test} ({g.n})" if g.test and g.n else g.test,
                 p,
                 g.effect,
                 holds,
             ]
         )
-    return markdown(HEADER, out)
+    listed = "\n".join(
+        f'{k}. <a id="{NOTES_ANCHOR.format(k)}"></a>{note}' for k, note in enumerate(notes, 1)
+    )
+    return markdown(HEADER, out) + "\n\nNotes to the table:\n\n" + listed
 
 
 def _held(n: str) -> int:
@@ -128,18 +157,51 @@ def _held(n: str) -> int:
 
 
 def counts(data: str) -> str:
-    """How many claims are measured (and with which verdicts), underpowered, not run."""
+    """How many claims are reproduced here, by plain answer."""
     rows = evaluate(data)
-    by: dict[str, int] = {}
-    for r in rows:
-        by[r.verdict] = by.get(r.verdict, 0) + 1
-    not_run = by.pop("not run", 0)
-    training = by.pop("training", 0)
-    weak = by.pop("underpowered", 0)
-    measured = sum(by.values())
-    detail = ", ".join(f"{k}: {v}" for k, v in sorted(by.items(), key=lambda kv: -kv[1]))
+    by = {w: sum(r.answer.word == w for r in rows) for w in WORDS}
+    detail = "; ".join(f"**{by[w]} {w}**" for w in WORDS if by[w])
+    training = sum(r.answer.reason == "training here" for r in rows)
     return (
-        f"{len(rows)} claims: **{measured} measured** ({detail}); **{weak} underpowered** "
-        f"(measured, but at these n no test can reach p < 0.05); **{training} training** "
-        f"(their runs are under way); **{not_run} not run here**."
+        f"{len(rows)} claims, reproduced here? {detail}"
+        + (f" ({training} of the not run are training)" if training else "")
+        + ". Each row's reason and test are in the claims table of docs/results.md."
     )
+
+
+GROUPS = (
+    ("figure 1", "minimal solutions (figure 1, Atari)"),
+    ("figure 2", "action noise (figure 2)"),
+    ("figures 3-4", "the upright incentive (figures 3-4)"),
+    ("head-to-head", "OpenAI-ES against PPO without the incentive (section 5)"),
+    ("protocol 2", "environmental variation, Slime Volley (figures 5-6)"),
+    ("costs", "computation and samples (section 2)"),
+    ("literature", "from the literature (section 3)"),
+)
+
+
+def summary(data: str) -> str:
+    """The page's opening paragraph: per group of claims, which reproduce, which do not,
+    which are open (generated from the rows)."""
+    rows = evaluate(data)
+    out = []
+    for family, title in GROUPS:
+        mine = [r for r in rows if r.claim.family == family]
+        if not mine:
+            continue
+        parts = []
+        for word, label in (("yes", "reproduced"), ("partly", "partly"), ("no", "not reproduced")):
+            got = [r.claim.claim for r in mine if r.answer.word == word]
+            if got:
+                parts.append(f"{label}: " + "; ".join(got))
+        rest = {
+            w: sum(r.answer.word == w for r in mine)
+            for w in ("inconclusive", "not testable here", "not run")
+        }
+        tail = ", ".join(f"{k} {w}" for w, k in rest.items() if k)
+        out.append(f"- **{title}**: " + ". ".join(parts + ([tail] if tail else [])) + ".")
+    others = [r for r in rows if r.claim.family not in {f for f, _ in GROUPS}]
+    if others:
+        words = ", ".join(f"{r.claim.claim}: {r.answer.word}" for r in others)
+        out.append(f"- **other claims**: {words}.")
+    return "\n".join(out)

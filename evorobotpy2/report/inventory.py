@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from . import answers as a
 from . import measures as m
 from . import protocol2
 from .verdicts import BIPEDAL_WALKS, Measurement
@@ -37,6 +38,7 @@ class Claim:
     conditions: tuple[tuple[str, str], ...]  # (reproduce.py figure, condition) behind it
     budget: str
     note: str = ""  # said when it is not run, after its cost
+    answer: a.Answering = a.generic  # the plain answer (report/answers.py)
 
 
 def _c(figure: str, *names: str) -> tuple[tuple[str, str], ...]:
@@ -154,6 +156,7 @@ CLAIMS: list[Claim] = [
         m.share(P34_H, "OpenAI-ES v5", "moves"),
         _c("figure3", "hopper_v5"),
         TWO_M,
+        answer=a.behaviour(P34_H, "OpenAI-ES v5", "walks", verb="hop and last"),
     ),
     Claim(
         "3-4",
@@ -174,6 +177,7 @@ CLAIMS: list[Claim] = [
         m.share(P34_W, "OpenAI-ES v5", "moves"),
         _c("figure3", "walker2d_v5"),
         TWO_M,
+        answer=a.behaviour(P34_W, "OpenAI-ES v5", "walks", verb="walk and last"),
     ),
     Claim(
         "3-4",
@@ -195,6 +199,7 @@ CLAIMS: list[Claim] = [
         m.two_shares(P34_H, "OpenAI-ES v0", "OpenAI-ES v5", "stands"),
         _c("figure4", "hopper_v0"),
         TWO_M,
+        answer=a.behaviour(P34_H, "OpenAI-ES v0", "stands", verb="stand still"),
     ),
     Claim(
         "4",
@@ -204,6 +209,7 @@ CLAIMS: list[Claim] = [
         m.two_shares(P34_W, "OpenAI-ES v0", "OpenAI-ES v5", "stands"),
         _c("figure4", "walker2d_v0"),
         TWO_M,
+        answer=a.behaviour(P34_W, "OpenAI-ES v0", "stands", verb="stand still"),
     ),
     Claim(
         "3",
@@ -213,6 +219,9 @@ CLAIMS: list[Claim] = [
         m.by_ppo_reading("locomotion", lambda ppo: m.share(P34_H, f"{ppo} v5", "falls")),
         _c("figure3", "hopper_v5_ppo"),
         TWO_M,
+        answer=a.by_ppo_reading(
+            "locomotion", lambda ppo: a.behaviour(P34_H, f"{ppo} v5", "falls", verb="fall")
+        ),
     ),
     Claim(
         "3-4",
@@ -225,6 +234,7 @@ CLAIMS: list[Claim] = [
         ),
         _c("figure3", "hopper_v5_ppo") + _c("figure4", "hopper_v0_ppo"),
         TWO_M,
+        answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
     ),
     Claim(
         "3",
@@ -234,6 +244,9 @@ CLAIMS: list[Claim] = [
         m.by_ppo_reading("locomotion", lambda ppo: m.share(P34_W, f"{ppo} v5", "falls")),
         _c("figure3", "walker2d_v5_ppo"),
         TWO_M,
+        answer=a.by_ppo_reading(
+            "locomotion", lambda ppo: a.behaviour(P34_W, f"{ppo} v5", "falls", verb="fall")
+        ),
     ),
     Claim(
         "3-4",
@@ -246,6 +259,7 @@ CLAIMS: list[Claim] = [
         ),
         _c("figure3", "walker2d_v5_ppo") + _c("figure4", "walker2d_v0_ppo"),
         TWO_M,
+        answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
     ),
     Claim(
         "3-4",
@@ -286,6 +300,42 @@ CLAIMS: list[Claim] = [
         ),
         _c("figure3", "bipedal_hardcore_v5"),
         TEN_M + ", OpenAI-ES",
+        answer=a.behaviour(
+            P34_B,
+            "OpenAI-ES v5",
+            "walks",
+            2000,
+            BIPEDAL_WALKS,
+            " units",
+            verb=f"travel {BIPEDAL_WALKS:.1f} units (a tenth of the course) and last",
+        ),
+    ),
+    Claim(
+        "3",
+        "figures 3-4",
+        "PPO walks without the incentive, BipedalWalkerHardcore",
+        "all algorithms develop walking without it",
+        None,
+        _c("figure3", "bipedal_hardcore_v5_ppo"),
+        TEN_M,
+    ),
+    Claim(
+        "3",
+        "figures 3-4",
+        "TD3 walks without the incentive, BipedalWalkerHardcore",
+        "all algorithms develop walking without it",
+        None,
+        _c("figure3", "bipedal_hardcore_v5_td3"),
+        TEN_M,
+    ),
+    Claim(
+        "3",
+        "figures 3-4",
+        "SAC walks without the incentive, BipedalWalkerHardcore",
+        "all algorithms develop walking without it",
+        None,
+        _c("figure3", "bipedal_hardcore_v5_sac"),
+        TEN_M,
     ),
     Claim(
         "3-4",
@@ -298,6 +348,14 @@ CLAIMS: list[Claim] = [
         ),
         _c("figure4", "bipedal_hardcore_v3"),
         TEN_M + ", OpenAI-ES",
+        answer=a.neither_walks(
+            P34_B,
+            ("OpenAI-ES v5", "OpenAI-ES v3"),
+            2000,
+            BIPEDAL_WALKS,
+            " units",
+            "OpenAI-ES BipedalWalkerHardcore",
+        ),
     ),
     Claim(
         "3-4",
@@ -307,6 +365,33 @@ CLAIMS: list[Claim] = [
         m.incentive_helps_where_it_cannot_walk(),
         (),
         "the cells above",
+        answer=a.incentive_synthesis,
+    ),
+    Claim(
+        "3",
+        "head-to-head",
+        "Without the incentive, OpenAI-ES walks where PPO cannot (travels farther), Hopper",
+        "ES walks without the incentive; PPO cannot (it falls)",
+        m.by_ppo_reading(
+            "locomotion",
+            lambda ppo: m.rank_sum(P34_H, "OpenAI-ES v5", f"{ppo} v5", "distance", " m"),
+        ),
+        _c("figure3", "hopper_v5", "hopper_v5_ppo"),
+        TWO_M,
+        answer=a.head_to_head(P34_H, "OpenAI-ES v5", lambda ppo: f"{ppo} v5"),
+    ),
+    Claim(
+        "3",
+        "head-to-head",
+        "Without the incentive, OpenAI-ES walks where PPO cannot (travels farther), Walker2D",
+        "ES walks without the incentive; PPO cannot (it falls)",
+        m.by_ppo_reading(
+            "locomotion",
+            lambda ppo: m.rank_sum(P34_W, "OpenAI-ES v5", f"{ppo} v5", "distance", " m"),
+        ),
+        _c("figure3", "walker2d_v5", "walker2d_v5_ppo"),
+        TWO_M,
+        answer=a.head_to_head(P34_W, "OpenAI-ES v5", lambda ppo: f"{ppo} v5"),
     ),
     # ------------------------------------------------------------------ figures 5-6
     Claim(
@@ -317,6 +402,7 @@ CLAIMS: list[Claim] = [
         m.by_ppo_reading("slime", m.slime_learns),
         _c("figure5", "slimevolley_ppo"),
         TEN_M + ", seed 1",
+        answer=a.ppo_slime,
     ),
     Claim(
         "5",
@@ -335,6 +421,7 @@ CLAIMS: list[Claim] = [
         protocol2.claim("L2"),
         _c("protocol2-survival-lives", "slimevolley_symmetric_standard_es_survival"),
         TEN_M,
+        answer=a.slime_plays("survival_lives", "symmetrical, standard"),
     ),
     Claim(
         "5",
@@ -354,6 +441,17 @@ CLAIMS: list[Claim] = [
         _c("protocol2-survival-lives", "slimevolley_symmetric_supersymmetric_es_survival"),
         TEN_M,
     ),
+    Claim(
+        "6 (section)",
+        "protocol 2",
+        "PPO tolerates environmental variation better than OpenAI-ES (PPO learns the "
+        "standard game, OpenAI-ES does not)",
+        "the PPO tolerates environmental variations better than the OpenAI-ES",
+        protocol2.variation_thesis(),
+        (),
+        "the Slime Volley rows",
+        answer=a.variation_thesis,
+    ),
     # ------------------------------------------------------------------ costs (section 2)
     Claim(
         "2 (section)",
@@ -365,6 +463,7 @@ CLAIMS: list[Claim] = [
         ),
         (),
         "bench_costs",
+        answer=a.cost,
     ),
     Claim(
         "2 (section)",
@@ -385,5 +484,19 @@ CLAIMS: list[Claim] = [
         m.by_ppo_reading("locomotion", m.more_steps),
         _c("figure4", "hopper_v0", "hopper_v0_ppo"),
         TWO_M + ", archived curves",
+        answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
+    ),
+    Claim(
+        "3 (section)",
+        "literature",
+        "OpenAI-ES copes with sparse rewards better than reinforcement learning",
+        "EAs do not suffer from sparse rewards; RLs struggle with temporal credit assignment",
+        None,
+        (),
+        "",
+        note="the study argues it from the literature (its section 3) and runs no experiment on it",
+        answer=a.fixed(
+            "not testable here", "a claim about the literature; the study runs no test of it"
+        ),
     ),
 ]

@@ -513,18 +513,18 @@ def incentive_helps_where_it_cannot_walk() -> Measure:
             )
         if not parts:
             return Measurement("", "synthesis", None)
+        second = (
+            f"with BipedalWalkerHardcore's second walking reading: {sum(agree_second)} of "
+            f"{len(agree_second)} cells agree"
+        )
         return Measurement(
-            f"{sum(agree)} of {len(agree)} cells agree: " + "; ".join(parts),
+            f"{sum(agree)} of {len(agree)} cells agree, every cell read alike (the note has "
+            "each cell)",
             "synthesis",
             all(agree),
             "synthesis of the rows above",
             f"{len(agree)} cells",
-            beside=(
-                f"with BipedalWalkerHardcore's second walking reading: {sum(agree_second)} of "
-                f"{len(agree_second)} cells agree"
-            )
-            if agree_second != agree
-            else "",
+            beside="; ".join(parts) + (f"; {second}" if agree_second != agree else ""),
         )
 
     return measure

@@ -65,6 +65,7 @@ def _picture(file: str, caption: str) -> Callable[[str], str]:
 
 BLOCKS: dict[str, Callable[[str], str]] = {
     "counts": claims.counts,
+    "summary": claims.summary,
     "claims": lambda d: claims.table(d, hours),
     "costs": tables.costs,
     "cpu_hours": cpu_hours,

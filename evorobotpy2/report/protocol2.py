@@ -17,15 +17,23 @@ import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 from .. import stats
 from ..analysis import read_csv
 from .datasets import DATASETS, PROTOCOL2_LABELS
-from .measures import by_seed, rank_sum_text, signed_rank_text
+from .measures import Measure, by_seed, rank_sum_text, signed_rank_text
 from .verdicts import Measurement, number, p_value, verdict
 
 READINGS = ("survival_lives", "game_lives")  # the first gives the claims' verdicts
 STANDARD_GAME, SYMMETRICAL, SUPER = (label for label, _ in PROTOCOL2_LABELS)
 MEASURES = {"ii": "performance in the reading's units", "iii": "standard-game score"}
+# Said beside every protocol-2 row: which of its replications were known before it.
+SEEN_BEFORE = (
+    "12 of protocol 2's 60 replications (seeds 1-3 of both symmetrical conditions under both "
+    "readings) are protocol 1's, whose survival-lives outcome was known when protocol 2 "
+    "chose its measure"
+)
 
 
 @dataclass(frozen=True)
@@ -181,6 +189,7 @@ def claim(name: str, also: tuple[str, ...] = ()) -> Callable[[str], Measurement]
                 f"under game-lives: {other.effect}, p = {p_value(other.result.pvalue)} "
                 f"(Holm {p_value(other.adjusted)}): {verdict(other.measurement(''))}"
             )
+        beside.append(SEEN_BEFORE)
         text = f"survival-lives, (ii) {MEASURES['ii']}: {main.what}"
         return main.measurement(text, "; ".join(beside))
 
@@ -189,10 +198,39 @@ def claim(name: str, also: tuple[str, ...] = ()) -> Callable[[str], Measurement]
 
 def summary(reps: list[Replication]) -> str:
     """A condition's medians of (ii) and (iii), best agents vs initial networks."""
-    import numpy as np
-
     med = lambda f: number(float(np.median([f(r) for r in reps])))  # noqa: E731
     return (
         f"(ii) {med(lambda r: r.best)} vs {med(lambda r: r.initial)}; "
         f"(iii) {med(lambda r: r.best_score)} vs {med(lambda r: r.initial_score)}"
     )
+
+
+def _es_standard_scores(data: str) -> list[float]:
+    """Standard OpenAI-ES's best agents on the standard game (protocol 2's primary
+    reading): their 50-game standard scores, one per replication."""
+    reps = replications(data, READINGS[0]).get(STANDARD_GAME, [])
+    return [r.best_score for r in reps]
+
+
+def variation_thesis() -> Measure:
+    """Section 6's thesis, a synthesis of figure 5's rows (no test): PPO learns the
+    standard Slime Volley (its control, under the reading the Slime rows read) where
+    standard OpenAI-ES does not (its best agents' standard-game scores)."""
+    from . import controls
+
+    def measure(data: str) -> Measurement:
+        es = _es_standard_scores(data)
+        reading = controls.chosen(data, "slime")
+        o = controls.outcome(data, "slime", reading)
+        if not es or not o.judged:
+            return Measurement("", "synthesis", None)
+        es_k = sum(s >= controls.SLIME_LEVEL for s in es)
+        text = (
+            f"PPO (reading {reading}) on the standard game: {o.passing} of {o.judged} at −4 "
+            f"or more by 3·10⁶ steps (control {o.status}); standard OpenAI-ES: {es_k} of "
+            f"{len(es)} at 10⁷ steps (median {number(float(np.median(es)))})"
+        )
+        holds = o.status == "passes" and 2 * es_k < len(es)
+        return Measurement(text, "synthesis", holds, "synthesis of the rows above", f"{len(es)}")
+
+    return measure
