@@ -13,9 +13,9 @@ import numpy as np
 
 from .. import stats
 from ..analysis import describe, per_replication, rank_sum_tests, read_csv
-from . import controls, derived, measures, protocol2
+from . import answers, controls, derived, measures, protocol2
 from .datasets import DATASETS, READING_NAMES
-from .verdicts import behaviour, number, p_value, verdict
+from .verdicts import STILL_METRES, behaviour, number, p_value, verdict
 
 
 def markdown(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
@@ -116,12 +116,22 @@ def behaviours(data: str, name: str) -> str:
             f"{k} {kinds.count(k)}" for k in ("moves", "stands", "falls") if kinds.count(k)
         )
         shares = [measures.share_text(stats.share(kinds.count("moves"), len(kinds)))]
+        agents = answers.agents(data, f"{name}_posteval.csv", c, ds.full_episode)
+        lasting = sum(a.walks(ds.walks_at or STILL_METRES) for a in agents)
+        shares.append(measures.share_text(stats.share(lasting, len(agents))))
         if ds.walks_at:
             walking = sum(d >= ds.walks_at for _, d, _ in values)
             shares.append(measures.share_text(stats.share(walking, len(values))))
         each = "; ".join(f"{s}: {_listed(d)}, {n:.0f} steps" for s, d, n in values)
         out.append([c, len(values), found, *shares, each])
-    header = ["condition", "n", "behaviour", "moves [95% Wilson]"]
+    at = f"{ds.walks_at:.1f}" if ds.walks_at else f"{STILL_METRES:g}"
+    header = [
+        "condition",
+        "n",
+        "behaviour",
+        "moves [95% Wilson]",
+        f"travels ≥ {at} and lasts (the plain answers' walking) [95% Wilson]",
+    ]
     if ds.walks_at:
         header.append(f"walks, ≥ {ds.walks_at:.1f} (second reading) [95% Wilson]")
     return markdown([*header, "per replication"], out)
