@@ -458,7 +458,10 @@ def test_render_rewrites_only_the_generated_blocks(tmp_path):
     text = f"# Results\nprose stays\n<!-- generated: {block} -->\nold\n<!-- end: {block} -->\nend\n"
     new = page.render(text, str(tmp_path))
     assert new.startswith("# Results\nprose stays\n") and new.endswith("end\n")
-    assert "\nOpenAI-ES v5 | 1 | moves 1 | 1 of 1 = 100% [21%, 100%] | 1: 2.00, 600 steps\n" in new
+    assert (
+        "\nOpenAI-ES v5 | 1 | moves 1 | 1 of 1 = 100% [21%, 100%] | 0 of 1 = 0% [0%, 79%] | "
+        "1: 2.00, 600 steps\n"
+    ) in new  # it travels 2 m but falls after 600 steps: it does not last
     assert "old" not in new
     with pytest.raises(InputError, match="unknown generated block 'nope'"):
         page.render("<!-- generated: nope -->\nx\n<!-- end: nope -->", str(tmp_path))
