@@ -100,8 +100,7 @@ def _costed(
         figures = dict.fromkeys(f for f, _ in row.claim.conditions)
         names = " ".join(n for _, n in row.claim.conditions)
         command = f"`reproduce.py {' '.join(figures)} --only {names} -o runs/study`"
-        text = f"not run here: about {hours(row.claim.conditions, 0):,.0f} CPU-hours"
-        return text, command + (f"; {row.claim.note}" if row.claim.note else "")
+        return "not run here", command + (f"; {row.claim.note}" if row.claim.note else "")
     return row.measurement.text, row.measurement.beside
 
 
