@@ -295,9 +295,9 @@ INI_INTRO = """# ini keys
 Every key of every section, generated from the schema (`python -m evorobotpy2.config
 --update docs/ini.md`; the suite checks this page is current). Keys are case-insensitive.
 A key a section does not have, or a value outside the listed ones, is refused with an
-error naming the file, section, key and value (for instance `architecture` other than 0,
-`nrobots` other than 1, `nbins` other than 1: those evorobotpy2 features are not
-implemented here). `[POLICY]` and `[ALGO]` depend on the policy kind and the algorithm;
+error naming the file, section, key and value (for instance `nbins` other than 1: that
+evorobotpy2 feature is not implemented here). `[POLICY]` and `[ALGO]` depend on the policy
+kind and the algorithm;
 a key shared by several is listed once, with the kinds or algorithms it belongs to.
 """
 

@@ -377,3 +377,383 @@ def _as_input(obs, Py_ssize_t n):
     if arr.ndim != 1 or arr.shape[0] != n:
         raise ValueError(f"observation must have shape ({n},), got {arr.shape}")
     return arr
+
+
+# ---------------------------------------------------------------------- evonet's block machine
+ARCHITECTURES = {0: "feedforward", 1: "recurrent", 2: "fully recurrent", 3: "LSTM"}
+cdef enum:
+    _CONNECT = 0  # netinputs of [post, post + npost) from activations of [pre, pre + npre)
+    _UPDATE = 1  # activations of [post, post + npost) from their netinputs
+    _LSTM = 2  # LSTM units [post, post + npost), gates fed by [pre, pre + npre)
+
+
+def _blocks(int architecture, int ninputs, list layers, int noutputs):
+    """evonet's description of a network as blocks (kind, post, npost, pre, npre), in the
+    order they are run; ``layers``: the hidden layers' sizes."""
+    cdef int nh = sum(layers)
+    out = [(_UPDATE, 0, ninputs, 0, 0)]
+    h, o = ninputs, ninputs + nh
+    if architecture == 0:
+        pre, npre = 0, ninputs
+        for size in layers:
+            out += [(_CONNECT, pre + npre, size, pre, npre), (_UPDATE, pre + npre, size, 0, 0)]
+            pre, npre = pre + npre, size
+        out += [(_CONNECT, o, noutputs, pre, npre), (_UPDATE, o, noutputs, 0, 0)]
+    elif architecture == 1:
+        # the hidden layer and the outputs each feed back to themselves (last step's values)
+        out += [(_CONNECT, h, nh, 0, ninputs), (_CONNECT, h, nh, h, nh), (_UPDATE, h, nh, 0, 0)]
+        out += [(_CONNECT, o, noutputs, h, nh), (_CONNECT, o, noutputs, o, noutputs)]
+        out += [(_UPDATE, o, noutputs, 0, 0)]
+    elif architecture == 2:
+        # hiddens and outputs from every neuron (inputs now, the others from the last step)
+        out += [(_CONNECT, h, nh + noutputs, 0, ninputs + nh + noutputs)]
+        out += [(_UPDATE, h, nh + noutputs, 0, 0)]
+    else:
+        out += [(_LSTM, h, nh, 0, ninputs + nh), (_UPDATE, h, nh, 0, 0)]
+        out += [(_CONNECT, o, noutputs, h, nh), (_UPDATE, o, noutputs, 0, 0)]
+    return out
+
+
+cdef inline double _logistic(double x) noexcept nogil:
+    return 1.0 / (1.0 + exp(-x))
+
+
+cdef class BlockNet:
+    """evonet's recurrent architectures, two hidden layers of different sizes and several
+    networks at once, as evonet runs them (its block machine; the recordings of
+    ``tests/data/net`` pin it down).
+
+    BlockNet(ninputs, nhiddens, noutputs, *, architecture=0, nlayers=1, nhiddens2=0,
+             nnetworks=1, heterogeneous=0, bias=0, afunction=2, out_type=2, winit=0,
+             wrange=1.0, clip=0, normalize=0, action_noise=0, action_noise_range=0.01,
+             seed=0)
+
+    Per network: ``ninputs`` inputs, ``noutputs`` outputs; ``nhiddens`` hidden units in each
+    of ``nlayers`` layers (evonet's convention: the total is ``nhiddens * nlayers``; with
+    ``nlayers = 2`` and ``nhiddens2 > 0`` the second layer has ``nhiddens2`` units and the
+    first the rest of the total). ``architecture``: 0 feedforward, 1 a hidden layer and
+    outputs that each feed back to themselves, 2 hiddens and outputs fed by every neuron,
+    3 an LSTM layer (evonet's: forget, input and output gates and a tanh cell input per
+    unit, forget bias +1, hidden units linear); recurrent architectures have one layer.
+    ``nnetworks`` networks run on consecutive slices of the inputs and outputs, sharing one
+    parameter set (``heterogeneous = 0``) or each with its own (1; the genotype holds them
+    one after the other). The state (activations, LSTM cells) carries from one
+    :meth:`activate` to the next until :meth:`reset`.
+
+    Genotype of a network: with ``bias = 1`` one bias per hidden and output unit (an LSTM
+    layer's biases are held but unused, as in evonet), then each connection block's
+    weights, receiving unit by receiving unit, one weight per sending neuron (an LSTM
+    block: per unit, per gate in the order forget, input, output, cell, one weight per
+    sending neuron), then with ``action_noise = 2`` the outputs' log standard deviations.
+
+    Fixed on purpose (evonet's defects): net inputs start from zero at every step when
+    ``bias = 0`` (evonet carries them over); the normalisation statistics are collected
+    from each network's own raw inputs (evonet reads the first network's, after they were
+    normalised); normc initialisation (``winit = 1``) of an LSTM block covers all its
+    weights, per unit and gate.
+    """
+
+    cdef readonly int ninputs, nhiddens, noutputs, nlayers, nhiddens2, architecture
+    cdef readonly int nnetworks, heterogeneous, bias, afunction, out_type
+    cdef readonly int winit, clip, normalize, action_noise, nparams
+    cdef readonly double wrange, action_noise_range
+    cdef readonly long nonfinite_inputs
+    cdef readonly int nneurons, chunk
+    cdef int _nblocks, _nh
+    cdef cnp.intp_t[:, ::1] _block
+    cdef int[::1] _ntype
+    cdef double[::1] _params
+    cdef double[:, ::1] _act
+    cdef double[:, ::1] _cell
+    cdef double[::1] _netin
+    cdef double[::1] _mean
+    cdef double[::1] _std
+    cdef double[::1] _sum
+    cdef double[::1] _sumsq
+    cdef double _count
+    cdef bint _collect
+    cdef object _rng
+    cdef double[::1] _noise
+    cdef Py_ssize_t _noisepos
+    cdef Py_ssize_t _logstd_start
+
+    def __init__(self, ninputs, nhiddens, noutputs, *, architecture=0, nlayers=1, nhiddens2=0,
+                 nnetworks=1, heterogeneous=0, bias=0, afunction=2, out_type=2, winit=0,
+                 wrange=1.0, clip=0, normalize=0, action_noise=0, action_noise_range=0.01,
+                 seed=0):
+        self.ninputs = _check_int("ninputs", ninputs, 1)
+        self.nhiddens = _check_int("nhiddens", nhiddens, 0)
+        self.noutputs = _check_int("noutputs", noutputs, 1)
+        self.architecture = _check_choice("architecture", architecture, set(ARCHITECTURES))
+        self.nlayers = _check_int("nlayers", nlayers, 0)
+        self.nhiddens2 = _check_int("nhiddens2", nhiddens2, 0)
+        self.nnetworks = _check_int("nnetworks", nnetworks, 1)
+        self.heterogeneous = _check_choice("heterogeneous", heterogeneous, {0, 1})
+        self.bias = _check_choice("bias", bias, {0, 1})
+        self.afunction = _check_choice("afunction", afunction, set(AFUNCTIONS))
+        self.out_type = _check_choice("out_type", out_type, set(AFUNCTIONS))
+        self.winit = _check_choice("winit", winit, {0, 1, 2})
+        self.clip = _check_choice("clip", clip, {0, 1})
+        self.normalize = _check_choice("normalize", normalize, {0, 1})
+        self.action_noise = _check_choice("action_noise", action_noise, {0, 1, 2})
+        self.wrange = _check_positive("wrange", wrange)
+        self.action_noise_range = _check_nonnegative("action_noise_range", action_noise_range)
+        if self.architecture > 0 and self.nlayers > 1:
+            raise ValueError(
+                f"architecture {self.architecture} ({ARCHITECTURES[self.architecture]}) has one "
+                f"hidden layer, got nlayers = {self.nlayers}"
+            )
+        if self.architecture > 0 and self.nhiddens == 0:
+            raise ValueError(f"architecture {self.architecture} needs hidden units (nhiddens > 0)")
+        total = self.nhiddens * self.nlayers if self.nhiddens else 0
+        if self.nhiddens2 and not (self.nlayers == 2 and self.nhiddens2 < total):
+            raise ValueError(
+                f"nhiddens2 = {self.nhiddens2}: the second of two hidden layers (nlayers = 2), "
+                f"fewer than the {total} hidden units in all"
+            )
+        if total == 0:
+            layers = []
+        elif self.nhiddens2:
+            layers = [total - self.nhiddens2, self.nhiddens2]
+        else:
+            layers = [self.nhiddens] * max(self.nlayers, 1)
+        self._nh = sum(layers)
+        self.nneurons = self.ninputs + self._nh + self.noutputs
+        blocks = _blocks(self.architecture, self.ninputs, layers, self.noutputs)
+        self._block = np.array(blocks, dtype=np.intp)
+        self._nblocks = len(blocks)
+        hidden_kind = 3 if self.architecture == 3 else self.afunction
+        types = [0] * self.ninputs + [hidden_kind] * self._nh + [self.out_type] * self.noutputs
+        self._ntype = np.array(types, dtype=np.intc)
+        chunk = (self._nh + self.noutputs) if self.bias else 0
+        for kind, _, npost, _, npre in blocks:
+            chunk += npost * npre * (4 if kind == _LSTM else 1 if kind == _CONNECT else 0)
+        self._logstd_start = chunk
+        if self.action_noise == 2:
+            chunk += self.noutputs
+        self.chunk = chunk
+        self.nparams = chunk * (self.nnetworks if self.heterogeneous else 1)
+        self._params = np.zeros(self.nparams, dtype=np.float64)
+        self._act = np.zeros((self.nnetworks, self.nneurons), dtype=np.float64)
+        self._cell = np.zeros((self.nnetworks, self.nneurons), dtype=np.float64)
+        self._netin = np.zeros(self.nneurons, dtype=np.float64)
+        self._mean = np.zeros(self.ninputs, dtype=np.float64)
+        self._std = np.ones(self.ninputs, dtype=np.float64)
+        self._sum = np.zeros(self.ninputs, dtype=np.float64)
+        self._sumsq = np.zeros(self.ninputs, dtype=np.float64)
+        self._collect = False
+        self.reset_normalization()
+        self._noise = np.zeros(<int>_NOISE_BLOCK, dtype=np.float64)
+        self.seed(seed)
+
+    @property
+    def blocks(self):
+        """The blocks (kind, post, npost, pre, npre) in the order they run: kind 0 connects,
+        1 updates activations, 2 runs LSTM units."""
+        return [tuple(int(x) for x in row) for row in np.asarray(self._block)]
+
+    # ------------------------------------------------------------------ genotype
+    def set_genotype(self, g):
+        cdef double[::1] src = _as_vector("genotype", g, self.nparams)
+        self._params[:] = src
+
+    def get_genotype(self):
+        return np.asarray(self._params).copy()
+
+    def init_weights(self, seed):
+        """Draw a fresh genotype, install it and return it: biases 0; per connection
+        block, ``winit`` 0 xavier (gaussian of std ``sqrt(2/(fan_in + npost))``, the fan-in
+        counting every block that feeds the same units, as evonet does), 1 norm-incoming
+        (each receiving unit's incoming weights, per gate for LSTM units, scaled to norm 1,
+        or 0.01 for the outputs when ``out_type = 3``), 2 uniform in [-wrange, wrange]; the
+        log-stds of ``action_noise = 2`` start at 0."""
+        rng = np.random.default_rng(seed)
+        g = np.zeros(self.nparams, dtype=np.float64)
+        blocks = self.blocks
+        fan_in = {}
+        for kind, post, npost, pre, npre in blocks:
+            if kind != _UPDATE:
+                fan_in[(post, npost)] = fan_in.get((post, npost), 0) + npre
+        for n in range(self.nnetworks if self.heterogeneous else 1):
+            pos = n * self.chunk + ((self._nh + self.noutputs) if self.bias else 0)
+            for kind, post, npost, pre, npre in blocks:
+                if kind == _UPDATE:
+                    continue
+                gates = 4 if kind == _LSTM else 1
+                shape = (npost, gates, npre)
+                if self.winit == 0:
+                    std = sqrt(2.0 / (fan_in[(post, npost)] + npost))
+                    w = rng.normal(0.0, std, size=shape)
+                elif self.winit == 1:
+                    w = rng.normal(0.0, 1.0, size=shape)
+                    outputs = post == self.ninputs + self._nh
+                    target = 0.01 if (outputs and self.out_type == 3) else 1.0
+                    w *= target / np.sqrt(np.sum(w * w, axis=2, keepdims=True))
+                else:
+                    w = rng.uniform(-self.wrange, self.wrange, size=shape)
+                g[pos:pos + w.size] = w.ravel()
+                pos += w.size
+        np.asarray(self._params)[:] = g
+        return g
+
+    # ------------------------------------------------------------------ state and noise
+    def reset(self):
+        """evonet's resetNet: every activation and LSTM cell back to 0."""
+        self._act[:, :] = 0.0
+        self._cell[:, :] = 0.0
+
+    def seed(self, seed):
+        self._rng = np.random.default_rng(seed)
+        self._noisepos = _NOISE_BLOCK
+
+    cdef inline double _gauss(self):
+        if self._noisepos >= _NOISE_BLOCK:
+            self._noise = self._rng.standard_normal(<int>_NOISE_BLOCK)
+            self._noisepos = 0
+        self._noisepos += 1
+        return self._noise[self._noisepos - 1]
+
+    # ------------------------------------------------------------------ activation
+    def activate(self, obs):
+        """One step of every network on ``obs`` (float32, ``nnetworks * ninputs`` values:
+        each network's inputs in turn); returns the outputs (float32, ``nnetworks *
+        noutputs``)."""
+        cdef cnp.ndarray arr = _as_input(obs, self.nnetworks * self.ninputs)
+        cdef cnp.npy_intp dims = self.nnetworks * self.noutputs
+        cdef cnp.ndarray out = cnp.PyArray_EMPTY(1, &dims, cnp.NPY_FLOAT32, 0)
+        cdef const float *x = <const float *>cnp.PyArray_DATA(arr)
+        cdef float *y = <float *>cnp.PyArray_DATA(out)
+        cdef int n
+        for n in range(self.nnetworks):
+            self._step(n, x + n * self.ninputs, y + n * self.noutputs)
+        return out
+
+    cdef void _step(self, int n, const float *x, float *out):
+        cdef double *act = &self._act[n, 0]
+        cdef double *cell = &self._cell[n, 0]
+        cdef double *net = &self._netin[0]
+        cdef const double *p0 = &self._params[0] + (n * self.chunk if self.heterogeneous else 0)
+        cdef const double *p = p0
+        cdef const double *a
+        cdef Py_ssize_t i, j, t, g, b, kind, post, npost, pre, npre, nin = self.ninputs
+        cdef Py_ssize_t h = self.ninputs + self._nh
+        cdef double v, s, prev
+        cdef double gate[4]
+        cdef int nt
+        # inputs: statistics from the raw values, then normalised and clipped (in single
+        # precision, as evonet holds them)
+        for i in range(nin):
+            v = x[i]
+            if v - v != 0.0:
+                self.nonfinite_inputs += 1
+            if self._collect:
+                self._sum[i] += v
+                self._sumsq[i] += v * v
+            if self.normalize:
+                v = (v - self._mean[i]) / self._std[i]
+            if self.clip:
+                if v > 5.0:
+                    v = 5.0
+                elif v < -5.0:
+                    v = -5.0
+            net[i] = <float>v  # the update block copies it into the activation
+        if self._collect:
+            self._count += 1.0
+        for i in range(nin, self.nneurons):
+            net[i] = 0.0
+        if self.bias:
+            for i in range(nin, self.nneurons):
+                net[i] = p[0]
+                p += 1
+        for b in range(self._nblocks):
+            kind = self._block[b, 0]
+            post = self._block[b, 1]
+            npost = self._block[b, 2]
+            pre = self._block[b, 3]
+            npre = self._block[b, 4]
+            if kind == _CONNECT:
+                a = act + pre
+                for t in range(npost):
+                    s = net[post + t]
+                    for i in range(npre):
+                        s += a[i] * p[i]
+                    p += npre
+                    net[post + t] = s
+            elif kind == _LSTM:
+                a = act + pre
+                for t in range(npost):
+                    for g in range(4):
+                        s = 0.0
+                        for i in range(npre):
+                            s += a[i] * p[i]
+                        p += npre
+                        gate[g] = s
+                    prev = cell[post + t]
+                    cell[post + t] = (prev * _logistic(gate[0] + 1.0)
+                                      + _activation(2, gate[3]) * _logistic(gate[1]))
+                    net[post + t] = _activation(2, cell[post + t]) * _logistic(gate[2])
+            else:
+                for t in range(post, post + npost):
+                    nt = self._ntype[t]
+                    act[t] = net[t] if nt == 0 else _activation(nt, net[t])
+        for j in range(self.noutputs):
+            v = act[h + j]
+            if self.action_noise == 1:
+                v += self._gauss() * self.action_noise_range
+            elif self.action_noise == 2:
+                v += self._gauss() * exp(p0[self._logstd_start + j])
+            out[j] = <float>v
+
+    # ------------------------------------------------------------------ normalisation
+    @property
+    def normalization(self):
+        return np.concatenate([np.asarray(self._mean), np.asarray(self._std)])
+
+    def set_normalization(self, v):
+        arr = _as_vector("normalization vector", v, 2 * self.ninputs)
+        std = arr[self.ninputs:]
+        if np.any(std <= 0.0):
+            raise ValueError("normalization vector: standard deviations must be > 0")
+        np.asarray(self._mean)[:] = arr[:self.ninputs]
+        np.asarray(self._std)[:] = std
+
+    def collect_normalization(self, flag):
+        self._collect = bool(flag)
+
+    def update_normalization(self):
+        cdef Py_ssize_t i
+        cdef double m
+        for i in range(self.ninputs):
+            m = self._sum[i] / self._count
+            self._mean[i] = m
+            self._std[i] = sqrt(max(self._sumsq[i] / self._count - m * m, 0.01))
+
+    def clear_normalization_data(self):
+        self._count = 0.0
+        self._sum[:] = 0.0
+        self._sumsq[:] = 0.0
+
+    def reset_normalization(self):
+        self._count = 0.01
+        self._sum[:] = 0.0
+        self._sumsq[:] = 0.01
+        self._mean[:] = 0.0
+        self._std[:] = 1.0
+
+    @property
+    def normalization_data(self):
+        return np.concatenate([[self._count], np.asarray(self._sum), np.asarray(self._sumsq)])
+
+    def set_normalization_data(self, v):
+        arr = _as_vector("normalization data", v, 1 + 2 * self.ninputs)
+        if not arr[0] >= 0.0:
+            raise ValueError("normalization data: the count must be >= 0")
+        self._count = arr[0]
+        np.asarray(self._sum)[:] = arr[1:1 + self.ninputs]
+        np.asarray(self._sumsq)[:] = arr[1 + self.ninputs:]
+
+    def __repr__(self):
+        return (f"BlockNet({self.ninputs}, {self.nhiddens}, {self.noutputs}, "
+                f"architecture={self.architecture}, nlayers={self.nlayers}, "
+                f"nhiddens2={self.nhiddens2}, nnetworks={self.nnetworks}, "
+                f"heterogeneous={self.heterogeneous}, nparams={self.nparams})")

@@ -1,4 +1,6 @@
-"""evorobotpy2's feedforward network (the Cython :mod:`evorobotpy2.net`) as a policy.
+"""evorobotpy2's networks (the Cython :mod:`evorobotpy2.net`) as a policy: evonet's
+feedforward network, and its recurrent architectures, two-layer networks of different
+sizes and teams of networks (one per robot) through its block machine.
 
 Box actions take the network outputs as they are; Discrete actions take the argmax.
 Genotype files: the genotype (evonet's layout, see the net's docstring), then the
@@ -15,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ..envs import space_sizes
-from ..errors import GenotypeError, InputError
+from ..errors import ConfigError, GenotypeError, InputError
 from ..files import load_npy, save_npy
 from ..rollout import Episode, NonFiniteObservation, StepHook, run_episode
 from ..schema import key
@@ -36,9 +38,17 @@ class EvonetConfig(PolicyConfig):
     )
     architecture: int = key(
         0,
-        "network architecture: 0 feedforward",
-        choices=(0,),
-        unsupported="recurrent architectures (1, 2, 3 in evorobotpy2) are not implemented",
+        "network architecture: 0 feedforward; 1 a recurrent hidden layer (hidden and output "
+        "units each also fed by their own layer's last values); 2 fully recurrent (hiddens "
+        "and outputs fed by every unit); 3 LSTM (evonet's; hidden units linear). 1-3 have "
+        "one hidden layer; their state is reset at the start of every episode",
+        choices=(0, 1, 2, 3),
+    )
+    nhiddens2: int = key(
+        0,
+        "with nlayers = 2: units of the second hidden layer (evonet's convention: the first "
+        "then holds the rest of the nhiddens x nlayers hidden units); 0: both hold nhiddens",
+        low=0,
     )
     afunction: int = key(
         2, "hidden activation: 1 logistic, 2 tanh, 3 linear, 4 binary", choices=(1, 2, 3, 4)
@@ -62,15 +72,15 @@ class EvonetConfig(PolicyConfig):
     )
     nrobots: int = key(
         1,
-        "robots per environment",
-        choices=(1,),
-        unsupported="multi-robot setups are not implemented",
+        "robots per environment, each driven by a network of its own: the environment's "
+        "observation and action are the robots' ones, one robot after the other",
+        low=1,
     )
     heterogeneous: int = key(
         0,
-        "1: one network per robot",
-        choices=(0,),
-        unsupported="heterogeneous teams are not implemented",
+        "with nrobots > 1: 0 the robots' networks share one genotype; 1 each has its own "
+        "(the genotype holds them one after the other)",
+        choices=(0, 1),
     )
     nbins: int = key(
         1,
@@ -90,22 +100,41 @@ class EvonetPolicy:
         p: EvonetConfig = config.policy
         self.config = config
         self.env = env
-        self.ninputs, self.noutputs, self.discrete = space_sizes(env, config.path)
-        self.net = Evonet(
-            self.ninputs,
-            p.nhiddens,
-            self.noutputs,
-            nlayers=p.nlayers,
-            bias=p.bias,
-            afunction=p.afunction,
-            out_type=p.out_type,
-            winit=p.winit,
-            wrange=p.wrange,
-            clip=p.clip,
-            normalize=p.normalize,
-            action_noise=p.action_noise,
-            action_noise_range=p.action_noise_range,
-        )
+        ninputs, noutputs, self.discrete = space_sizes(env, config.path)
+        self.ninputs, self.noutputs = _per_robot(config, ninputs, noutputs, self.discrete)
+        common = {
+            "bias": p.bias,
+            "afunction": p.afunction,
+            "out_type": p.out_type,
+            "winit": p.winit,
+            "wrange": p.wrange,
+            "clip": p.clip,
+            "normalize": p.normalize,
+            "action_noise": p.action_noise,
+            "action_noise_range": p.action_noise_range,
+        }
+        # The feedforward network of one robot keeps its own code (and numbers); evonet's
+        # block machine runs everything else.
+        self.stateful = p.architecture > 0 or p.nhiddens2 > 0 or p.nrobots > 1
+        if not self.stateful:
+            self.net = Evonet(self.ninputs, p.nhiddens, self.noutputs, nlayers=p.nlayers, **common)
+        else:
+            from ..net import BlockNet
+
+            try:
+                self.net = BlockNet(
+                    self.ninputs,
+                    p.nhiddens,
+                    self.noutputs,
+                    architecture=p.architecture,
+                    nlayers=p.nlayers,
+                    nhiddens2=p.nhiddens2,
+                    nnetworks=p.nrobots,
+                    heterogeneous=p.heterogeneous,
+                    **common,
+                )
+            except ValueError as exc:
+                raise ConfigError(str(exc), file=config.path, section="POLICY") from exc
         self.maxsteps = p.maxsteps
         self.adapts_normalization = p.normalize == 1
 
@@ -134,6 +163,8 @@ class EvonetPolicy:
         net = self.net
         if env_seed is not None:
             net.seed(env_seed)
+        if self.stateful:
+            net.reset()  # evonet's resetNet at the start of every episode
         activate, discrete = net.activate, self.discrete
         bad_before = net.nonfinite_inputs
 
@@ -226,6 +257,25 @@ class EvonetPolicy:
 
     def close(self) -> None:
         self.env.close()
+
+
+def _per_robot(config: Any, ninputs: int, noutputs: int, discrete: bool) -> tuple[int, int]:
+    """One robot's inputs and outputs, from the environment's (``nrobots`` robots' values,
+    one robot after the other)."""
+    n = config.policy.nrobots
+    if n == 1:
+        return ninputs, noutputs
+    if discrete or ninputs % n or noutputs % n:
+        raise ConfigError(
+            f"the environment {config.exp.environment} gives {ninputs} observation and "
+            f"{noutputs} action values{' (discrete actions)' if discrete else ''}: they do "
+            f"not split into {n} robots' equal shares",
+            file=config.path,
+            section="POLICY",
+            key="nrobots",
+            value=str(n),
+        )
+    return ninputs // n, noutputs // n
 
 
 def load_genotype_file(path: str) -> np.ndarray:
