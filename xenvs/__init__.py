@@ -10,6 +10,8 @@
   that they report ``info["distance"]`` too (their MDP unchanged).
 - ``SlimeVolley-v0`` and ``SlimeVolleySymmetric-v0`` (mirrored ball launches in odd
   episodes), from the ``slimevolleygym`` package, imported when first made.
+- evorobotpy2's C++ environments, written here in Python (:mod:`xenvs.er`), under its own
+  ids: ``ErDpole`` (the double pole), ...
 """
 
 from __future__ import annotations
@@ -79,5 +81,18 @@ def register_others() -> list[str]:
     return ids
 
 
+# evorobotpy2's C++ environments, rewritten here (xenvs/er/), under the ids its ini files use.
+ER = {
+    "ErDpole": "xenvs.er.dpole:ErDpole",
+}
+
+
+def register_er() -> list[str]:
+    for env_id, entry in ER.items():
+        if env_id not in registry:
+            register(id=env_id, entry_point=entry)
+    return list(ER)
+
+
 LOCOMOTOR_IDS = register_all()
-IDS = LOCOMOTOR_IDS + register_others()  # every id this package registers
+IDS = LOCOMOTOR_IDS + register_others() + register_er()  # every id this package registers
