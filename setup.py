@@ -38,7 +38,12 @@ setup(
     ),
     # The ini files (ini/ in a checkout is a link to evorobotpy2/ini): reproduce.py finds
     # the study's conditions in the installed package.
-    package_data={"evorobotpy2": ["*.pyx", "ini/*.ini", "ini/study/*.ini"], "xenvs": ["*.pyx"]},
+    # xenvs/er/samples: evorobotpy2's sampled sensor tables, data under its GPL-3.0 licence
+    # (its LICENSE-evorobotpy2 and README beside them), which the Er environments read.
+    package_data={
+        "evorobotpy2": ["*.pyx", "ini/*.ini", "ini/study/*.ini"],
+        "xenvs": ["*.pyx", "er/samples/*"],
+    },
     scripts=[
         "bin/es.py",
         "bin/plotstat.py",

@@ -97,3 +97,16 @@ def test_erdpole_spaces_and_seeding():
     np.testing.assert_array_equal(a, b)
     assert not np.array_equal(b, c)  # reset() continues the stream
     env.close()
+
+
+def test_erdiscrim_reproduces_evorobotpy2s_episodes():
+    replay_recording("ErDiscrim")
+
+
+def test_a_missing_sample_table_names_where_it_was_looked_for(monkeypatch, tmp_path):
+    from xenvs.er import world
+
+    monkeypatch.setenv(world.SAMPLES_ENV, str(tmp_path))
+    with pytest.raises(FileNotFoundError, match="khepera-wall.sample is missing") as info:
+        gym.make("ErDiscrim")
+    assert str(tmp_path) in str(info.value) and world.SAMPLES_ENV in str(info.value)

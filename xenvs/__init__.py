@@ -84,6 +84,7 @@ def register_others() -> list[str]:
 # evorobotpy2's C++ environments, rewritten here (xenvs/er/), under the ids its ini files use.
 ER = {
     "ErDpole": "xenvs.er.dpole:ErDpole",
+    "ErDiscrim": "xenvs.er.discrim:ErDiscrim",
 }
 
 
