@@ -103,6 +103,15 @@ def make_config_env(
         from xenvs.atari import BASE_KWARGS
 
         base = dict(BASE_KWARGS)
+    # An environment that needs the episode's length (a time sensor: evorobotpy2's two-robot
+    # worlds) names its keyword in its metadata; it gets the ini's maxsteps.
+    try:
+        creator = entry_point(config.exp.environment)
+    except Exception:  # noqa: BLE001 (make_env below says what is wrong with the id)
+        creator = None
+    wants = (getattr(creator, "metadata", None) or {}).get("episode_steps_kwarg")
+    if wants and wants not in config.env_kwargs:
+        base[wants] = config.policy.maxsteps
     env = make_env(
         config.exp.environment,
         render_mode=render_mode,

@@ -110,3 +110,77 @@ def test_a_missing_sample_table_names_where_it_was_looked_for(monkeypatch, tmp_p
     with pytest.raises(FileNotFoundError, match="khepera-wall.sample is missing") as info:
         gym.make("ErDiscrim")
     assert str(tmp_path) in str(info.value) and world.SAMPLES_ENV in str(info.value)
+
+
+def test_erpredprey_reproduces_evorobotpy2s_episodes():
+    """Recorded with evorobotpy2's time sensor counting to 2000 steps (its ErPredprey.ini's
+    maxsteps, which it read from the current folder)."""
+    d = np.load(DATA / "ErPredprey_seed1.npz")
+    env = gym.make("ErPredprey", steps=2000)
+    try:
+        for ep in (0, 1):
+            obs, _ = env.reset(seed=1 if ep == 0 else None)
+            np.testing.assert_allclose(obs, d[f"ep{ep}_reset_obs"], atol=1e-5, rtol=0)
+            for t, action in enumerate(d[f"ep{ep}_actions"]):
+                obs, reward, terminated, _, _ = env.step(action)
+                np.testing.assert_allclose(obs, d[f"ep{ep}_obs"][t], atol=1e-5, rtol=0)
+                assert reward == pytest.approx(d[f"ep{ep}_rewards"][t], abs=1e-5)
+                assert bool(terminated) == bool(d[f"ep{ep}_done"][t])
+    finally:
+        env.close()
+
+
+def test_erstaybehind_reproduces_evorobotpy2s_episodes_where_its_robots_stood():
+    """evorobotpy2's staybehind asks for a wheel mode its robot code lacks, so its robots
+    never moved; here they do. With every speed at 0 (each robot's first value -1) they
+    stand too, and the recording is reproduced: sensors, cameras (the other robot's view
+    included), ground, time, rewards and the blocking draws' stream."""
+    d = np.load(DATA / "ErStaybehind_seed1.npz")
+    env = gym.make("ErStaybehind", steps=1000)
+    try:
+        for ep in (0, 1):
+            obs, _ = env.reset(seed=1 if ep == 0 else None)
+            np.testing.assert_allclose(obs, d[f"ep{ep}_reset_obs"], atol=1e-5, rtol=0)
+            for t, action in enumerate(d[f"ep{ep}_actions"]):
+                still = action.copy()
+                still[[0, 2]] = -1.0
+                obs, reward, terminated, _, _ = env.step(still)
+                np.testing.assert_allclose(obs, d[f"ep{ep}_obs"][t], atol=1e-5, rtol=0)
+                assert reward == d[f"ep{ep}_rewards"][t] and not terminated
+        # The recorded actions themselves move the robots here (evorobotpy2's did not).
+        env.reset(seed=1)
+        moved, *_ = env.step(d["ep0_actions"][0])
+        assert not np.allclose(moved, d["ep0_obs"][0], atol=1e-5)
+    finally:
+        env.close()
+
+
+def test_staying_behind_is_rewarded():
+    """Robot 0 400 mm behind robot 1, both facing +x: 0.01 a step; side by side, or
+    facing each other, nothing."""
+    env = gym.make("ErStaybehind").unwrapped
+    env.reset(seed=0)
+    first, second = env.robots
+    for (x0, d0), (x1, d1), expected in (
+        ((1000.0, 0.0), (1400.0, 0.0), 0.01),
+        ((1000.0, 0.0), (1400.0, np.pi), 0.0),
+        ((1400.0, 0.0), (1000.0, 0.0), 0.0),
+        ((1000.0, 0.0), (1800.0, 0.0), 0.0),  # too far
+    ):
+        first.x, first.dir, second.x, second.dir = x0, d0, x1, d1
+        first.y = second.y = 1500.0
+        env.blocked = [True, True]  # nobody moves this step
+        env.rng.set(12345)  # draws that keep both blocked
+        env._obs()  # what the cameras see before the step, as evorobotpy2's reward uses
+        _, reward, _, _, _ = env.step(np.array([-1, 0, -1, 0], dtype=np.float32))
+        assert reward == expected, (x0, d0, x1, d1)
+
+
+def test_the_two_robot_worlds_get_the_inis_maxsteps_for_their_time_sensor(write_ini):
+    from evorobotpy2.config import load_config
+    from evorobotpy2.envs import make_config_env
+
+    ini = write_ini("[EXP]\nenvironment = ErPredprey\n\n[POLICY]\nnrobots = 2\nmaxsteps = 500\n")
+    env = make_config_env(load_config(ini))
+    assert env.unwrapped.steps_max == 500
+    env.close()

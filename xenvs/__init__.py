@@ -11,7 +11,8 @@
 - ``SlimeVolley-v0`` and ``SlimeVolleySymmetric-v0`` (mirrored ball launches in odd
   episodes), from the ``slimevolleygym`` package, imported when first made.
 - evorobotpy2's C++ environments, written here in Python (:mod:`xenvs.er`), under its own
-  ids: ``ErDpole`` (the double pole), ...
+  ids: ``ErDpole`` (the double pole), ``ErDiscrim`` (a Khepera telling a cylinder from
+  walls), ``ErPredprey`` and ``ErStaybehind`` (two marXbots)
 """
 
 from __future__ import annotations
@@ -85,6 +86,8 @@ def register_others() -> list[str]:
 ER = {
     "ErDpole": "xenvs.er.dpole:ErDpole",
     "ErDiscrim": "xenvs.er.discrim:ErDiscrim",
+    "ErPredprey": "xenvs.er.predprey:ErPredprey",
+    "ErStaybehind": "xenvs.er.staybehind:ErStaybehind",
 }
 
 

@@ -50,19 +50,14 @@ class ErDiscrim(gym.Env):
         self.rng = Taus2(0)
         self.objects = [
             world.EnvObject(world.SCYLINDER, WORLD / 2, WORLD / 2, r=12.5),
-            world.EnvObject(world.WALL, 0.0, 0.0, WORLD, 0.0),
-            world.EnvObject(world.WALL, 0.0, 0.0, 0.0, WORLD),
-            world.EnvObject(world.WALL, WORLD, 0.0, WORLD, WORLD),
-            world.EnvObject(world.WALL, 0.0, WORLD, WORLD, WORLD),
+            *world.walls(WORLD, WORLD),
         ]
         self.robot = world.Robot(0)
         world.table("khepera-wall")  # a missing table is an error when the world is made
 
     def _obs(self) -> np.ndarray:
         sensors = world.infrared(self.robot, self.objects, [])
-        return np.array(
-            [float(s) + self.rng.gaussian(NOISE) for s in sensors], dtype=np.float32
-        )
+        return np.array([float(s) + self.rng.gaussian(NOISE) for s in sensors], dtype=np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)

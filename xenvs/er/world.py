@@ -27,8 +27,8 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, field
-from functools import lru_cache
+from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 
@@ -87,7 +87,7 @@ def samples_dir() -> str:
     return os.environ.get(SAMPLES_ENV) or SAMPLES_DIR
 
 
-@lru_cache(maxsize=None)
+@cache
 def _load(path: str) -> Table:
     with open(path) as fh:
         words = fh.read().split()
@@ -131,6 +131,11 @@ class EnvObject:
 
 @dataclass
 class Robot:
+    """A robot: its body (``kind``: radius, axle, top speed, which an environment may
+    change), pose and last wheel speeds. ``wheels``: how the first two outputs drive the
+    wheels (0 each wheel's speed; 1 a speed and a turn, the slower wheel down to minus the
+    faster; 2 a speed and a turn, the slower wheel at least half the faster)."""
+
     idn: int
     kind: str = KHEPERA
     x: float = 100.0
@@ -140,8 +145,11 @@ class Robot:
     right: float = 0.0
     dx: float = 0.0
     dy: float = 0.0
-    color: int = 0
-    rgb: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    wheels: int = 0
+    max_speed: float = 0.0
+
+    def __post_init__(self) -> None:
+        self.max_speed = self.max_speed or BODIES[self.kind][2]
 
     @property
     def radius(self) -> float:
@@ -151,10 +159,6 @@ class Robot:
     def axle(self) -> float:
         return BODIES[self.kind][1]
 
-    @property
-    def max_speed(self) -> float:
-        return BODIES[self.kind][2]
-
 
 def _wall_point(ob: EnvObject, x: float, y: float) -> tuple[float, float]:
     """The wall's nearest point to (x, y), as evorobotpy2 takes it (axis-aligned walls)."""
@@ -163,21 +167,25 @@ def _wall_point(ob: EnvObject, x: float, y: float) -> tuple[float, float]:
     return px, py
 
 
-def move(ro: Robot, actions, objects: list[EnvObject], robots: list[Robot], mode: int = 0) -> int:
-    """One step of differential drive from the first two outputs, then the collision
-    check (a colliding robot goes back); returns 0, ``-(object + 1)`` or ``robot + 1``."""
+def move(ro: Robot, actions, objects: list[EnvObject], robots: list[Robot]) -> int:
+    """One step of differential drive from the first two outputs (as ``ro.wheels`` says),
+    then the collision check (a colliding robot goes back); returns 0, ``-(object + 1)``
+    or ``robot + 1``."""
     olddir = ro.dir
     speed = ro.max_speed * UPDATE
     a0, a1 = float(actions[0]), float(actions[1])
-    if mode == 0:
+    if ro.wheels == 0:
         ro.left, ro.right = a0 * speed, a1 * speed
     else:
         dspeed = ((a0 + 1.0) / 2.0) * speed
         dturn = (a1 + 1.0) / 2.0
+        # mode 1: the slower wheel from -dspeed to dspeed; mode 2 (which evorobotpy2's
+        # staybehind asks for and never implemented): from dspeed / 2 to dspeed
+        gain = 4.0 if ro.wheels == 1 else 1.0
         if dturn < 0.5:
-            ro.left, ro.right = dspeed * (1.0 - (0.5 - dturn) * 4.0), dspeed
+            ro.left, ro.right = dspeed * (1.0 - (0.5 - dturn) * gain), dspeed
         else:
-            ro.left, ro.right = dspeed, dspeed * (1.0 - (dturn - 0.5) * 4.0)
+            ro.left, ro.right = dspeed, dspeed * (1.0 - (dturn - 0.5) * gain)
     half = math.pi / 2.0
     if abs(ro.left - ro.right) < 0.00001:
         dx = math.cos(ro.dir) * ro.right
@@ -237,7 +245,11 @@ def _relang(angle: float) -> int:
 def infrared(ro: Robot, objects: list[EnvObject], robots: list[Robot]) -> np.ndarray:
     """The robot's eight sampled infrared readings (float32, capped at 1)."""
     prefix = ro.kind
-    wall, cyl, scyl = table(f"{prefix}-wall"), table(f"{prefix}-cylinder"), table(f"{prefix}-scylinder")
+    wall, cyl, scyl = (
+        table(f"{prefix}-wall"),
+        table(f"{prefix}-cylinder"),
+        table(f"{prefix}-scylinder"),
+    )
     act = np.zeros(8, dtype=np.float32)
     for ob in objects:
         if ob.kind == WALL:
@@ -267,3 +279,58 @@ def infrared(ro: Robot, objects: list[EnvObject], robots: list[Robot]) -> np.nda
             _add(act, cyl, c_round(dist / wall.step), _relang(angle))
     np.minimum(act, np.float32(1.0), out=act)
     return act
+
+
+def camera(ro: Robot, robots: list[Robot]) -> tuple[np.ndarray, float, float, float]:
+    """The marXbot's omnidirectional camera seeing the other robot: eight sectors of 45°,
+    sector ``s`` centred at ``22.5° + 45°·s`` of the relative angle (evorobotpy2's
+    ``mangrelr(angv(...))``, the sectors 0 and 7 wrapping around 0), each ``1 − |offset| /
+    45°`` when the other robot's centre is within 45° of its centre, and the angular size
+    of the other robot's blob, ``2·(π/2 − atan(distance / radius))``.
+    Returns (sectors, blob, the other robot's relative angle, its distance)."""
+    act = np.zeros(8)
+    pi8 = PI2 / 8.0
+    angle = dist = 0.0
+    for other in robots:
+        if other.idn == ro.idn:
+            continue
+        dist = math.sqrt((ro.x - other.x) ** 2 + (ro.y - other.y) ** 2)
+        angle = mangrelr(angv(other.x, other.y, ro.x, ro.y), ro.dir)
+        centre = PI2 / 16.0
+        for s in range(8):
+            b = angle
+            if s == 0 and angle > math.pi:
+                b = angle - PI2
+            if s == 7 and angle < math.pi:
+                b = angle + PI2
+            if abs(b - centre) < pi8:
+                act[s] = 1.0 - abs(b - centre) / pi8
+            centre += pi8
+    blob = (math.pi / 2.0 - math.atan(dist / ro.radius)) * 2.0
+    return act, blob, angle, dist
+
+
+def ground_gradient(ro: Robot, worldx: float, worldy: float) -> np.ndarray:
+    """The marXbot's four ground sensors on a floor that darkens from the centre outwards:
+    their mean shade (the distance to the centre over the half-diagonal), last, after each
+    one's difference from it (0.5 + 10 × difference)."""
+    wx, wy = worldx / 2.0, worldy / 2.0
+    maxdist = math.sqrt(wx * wx + wy * wy)
+    reach = ro.radius * 0.9
+    shades = []
+    for offset in (-0.0872, 0.0872, -0.0872 + math.pi, 0.0872 + math.pi):
+        x = ro.x + math.cos(ro.dir + offset) * reach
+        y = ro.y + math.sin(ro.dir + offset) * reach
+        shades.append(math.sqrt((x - wx) ** 2 + (y - wy) ** 2) / maxdist)
+    mean = (shades[0] + shades[1] + shades[2] + shades[3]) / 4.0
+    return np.array([0.5 + (s - mean) * 10.0 for s in shades] + [mean])
+
+
+def walls(worldx: float, worldy: float) -> list[EnvObject]:
+    """The four walls around a ``worldx × worldy`` arena, in evorobotpy2's order."""
+    return [
+        EnvObject(WALL, 0.0, 0.0, worldx, 0.0),
+        EnvObject(WALL, 0.0, 0.0, 0.0, worldy),
+        EnvObject(WALL, worldx, 0.0, worldx, worldy),
+        EnvObject(WALL, 0.0, worldy, worldx, worldy),
+    ]
