@@ -59,6 +59,7 @@ setup(
         "gymnasium[box2d]>=1.0",
         "pybullet>=3.2.5",
         "matplotlib>=3.5",
+        "pillow>=9",  # the Er worlds' frames (matplotlib needs it too)
         "scipy>=1.9",
         "mpi4py>=4.0",
         "mpich",

@@ -43,7 +43,9 @@ class ErDiscrim(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10, "picklable": True}
 
-    def __init__(self, render_mode: str | None = None) -> None:
+    def __init__(self, render_mode: str | None = None, width: int = 400, height: int = 400) -> None:
+        self.width, self.height = width, height
+        self._sensors = np.zeros(8)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (8,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
         self.render_mode = render_mode
@@ -57,6 +59,7 @@ class ErDiscrim(gym.Env):
 
     def _obs(self) -> np.ndarray:
         sensors = world.infrared(self.robot, self.objects, [])
+        self._sensors = sensors
         return np.array([float(s) + self.rng.gaussian(NOISE) for s in sensors], dtype=np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -81,3 +84,19 @@ class ErDiscrim(gym.Env):
             dist = math.sqrt((cyl.x - ro.x) ** 2 + (cyl.y - ro.y) ** 2)
             reward = 1.0 if dist < ro.radius + cyl.r + 60 else 0.0
         return obs, reward, done, False, {}
+
+    def render(self):
+        from .draw import arena
+
+        wall = world.table("khepera-wall")
+        reach = wall.start + wall.ndistances * wall.step
+        return arena(
+            WORLD,
+            WORLD,
+            [self.robot],
+            self.objects,
+            [self._sensors],
+            reach,
+            self.width,
+            self.height,
+        )

@@ -81,7 +81,8 @@ class ErDpole(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50, "picklable": True}
 
-    def __init__(self, render_mode: str | None = None) -> None:
+    def __init__(self, render_mode: str | None = None, width: int = 480, height: int = 240) -> None:
+        self.width, self.height = width, height
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (3,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
         self.render_mode = render_mode
@@ -114,3 +115,8 @@ class ErDpole(gym.Env):
             or abs(st[4]) > THIRTY_SIX_DEGREES
         )
         return self._obs(), 0.0 if out else 1.0, out, False, {}
+
+    def render(self):
+        from .draw import double_pole
+
+        return double_pole(self.state, (LENGTH_1, LENGTH_2), self.width, self.height)

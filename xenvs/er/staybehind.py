@@ -63,7 +63,14 @@ class ErStaybehind(gym.Env):
         "nrobots": 2,
     }
 
-    def __init__(self, steps: int = 1000, render_mode: str | None = None) -> None:
+    def __init__(
+        self,
+        steps: int = 1000,
+        render_mode: str | None = None,
+        width: int = 400,
+        height: int = 400,
+    ) -> None:
+        self.width, self.height = width, height
         if int(steps) < 1:
             raise ValueError(f"steps must be >= 1 (the time sensor's horizon), got {steps}")
         self.steps_max = int(steps)
@@ -130,3 +137,23 @@ class ErStaybehind(gym.Env):
             and (angle0 < quarter or angle0 > 2.0 * math.pi - quarter)
         )
         return self._obs(), 0.01 if behind else 0.0, done, False, {}
+
+    def render(self):
+        from .draw import arena
+
+        wall = world.table("marxbot-wall")
+        reach = wall.start + wall.ndistances * wall.step
+        sensors = [world.infrared(ro, self.objects, self.robots) for ro in self.robots]
+        cameras = [world.camera(ro, self.robots)[0] for ro in self.robots]
+        return arena(
+            WORLD,
+            WORLD,
+            self.robots,
+            self.objects,
+            sensors,
+            reach,
+            self.width,
+            self.height,
+            gradient=True,
+            camera_sectors=cameras,
+        )
