@@ -17,7 +17,11 @@ def numpy_extension(name: str) -> Extension:
     )
 
 
-extensions = [numpy_extension("evorobotpy2.net"), numpy_extension("xenvs._walker_math")]
+extensions = [
+    numpy_extension("evorobotpy2.net"),
+    numpy_extension("xenvs._walker_math"),
+    numpy_extension("xenvs.er._core"),
+]
 
 setup(
     name="evorobotpy2",
@@ -42,7 +46,7 @@ setup(
     # (its LICENSE-evorobotpy2 and README beside them), which the Er environments read.
     package_data={
         "evorobotpy2": ["*.pyx", "ini/*.ini", "ini/study/*.ini"],
-        "xenvs": ["*.pyx", "er/samples/*"],
+        "xenvs": ["*.pyx", "er/*.pyx", "er/samples/*"],
     },
     scripts=[
         "bin/es.py",

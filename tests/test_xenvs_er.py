@@ -156,24 +156,44 @@ def test_erstaybehind_reproduces_evorobotpy2s_episodes_where_its_robots_stood():
 
 
 def test_staying_behind_is_rewarded():
-    """Robot 0 400 mm behind robot 1, both facing +x: 0.01 a step; side by side, or
-    facing each other, nothing."""
+    """Robot 0 400 mm behind robot 1, both facing +x: 0.01 a step; facing each other,
+    swapped, or too far apart, nothing."""
     env = gym.make("ErStaybehind").unwrapped
     env.reset(seed=0)
-    first, second = env.robots
+    core = env.core
     for (x0, d0), (x1, d1), expected in (
         ((1000.0, 0.0), (1400.0, 0.0), 0.01),
         ((1000.0, 0.0), (1400.0, np.pi), 0.0),
         ((1400.0, 0.0), (1000.0, 0.0), 0.0),
         ((1000.0, 0.0), (1800.0, 0.0), 0.0),  # too far
     ):
+        first, second = core.get_robots()
         first.x, first.dir, second.x, second.dir = x0, d0, x1, d1
         first.y = second.y = 1500.0
-        env.blocked = [True, True]  # nobody moves this step
-        env.rng.set(12345)  # draws that keep both blocked
-        env._obs()  # what the cameras see before the step, as evorobotpy2's reward uses
+        core.set_robots([first, second])
+        core.blocked0 = core.blocked1 = True  # nobody moves this step...
+        core.rng.set(12345)  # ...with draws that keep both blocked
+        core.observe()  # what the cameras see before the step, as evorobotpy2's reward uses
         _, reward, _, _, _ = env.step(np.array([-1, 0, -1, 0], dtype=np.float32))
         assert reward == expected, (x0, d0, x1, d1)
+        assert [(r.x, r.dir) for r in core.get_robots()] == [(x0, d0), (x1, d1)]
+
+
+def test_every_core_pickles_its_episode_whole():
+    """metadata["picklable"]: a checkpoint keeps the episodes in play (PPO's resume)."""
+    import pickle
+
+    for name in ("ErDpole", "ErDiscrim", "ErPredprey", "ErStaybehind"):
+        env = gym.make(name).unwrapped
+        env.reset(seed=4)
+        for _ in range(5):
+            env.step(np.full(env.action_space.shape, 0.3, dtype=np.float32))
+        copy = pickle.loads(pickle.dumps(env))
+        action = np.full(env.action_space.shape, -0.2, dtype=np.float32)
+        for _ in range(5):
+            a, b = env.step(action), copy.step(action)
+            np.testing.assert_array_equal(a[0], b[0])
+            assert a[1:3] == b[1:3]
 
 
 def test_the_two_robot_worlds_get_the_inis_maxsteps_for_their_time_sensor(write_ini):

@@ -26,16 +26,13 @@ Versions: the only one, evorobotpy2's (id ``ErDiscrim``).
 
 from __future__ import annotations
 
-import math
-
 import gymnasium as gym
 import numpy as np
 
 from . import world
-from .taus2 import Taus2
+from ._core import DiscrimCore
 
 WORLD = 400.0
-NOISE = 0.03
 
 
 class ErDiscrim(gym.Env):
@@ -45,57 +42,37 @@ class ErDiscrim(gym.Env):
 
     def __init__(self, render_mode: str | None = None, width: int = 400, height: int = 400) -> None:
         self.width, self.height = width, height
-        self._sensors = np.zeros(8)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (8,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
         self.render_mode = render_mode
-        self.rng = Taus2(0)
-        self.objects = [
+        objects = [
             world.EnvObject(world.SCYLINDER, WORLD / 2, WORLD / 2, r=12.5),
             *world.walls(WORLD, WORLD),
         ]
-        self.robot = world.Robot(0)
-        world.table("khepera-wall")  # a missing table is an error when the world is made
-
-    def _obs(self) -> np.ndarray:
-        sensors = world.infrared(self.robot, self.objects, [])
-        self._sensors = sensors
-        return np.array([float(s) + self.rng.gaussian(NOISE) for s in sensors], dtype=np.float32)
+        self.core = DiscrimCore(
+            WORLD, WORLD, objects, [world.Robot(0)], world.tables(world.KHEPERA)
+        )
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        if seed is not None:
-            self.rng.set(seed)
-        cyl, ro, rng = self.objects[0], self.robot, self.rng
-        cyl.x = rng.flat(100.0, WORLD - 100.0)
-        cyl.y = rng.flat(100.0, WORLD / 2.0)
-        ro.dir = rng.flat(0.0, world.PI2)
-        ro.x = WORLD * 0.5 + rng.flat(-50, 50)
-        ro.y = WORLD * 0.8 + rng.flat(-50, 50)
-        return self._obs(), {}
+        return self.core.reset(seed), {}
 
     def step(self, action):
-        a = np.asarray(action, dtype=np.float32).reshape(-1)
-        done = world.move(self.robot, a, self.objects, []) != 0
-        obs = self._obs()
-        reward = 0.0
-        if not done:
-            cyl, ro = self.objects[0], self.robot
-            dist = math.sqrt((cyl.x - ro.x) ** 2 + (cyl.y - ro.y) ** 2)
-            reward = 1.0 if dist < ro.radius + cyl.r + 60 else 0.0
-        return obs, reward, done, False, {}
+        obs, reward, terminated = self.core.step(action)
+        return obs, reward, terminated, False, {}
 
     def render(self):
         from .draw import arena
 
         wall = world.table("khepera-wall")
         reach = wall.start + wall.ndistances * wall.step
+        core = self.core
         return arena(
             WORLD,
             WORLD,
-            [self.robot],
-            self.objects,
-            [self._sensors],
+            core.get_robots(),
+            core.get_objects(),
+            [core.last_sensors()],
             reach,
             self.width,
             self.height,

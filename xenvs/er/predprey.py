@@ -33,10 +33,11 @@ import gymnasium as gym
 import numpy as np
 
 from . import world
+from ._core import PredpreyCore
 
 WORLD = 3000.0
 SPEEDS = (500.0 * 0.80, 500.0)  # the predator is 20% slower
-START = ((WORLD / 3.0, 0.0), (WORLD / 3.0 * 2.0, np.pi))  # (x, heading) of each robot
+WHEELS = 0  # each wheel's speed
 
 
 class ErPredprey(gym.Env):
@@ -57,66 +58,45 @@ class ErPredprey(gym.Env):
         width: int = 400,
         height: int = 400,
     ) -> None:
-        self.width, self.height = width, height
         if int(steps) < 1:
             raise ValueError(f"steps must be >= 1 (the time sensor's horizon), got {steps}")
-        self.steps_max = int(steps)
+        self.width, self.height = width, height
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (48,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
         self.render_mode = render_mode
-        self.objects = world.walls(WORLD, WORLD)
-        self.robots = [
-            world.Robot(r, world.MARXBOT, max_speed=SPEEDS[r], wheels=0) for r in range(2)
+        robots = [
+            world.Robot(r, world.MARXBOT, max_speed=SPEEDS[r], wheels=WHEELS) for r in range(2)
         ]
-        self.step_count = 0
-        world.table("marxbot-wall")
+        self.core = PredpreyCore(
+            WORLD, WORLD, world.walls(WORLD, WORLD), robots, world.tables(world.MARXBOT), int(steps)
+        )
 
-    def _obs(self) -> np.ndarray:
-        out = []
-        for ro in self.robots:
-            sectors, blob, _, _ = world.camera(ro, self.robots)
-            out += [
-                world.infrared(ro, self.objects, self.robots),
-                sectors,
-                [blob],
-                world.ground_gradient(ro, WORLD, WORLD),
-                [self.step_count / self.steps_max, 1.0],
-            ]
-        return np.concatenate([np.asarray(x, dtype=np.float64) for x in out]).astype(np.float32)
+    @property
+    def steps_max(self) -> int:
+        return self.core.steps_max
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        self.step_count = 0
-        for ro, (x, d) in zip(self.robots, START, strict=True):
-            ro.x, ro.y, ro.dir = x, WORLD / 2.0, d
-        return self._obs(), {}
+        return self.core.reset(seed), {}
 
     def step(self, action):
-        a = np.asarray(action, dtype=np.float32).reshape(-1)
-        self.step_count += 1
-        reward, caught = 0.0, False
-        for r, ro in enumerate(self.robots):
-            if world.move(ro, a[2 * r : 2 * r + 2], self.objects, self.robots) > 0:
-                caught = True
-                reward = 1.0 - self.step_count / self.steps_max
-        return self._obs(), reward, caught, False, {}
+        obs, reward, terminated = self.core.step(action)
+        return obs, reward, terminated, False, {}
 
     def render(self):
         from .draw import arena
 
         wall = world.table("marxbot-wall")
-        reach = wall.start + wall.ndistances * wall.step
-        sensors = [world.infrared(ro, self.objects, self.robots) for ro in self.robots]
-        cameras = [world.camera(ro, self.robots)[0] for ro in self.robots]
+        core = self.core
         return arena(
             WORLD,
             WORLD,
-            self.robots,
-            self.objects,
-            sensors,
-            reach,
+            core.get_robots(),
+            core.get_objects(),
+            [core.infrared(r) for r in range(2)],
+            wall.start + wall.ndistances * wall.step,
             self.width,
             self.height,
             gradient=True,
-            camera_sectors=cameras,
+            camera_sectors=[core.camera(r)[0] for r in range(2)],
         )

@@ -39,17 +39,15 @@ Versions: the only one, evorobotpy2's id ``ErStaybehind``, with the motion fixed
 
 from __future__ import annotations
 
-import math
-
 import gymnasium as gym
 import numpy as np
 
 from . import world
-from .taus2 import Taus2
+from ._core import StaybehindCore
 
 WORLD = 3000.0
-NEAR, FAR = 4 * 85.0, 600.0
-START = ((WORLD / 3.0, 0.0), (WORLD / 3.0 * 2.0, math.pi))  # (x, heading) of each robot
+SPEEDS = (500.0, 500.0)
+WHEELS = 2  # a speed and a turn, the slower wheel at least half the faster
 
 
 class ErStaybehind(gym.Env):
@@ -70,90 +68,45 @@ class ErStaybehind(gym.Env):
         width: int = 400,
         height: int = 400,
     ) -> None:
-        self.width, self.height = width, height
         if int(steps) < 1:
             raise ValueError(f"steps must be >= 1 (the time sensor's horizon), got {steps}")
-        self.steps_max = int(steps)
+        self.width, self.height = width, height
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (64,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
         self.render_mode = render_mode
-        self.rng = Taus2(0)
-        self.objects = world.walls(WORLD, WORLD)
-        self.robots = [world.Robot(r, world.MARXBOT, max_speed=500.0, wheels=2) for r in range(2)]
-        self.blocked = [False, False]
-        self.step_count = 0
-        self.seen = (0.0, 0.0, 0.0)  # robot 0's and 1's angle to the other, their distance
-        world.table("marxbot-wall")
+        robots = [
+            world.Robot(r, world.MARXBOT, max_speed=SPEEDS[r], wheels=WHEELS) for r in range(2)
+        ]
+        self.core = StaybehindCore(
+            WORLD, WORLD, world.walls(WORLD, WORLD), robots, world.tables(world.MARXBOT), int(steps)
+        )
 
-    def _obs(self) -> np.ndarray:
-        views = [world.camera(ro, self.robots) for ro in self.robots]
-        self.seen = (views[0][2], views[1][2], views[1][3])
-        out = []
-        for r, ro in enumerate(self.robots):
-            sectors, blob, _, _ = views[r]
-            out += [
-                world.infrared(ro, self.objects, self.robots),
-                sectors,
-                [blob],
-                views[1 - r][0],
-                world.ground_gradient(ro, WORLD, WORLD),
-                [self.step_count / self.steps_max, 1.0],
-            ]
-        return np.concatenate([np.asarray(x, dtype=np.float64) for x in out]).astype(np.float32)
+    @property
+    def steps_max(self) -> int:
+        return self.core.steps_max
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        if seed is not None:
-            self.rng.set(seed)
-        self.blocked = [False, False]
-        self.step_count = 0
-        for ro, (x, d) in zip(self.robots, START, strict=True):
-            ro.x, ro.y, ro.dir = x, WORLD / 2.0, d
-        return self._obs(), {}
+        return self.core.reset(seed), {}
 
     def step(self, action):
-        a = np.asarray(action, dtype=np.float32).reshape(-1)
-        self.step_count += 1
-        done = False
-        for r, ro in enumerate(self.robots):
-            if not self.blocked[r] and self.rng.flat(0.0, 1.0) < 0.01:
-                self.blocked[r] = True
-            if self.blocked[r] and self.rng.flat(0.0, 1.0) < 0.05:
-                self.blocked[r] = False
-            if self.blocked[r]:
-                continue
-            if world.move(ro, a[2 * r : 2 * r + 2], self.objects, self.robots):
-                done = True
-        first, second = self.robots
-        offset = first.dir - second.dir
-        if offset < 0:
-            offset += 2.0 * math.pi
-        angle0, _, dist = self.seen
-        quarter = math.pi / 4.0
-        behind = (
-            not done
-            and NEAR < dist < FAR
-            and (offset < quarter or offset > 2.0 * math.pi - quarter)
-            and (angle0 < quarter or angle0 > 2.0 * math.pi - quarter)
-        )
-        return self._obs(), 0.01 if behind else 0.0, done, False, {}
+        obs, reward, terminated = self.core.step(action)
+        return obs, reward, terminated, False, {}
 
     def render(self):
         from .draw import arena
 
         wall = world.table("marxbot-wall")
-        reach = wall.start + wall.ndistances * wall.step
-        sensors = [world.infrared(ro, self.objects, self.robots) for ro in self.robots]
-        cameras = [world.camera(ro, self.robots)[0] for ro in self.robots]
+        core = self.core
         return arena(
             WORLD,
             WORLD,
-            self.robots,
-            self.objects,
-            sensors,
-            reach,
+            core.get_robots(),
+            core.get_objects(),
+            [core.infrared(r) for r in range(2)],
+            wall.start + wall.ndistances * wall.step,
             self.width,
             self.height,
             gradient=True,
-            camera_sectors=cameras,
+            camera_sectors=[core.camera(r)[0] for r in range(2)],
         )
