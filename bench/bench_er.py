@@ -106,9 +106,8 @@ def main() -> None:
     if not os.path.exists(ini):
         with open(ini, "w") as fh:
             fh.write("[POLICY]\nmaxsteps = 1000\n")
-    print(
-        f"{'environment':14s} {'evorobotpy2 (C++)':>18s} {'here':>10s}  here / C++  (steps per CPU second, medians)"
-    )
+    print("steps per CPU second, medians of the blocks:")
+    print(f"{'environment':14s} {'evorobotpy2 (C++)':>18s} {'here':>10s}  here / C++")
     for name in args.only:
         reference, ours = Reference(name), Ours(name)
         blocks = np.array_split(actions, args.rounds)
