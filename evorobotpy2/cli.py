@@ -147,6 +147,15 @@ def es_parser() -> argparse.ArgumentParser:
         "(as [EXP] tensorboard = DIR; the tensorboard extra)",
     )
     p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override an ini key without editing the file (SECTION.KEY=VALUE where two "
+        "sections have it; repeatable), e.g. --set maxmsteps=0.01 for a short run; the run "
+        "folder keeps the resolved ini",
+    )
+    p.add_argument(
         "--pause-at",
         type=float,
         metavar="MSTEPS",
@@ -193,7 +202,9 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
         raise InputError("-f INI is required to train (es.py -f hopper.ini -s 1)")
     if args.render or args.video:
         raise InputError("--render and --video apply to a replay (-t FILE)")
-    config = load_config(args.fileini)
+    config = load_config(args.fileini, _overrides(args.set))
+    if args.set:
+        config = _resolved_ini(config, args.fileini, args.set, args.outdir)
     if args.tensorboard:
         config.exp.tensorboard = output_folder(args.tensorboard, "--tensorboard")
     if config.exp.tensorboard:
@@ -201,6 +212,10 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
 
         check_extra()  # a missing extra is bad input before any work
     output_folder(args.outdir)
+    from .envs import successor_note
+
+    if successor_note(config.exp.environment):
+        print(successor_note(config.exp.environment), file=sys.stderr, flush=True)
     implementation = config.algorithm.implementation()
     with implementation.workers(config, args.workers, argv) as role:
         if isinstance(role, Helper):  # the work was done by other processes
@@ -231,6 +246,31 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
     return EXIT_OK
 
 
+def _overrides(items: Sequence[str]) -> dict[str, str]:
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise InputError(f"--set {item}: expected KEY=VALUE (or SECTION.KEY=VALUE)")
+        out[key.strip()] = value.strip()
+    return out
+
+
+def _resolved_ini(config, source: str, items: Sequence[str], outdir: str):
+    """Write ``config`` (an ini with ``--set`` overrides) into the run folder, every key
+    written out, and return it loaded from there: replays, resumes and the analysis then
+    read what ran."""
+    from .checkpoint import folder_ini
+    from .config import load_config
+    from .files import save_text
+
+    output_folder(outdir)
+    target = folder_ini(config, outdir)
+    header = f"# {source} with --set {' --set '.join(items)}, as it runs (every key written out)\n"
+    save_text(target, header + config.ini_text())
+    return load_config(target)
+
+
 def pause_steps(msteps: float | None) -> int | None:
     """``--pause-at MSTEPS`` in steps (None: no pause)."""
     return None if msteps is None else round(msteps * 1e6)
@@ -255,6 +295,10 @@ def _replay(args: argparse.Namespace, path: str) -> int:
         ini = ini_beside(path)
         print(f"using {ini}", flush=True)
     config = load_config(ini)
+    from .envs import successor_note
+
+    if successor_note(config.exp.environment):
+        print(successor_note(config.exp.environment), file=sys.stderr, flush=True)
     if args.video:
         video.record(config, args.seed, path, args.video, size=size)
     else:

@@ -43,6 +43,25 @@ def has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
+# Old gym ids in evorobotpy2's ini files that gymnasium no longer registers, and the id each
+# runs as here (gymnasium keeps only the successor): the command line says so once.
+SUCCESSORS = {
+    "Pendulum-v0": "Pendulum-v1",
+}
+
+
+def successor_note(env_id: str) -> str:
+    """The one line that says an old gym id runs as its gymnasium successor ('' if not)."""
+    new = SUCCESSORS.get(env_id)
+    if new is None:
+        return ""
+    return (
+        f"environment {env_id}: gym's id, which gymnasium no longer has; running its "
+        f"successor {new} (gym renamed the environment when it revised it; the task is the "
+        "same)"
+    )
+
+
 def make_env(
     env_id: str,
     *,
@@ -54,6 +73,7 @@ def make_env(
     for it (``environment``, or ``env_kwargs`` for the keyword arguments)."""
     load_project_envs()
     where = {"file": ini, "section": "EXP", "key": "environment", "value": env_id}
+    env_id = SUCCESSORS.get(env_id, env_id)
     kwargs = dict(kwargs or {})
     try:
         with warnings.catch_warnings():
@@ -106,7 +126,7 @@ def make_config_env(
     # An environment that needs the episode's length (a time sensor: evorobotpy2's two-robot
     # worlds) names its keyword in its metadata; it gets the ini's maxsteps.
     try:
-        creator = entry_point(config.exp.environment)
+        creator = entry_point(SUCCESSORS.get(config.exp.environment, config.exp.environment))
     except Exception:  # noqa: BLE001 (make_env below says what is wrong with the id)
         creator = None
     wants = (getattr(creator, "metadata", None) or {}).get("episode_steps_kwarg")

@@ -192,3 +192,34 @@ def test_shipped_ini_files_train(ini, es, tmp_path):
     replay = es("-f", short, "-s", 1, "-t", tmp_path / "run" / "bestgS1.npy")
     assert replay.returncode == 0, replay.stderr
     assert replay.stdout.count("Trial ") == 2 and "Average Fitness" in replay.stdout
+
+
+def test_set_overrides_a_key_for_one_run_and_the_folder_keeps_the_resolved_ini(
+    write_ini, cartpole_ini, es, tmp_path
+):
+    """es.py --set runs an ini for a short budget without editing it; the run folder's ini
+    is the one that ran (so that replays and resumes read it)."""
+    ini = write_ini(cartpole_ini(5.0))  # a 5 M-step budget, cut to 5,000 steps below
+    proc = es("-f", ini, "-s", 1, "-o", tmp_path / "out", "--set", "maxmsteps=0.005")
+    assert proc.returncode == 0, proc.stderr
+    (kept,) = (tmp_path / "out").glob("*.ini")
+    assert "--set maxmsteps=0.005" in kept.read_text().splitlines()[0]
+    from evorobotpy2.config import load_config
+    from evorobotpy2.results import read_stat
+
+    assert load_config(str(kept)).algo.maxmsteps == 0.005
+    assert 5000 <= read_stat(str(tmp_path / "out" / "statS1.npy"))[-1, 0] < 10000
+    assert "maxmsteps = 5.0" in ini.read_text()  # the ini itself is untouched
+    bad = es("-f", ini, "--set", "bogus=1", "-o", tmp_path / "x")
+    assert bad.returncode == 2 and "bogus = 1: no section" in bad.stderr
+
+
+def test_an_old_gym_id_runs_as_its_gymnasium_successor_and_says_so(write_ini, es, tmp_path):
+    ini = write_ini(
+        "[EXP]\nenvironment = Pendulum-v0\n\n[ALGO]\nmaxmsteps = 0.002\nsampleSize = 2\n\n"
+        "[POLICY]\nnhiddens = 4\nmaxsteps = 100\nout_type = 3\n"
+    )
+    proc = es("-f", ini, "-s", 1, "-o", tmp_path / "out")
+    assert proc.returncode == 0, proc.stderr
+    assert "environment Pendulum-v0: gym's id" in proc.stderr
+    assert "running its successor Pendulum-v1" in proc.stderr
