@@ -27,9 +27,18 @@ import numpy as np
 
 from . import checkpoint, mpi
 from .algorithms import Algorithm, Helper, ProcessRole, Trainer
-from .algorithms.openaies import MirroredSamples, OpenAIES
+from .algorithms.openaies import OpenAIES
+from .algorithms.sss import SSS
 from .errors import EvorobotError, InputError
-from .evaluation import Batch, Evaluator, FixedGenotypes, Result, SerialEvaluator, Task
+from .evaluation import (
+    Batch,
+    Candidates,
+    Evaluator,
+    FixedGenotypes,
+    Result,
+    SerialEvaluator,
+    Task,
+)
 from .policies import Policy, make_policy
 from .results import Recorder, RunResult
 from .rollout import Episode, StepHook, postevaluation_seed, training_seeds
@@ -76,8 +85,14 @@ class EvolutionState:
     timing: list[float] = field(default_factory=lambda: [0.0, 0.0])  # total, outside eval
 
 
+# algo -> its optimiser (ask/tell; ``popsize``, ``symmetric``, ``best_index``,
+# ``weightsize``, ``state_dict``): the run around it is the same for both.
+OPTIMIZERS = {"OpenAI-ES": OpenAIES, "SSS": SSS}
+
+
 class EvolutionRun:
-    """One replication (one seed) of OpenAI-ES on the ini's problem."""
+    """One replication (one seed) of an evolutionary algorithm (OpenAI-ES, SSS) on the
+    ini's problem."""
 
     def __init__(
         self,
@@ -98,7 +113,7 @@ class EvolutionRun:
             self.paths, config.maxsteps_budget, progress, config.exp.tensorboard
         )
         center = self.policy.init_genotype(seed)
-        self.es = OpenAIES(config.algo, center, seed)
+        self.es = OPTIMIZERS[config.exp.algo](config.algo, center, seed)
         self.state = EvolutionState(norm_sums=self.policy.initial_normalization_sums())
         self._pending: PendingPost | None = None  # a post-evaluation left for the next phase
         self.normalization = self.policy.normalization
@@ -128,7 +143,7 @@ class EvolutionRun:
         cfg = self.config
         samples = self.es.ask()
         tasks = training_tasks(
-            self.seed, self.es.generation, self.popsize, cfg.policy.episodes, cfg.algo.symseed
+            self.seed, self.es.generation, self.popsize, cfg.policy.episodes, int(self.es.symmetric)
         )
         pending, self._pending = self._pending, None
         batches = (
@@ -156,20 +171,19 @@ class EvolutionRun:
         results = self.evaluator.evaluate(batches, self.normalization)
         return results, time.perf_counter() - t
 
-    def _tell(self, samples: MirroredSamples, results: list[Result]) -> PendingPost:
-        """Count the population's steps, update the center with its fitnesses, and return
-        its best sample's post-evaluation, still to run."""
+    def _tell(self, samples: Candidates, results: list[Result]) -> PendingPost:
+        """Count the population's steps, update the optimiser with its fitnesses, and
+        return its best sample's post-evaluation, still to run."""
         fitness = self._fitness(results)
         self.recorder.add_steps(sum(r.steps for r in results))
-        # Ties go to the highest index, as evorobotpy2's ascending sort leaves them.
-        best = int(np.argsort(fitness, kind="stable")[-1])
-        bestsol = samples.genotype(best)
+        best = self.es.best_index(fitness)
+        bestsol = np.array(samples.genotype(best), copy=True)
         self.es.tell(fitness)
         return PendingPost(
             batch=Batch(FixedGenotypes((bestsol,)), self._post_tasks()),
             bestsam=float(fitness[best]),
             avgfit=float(np.mean(fitness)),
-            weightsize=float(np.mean(np.abs(self.es.center))),
+            weightsize=self.es.weightsize,
             vector=self.policy.agent_vector(bestsol),
         )
 

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..errors import InputError
-from .sections import OpenAIESConfig, PPOConfig, SACConfig, TD3Config
+from .sections import OpenAIESConfig, PPOConfig, SACConfig, SSSConfig, TD3Config
 
 if TYPE_CHECKING:
     from ..agents import Agent
@@ -179,6 +179,16 @@ ALGORITHMS: dict[str, AlgorithmSpec] = {
         checkpoint_suffix=".npz",
         workers_rule=EvaluationProcesses(),
         aliases=("openaies", "openai_es", "es"),
+    ),
+    "SSS": AlgorithmSpec(
+        name="SSS",
+        config_class=SSSConfig,
+        implementation_path="evorobotpy2.evolution:OpenAIESAlgorithm",
+        policy_kinds=("evonet", "cnn"),
+        agent_suffix=".npy",
+        checkpoint_suffix=".npz",
+        workers_rule=EvaluationProcesses(),
+        aliases=("sss",),
     ),
     **{
         name: AlgorithmSpec(

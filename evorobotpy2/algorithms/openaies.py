@@ -144,6 +144,21 @@ class OpenAIES:
     def popsize(self) -> int:
         return 2 * self.config.samplesize
 
+    @property
+    def symmetric(self) -> bool:
+        """Both members of a mirrored pair meet the same seeds (``symseed = 1``)."""
+        return self.config.symseed == 1
+
+    @property
+    def weightsize(self) -> float:
+        return float(np.mean(np.abs(self.center)))
+
+    @staticmethod
+    def best_index(fitness: np.ndarray) -> int:
+        """The best sample; ties go to the highest index, as evorobotpy2's ascending sort
+        leaves them."""
+        return int(np.argsort(fitness, kind="stable")[-1])
+
     def ask(self) -> MirroredSamples:
         self._asked = MirroredSamples(
             center=self.center.copy(),

@@ -67,6 +67,32 @@ class OpenAIESConfig:
     )
 
 
+def _check_even(value: int) -> str | None:
+    return None if value % 2 == 0 else "must be even (the better half is copied onto the worse)"
+
+
+@dataclass
+class SSSConfig:
+    """[ALGO] for algo = SSS (evorobotpy2's steady-state selection, its sss.py)."""
+
+    SECTION: typing.ClassVar[str] = "ALGO"
+
+    maxmsteps: float = key(
+        1.0,
+        "budget in millions of environment steps, post-evaluation included (a decimal is fine)",
+        low=0,
+        low_open=True,
+    )
+    popsize: int = key(20, "individuals per generation (even)", low=2, check=_check_even)
+    mutation: float = key(0.02, "std of the gaussian mutation of the copies", low=0, low_open=True)
+    saveeach: float = key(
+        60.0,
+        "save the output files every this many minutes (a decimal is fine)",
+        low=0,
+        low_open=True,
+    )
+
+
 # ---------------------------------------------------------------------- reinforcement learning
 
 
