@@ -19,8 +19,8 @@ from ..schema import key
 
 
 @dataclass
-class OpenAIESConfig:
-    """[ALGO] for algo = OpenAI-ES (Salimans et al. 2017, as in evorobotpy2's openaies.py)."""
+class EvolutionCommon:
+    """The [ALGO] keys of evorobotpy2's evolutionary algorithms (OpenAI-ES, SSS)."""
 
     SECTION: typing.ClassVar[str] = "ALGO"
 
@@ -31,6 +31,18 @@ class OpenAIESConfig:
         low=0,
         low_open=True,
     )
+    saveeach: float = key(
+        60.0,
+        "save the output files every this many minutes (a decimal is fine)",
+        low=0,
+        low_open=True,
+    )
+
+
+@dataclass
+class OpenAIESConfig(EvolutionCommon):
+    """[ALGO] for algo = OpenAI-ES (Salimans et al. 2017, as in evorobotpy2's openaies.py)."""
+
     stepsize: float = key(0.01, "Adam learning rate", low=0, low_open=True)
     noisestddev: float = key(
         0.02, "std of the parameter perturbations", ini="noiseStdDev", low=0, low_open=True
@@ -52,12 +64,6 @@ class OpenAIESConfig:
         "0: standard, every individual gets its own seeds",
         choices=(0, 1),
     )
-    saveeach: float = key(
-        60.0,
-        "save the output files every this many minutes (a decimal is fine)",
-        low=0,
-        low_open=True,
-    )
     noise_table: float = key(
         0.0,
         "0: each pair's perturbation drawn from its own generator; N: slices of one table "
@@ -72,25 +78,11 @@ def _check_even(value: int) -> str | None:
 
 
 @dataclass
-class SSSConfig:
+class SSSConfig(EvolutionCommon):
     """[ALGO] for algo = SSS (evorobotpy2's steady-state selection, its sss.py)."""
 
-    SECTION: typing.ClassVar[str] = "ALGO"
-
-    maxmsteps: float = key(
-        1.0,
-        "budget in millions of environment steps, post-evaluation included (a decimal is fine)",
-        low=0,
-        low_open=True,
-    )
     popsize: int = key(20, "individuals per generation (even)", low=2, check=_check_even)
     mutation: float = key(0.02, "std of the gaussian mutation of the copies", low=0, low_open=True)
-    saveeach: float = key(
-        60.0,
-        "save the output files every this many minutes (a decimal is fine)",
-        low=0,
-        low_open=True,
-    )
 
 
 # ---------------------------------------------------------------------- reinforcement learning
