@@ -12,7 +12,8 @@
   episodes), from the ``slimevolleygym`` package, imported when first made.
 - evorobotpy2's C++ environments, written here in Python (:mod:`xenvs.er`), under its own
   ids: ``ErDpole`` (the double pole), ``ErDiscrim`` (a Khepera telling a cylinder from
-  walls), ``ErPredprey`` and ``ErStaybehind`` (two marXbots)
+  walls), ``ErPredprey`` and ``ErStaybehind`` (two marXbots); and its own gym environments,
+  ``envSwingupCustom`` (= ``envSwingup``, a cart-pole swing-up)
 """
 
 from __future__ import annotations
@@ -91,11 +92,21 @@ ER = {
 }
 
 
+# evorobotpy2's own gym environments (its bin/env*Custom.py), under the ids its inis use.
+CUSTOM = {
+    "envSwingupCustom": ("xenvs.swingup:SwingupEnv", 1000),
+    "envSwingup": ("xenvs.swingup:SwingupEnv", 1000),
+}
+
+
 def register_er() -> list[str]:
     for env_id, entry in ER.items():
         if env_id not in registry:
             register(id=env_id, entry_point=entry)
-    return list(ER)
+    for env_id, (entry, steps) in CUSTOM.items():
+        if env_id not in registry:
+            register(id=env_id, entry_point=entry, max_episode_steps=steps)
+    return list(ER) + list(CUSTOM)
 
 
 LOCOMOTOR_IDS = register_all()
