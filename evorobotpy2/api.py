@@ -54,8 +54,8 @@ def train(
     OpenAI-ES runs under MPI as es.py does (a child ``mpiexec``), RL runs its environments
     in processes."""
     from .algorithms import Helper
-    from .checkpoint import keep_ini_copy
-    from .results import RunResult, read_stat
+    from .checkpoint import keep_ini_copy, recorded
+    from .results import RunResult
 
     config = _config(config)
     outdir = os.fspath(outdir)
@@ -69,7 +69,7 @@ def train(
     implementation = config.algorithm.implementation()
     with implementation.workers(config, workers, argv) as role:
         if isinstance(role, Helper):  # other processes trained: report from the files
-            steps = int(read_stat(config.run_paths(outdir, seed).stat)[-1, 0])
+            steps, _ = recorded(config.run_paths(outdir, seed).checkpoint)
             return RunResult(seed=seed, steps=steps, steps_here=steps, seconds=0.0)
         return implementation.train(
             config,

@@ -237,11 +237,9 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
                     pause_at=pause_steps(args.pause_at),
                 )
             print(result.line(), flush=True)
-            if result.steps < config.maxsteps_budget:
+            if result.paused_at is not None:
                 print(
-                    f"Seed {seed}: paused at {result.steps} steps of {config.maxsteps_budget} "
-                    "(--resume continues it)",
-                    flush=True,
+                    f"Seed {seed}: paused at {result.paused_at} (--resume continues it)", flush=True
                 )
     return EXIT_OK
 
@@ -283,6 +281,8 @@ def _replay(args: argparse.Namespace, path: str) -> int:
 
     if not _speaks():
         return EXIT_OK  # a replay runs on one process
+    if not os.path.exists(path) and not os.path.dirname(path):
+        return _named_test(args, path)  # evorobotpy2's -p -g P-100-5 and the like
     if args.video:
         from . import video
 
@@ -303,6 +303,26 @@ def _replay(args: argparse.Namespace, path: str) -> int:
         video.record(config, args.seed, path, args.video, size=size)
     else:
         replay(config, args.seed, path, render=args.render)
+    return EXIT_OK
+
+
+def _named_test(args: argparse.Namespace, name: str) -> int:
+    """``-p -g NAME`` where NAME is no file: a test of the run folder ``-o`` that the
+    algorithm names (coevolution's ``P-ng-ni`` and the like), with the ini given by ``-f``
+    or the one in the folder."""
+    from .agents import ini_in_folder
+    from .config import load_config
+
+    if args.video:
+        raise InputError(f"{name}: no such file (--video records an agent file's replay)")
+    try:
+        ini = args.fileini or ini_in_folder(args.outdir, name)
+    except InputError:
+        raise InputError(f"{name}: no such file") from None
+    config = load_config(ini)
+    config.algorithm.implementation().named_test(
+        config, args.seed, name, args.outdir, render=args.render
+    )
     return EXIT_OK
 
 

@@ -104,6 +104,7 @@ class RunResult:
     steps_here: int  # steps done by this process (a resumed run counts anew)
     seconds: float
     outside_share: float | None = None  # share of generation time outside evaluation
+    paused_at: str | None = None  # where a run stopped short of its budget ("N steps of M")
 
     def line(self) -> str:
         minutes, seconds = divmod(int(self.seconds), 60)
@@ -240,6 +241,9 @@ class Recorder:
             steps_here=self.steps - self._steps_at_start,
             seconds=time.monotonic() - self._start,
             outside_share=outside_share,
+            paused_at=(
+                f"{self.steps} steps of {self.maxsteps}" if self.steps < self.maxsteps else None
+            ),
         )
 
     # Checkpoints: the recorder's part of a run's state.

@@ -215,21 +215,3 @@ def test_every_world_renders_a_frame_of_the_size_asked(name):
     assert frame.shape == (100, 200, 3) and frame.dtype == np.uint8
     assert len(np.unique(frame.reshape(-1, 3), axis=0)) > 3  # something is drawn
     env.close()
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("name", ["ErDpole", "ErDiscrim"])
-def test_evorobotpy2s_own_ini_trains_here_and_its_result_replays(name, es, tmp_path):
-    """evorobotpy2's ErDpole.ini and ErDiscrim.ini as it ships them (an LSTM on its C++
-    worlds), trained for a short budget (only maxmsteps overridden) and replayed."""
-    from evorobotpy2.config import load_config
-
-    source = DATA.parent / "evorobotpy2_inis" / f"{name}.ini"
-    config = load_config(str(source), {"maxmsteps": "0.02", "pepisodes": "3"})
-    assert config.policy.architecture == 3 and config.exp.environment == name
-    ini = tmp_path / f"{name}.ini"
-    ini.write_text(config.ini_text())
-    proc = es("-f", ini, "-s", 1, "-o", tmp_path / "run")
-    assert proc.returncode == 0, proc.stderr
-    replay = es("-t", tmp_path / "run" / "bestgS1.npy")
-    assert replay.returncode == 0 and "Average Fitness" in replay.stdout

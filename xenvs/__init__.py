@@ -13,7 +13,8 @@
 - evorobotpy2's C++ environments, written here in Python (:mod:`xenvs.er`), under its own
   ids: ``ErDpole`` (the double pole), ``ErDiscrim`` (a Khepera telling a cylinder from
   walls), ``ErPredprey`` and ``ErStaybehind`` (two marXbots); and its own gym environments,
-  ``envSwingupCustom`` (= ``envSwingup``, a cart-pole swing-up)
+  ``envSwingupCustom`` (= ``envSwingup``, a cart-pole swing-up) and ``envBodybrainCustom``
+  (a Box2D walker whose body parameters are evolved with its network)
 """
 
 from __future__ import annotations
@@ -96,6 +97,7 @@ ER = {
 CUSTOM = {
     "envSwingupCustom": ("xenvs.swingup:SwingupEnv", 1000),
     "envSwingup": ("xenvs.swingup:SwingupEnv", 1000),
+    "envBodybrainCustom": ("xenvs.bodybrain:BodybrainEnv", 1600),
 }
 
 

@@ -31,7 +31,15 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..errors import InputError
-from .sections import OpenAIESConfig, PPOConfig, SACConfig, SSSConfig, TD3Config
+from .sections import (
+    Coevo2Config,
+    CoevoConfig,
+    OpenAIESConfig,
+    PPOConfig,
+    SACConfig,
+    SSSConfig,
+    TD3Config,
+)
 
 if TYPE_CHECKING:
     from ..agents import Agent
@@ -99,6 +107,17 @@ class Algorithm(abc.ABC):
         """Write the agent replication ``seed`` starts from to ``path``; False (nothing
         written) for an algorithm without one to compare with."""
         return False
+
+    def named_test(
+        self, config: Config, seed: int, name: str, folder: str, render: bool = False
+    ) -> None:
+        """evorobotpy2's ``-p -g NAME`` where NAME is a test rather than a file (competitive
+        coevolution's tournaments, on the run folder ``folder``); an algorithm without
+        such tests replays agent files only."""
+        raise InputError(
+            f"{name}: no such file (algo = {config.exp.algo} replays an agent file: "
+            "-t FILE or -p -g FILE)"
+        )
 
 
 class WorkersRule:
@@ -190,6 +209,18 @@ ALGORITHMS: dict[str, AlgorithmSpec] = {
         workers_rule=EvaluationProcesses(),
         aliases=("sss",),
     ),
+    **{
+        name: AlgorithmSpec(
+            name=name,
+            config_class=cls,
+            implementation_path="evorobotpy2.coevolution:CoevolutionAlgorithm",
+            policy_kinds=("evonet",),
+            agent_suffix=".npy",
+            checkpoint_suffix=".npz",
+            workers_rule=EvaluationProcesses(),
+        )
+        for name, cls in (("coevo", CoevoConfig), ("coevo2", Coevo2Config))
+    },
     **{
         name: AlgorithmSpec(
             name=name,

@@ -1,7 +1,7 @@
-"""The ``[ALGO]`` sections of every algorithm: OpenAI-ES's (evorobotpy2's keys and defaults)
-and the reinforcement-learning algorithms' (stable-baselines3's PPO, TD3, SAC: its
-hyperparameter names and defaults), with their translation into stable-baselines3's keyword
-arguments.
+"""The ``[ALGO]`` sections of every algorithm: evorobotpy2's (OpenAI-ES, SSS, coevo, coevo2:
+its keys and defaults) and the reinforcement-learning algorithms' (stable-baselines3's PPO,
+TD3, SAC: its hyperparameter names and defaults), with their translation into
+stable-baselines3's keyword arguments.
 
 Schema only: nothing here imports an optimiser, a training loop, stable-baselines3 or torch
 (reading an ini, or analysing runs, must not need them).
@@ -40,17 +40,26 @@ class EvolutionCommon:
 
 
 @dataclass
-class OpenAIESConfig(EvolutionCommon):
-    """[ALGO] for algo = OpenAI-ES (Salimans et al. 2017, as in evorobotpy2's openaies.py)."""
+class GradientKeys:
+    """The [ALGO] keys of OpenAI-ES's gradient estimate, shared by OpenAI-ES and
+    competitive coevolution (which runs OpenAI-ES iterations on chosen individuals)."""
+
+    SECTION: typing.ClassVar[str] = "ALGO"
 
     stepsize: float = key(0.01, "Adam learning rate", low=0, low_open=True)
     noisestddev: float = key(
         0.02, "std of the parameter perturbations", ini="noiseStdDev", low=0, low_open=True
     )
     samplesize: int = key(
-        20, "number of mirrored pairs per generation (popsize / 2)", ini="sampleSize", low=1
+        20,
+        "mirrored pairs of perturbations per generation (OpenAI-ES: popsize / 2) or per "
+        "iteration of a chosen individual (coevo, coevo2)",
+        ini="sampleSize",
+        low=1,
     )
-    wdecay: int = key(0, "1: weight decay (adds 0.005 * center to the gradient)", choices=(0, 1))
+    wdecay: int = key(
+        0, "1: weight decay (adds 0.005 * the parameters to the gradient)", choices=(0, 1)
+    )
     ties: str = key(
         "average",
         "ranks of equal fitnesses: average (tied individuals share their mean rank, so a "
@@ -58,6 +67,12 @@ class OpenAIESConfig(EvolutionCommon):
         "individual ranks higher, which gives every tied pair a spurious weight)",
         choices=("average", "index"),
     )
+
+
+@dataclass
+class OpenAIESConfig(EvolutionCommon, GradientKeys):
+    """[ALGO] for algo = OpenAI-ES (Salimans et al. 2017, as in evorobotpy2's openaies.py)."""
+
     symseed: int = key(
         1,
         "1: super-symmetric, both members of a mirrored pair meet the same environment seeds; "
@@ -83,6 +98,39 @@ class SSSConfig(EvolutionCommon):
 
     popsize: int = key(20, "individuals per generation (even)", low=2, check=_check_even)
     mutation: float = key(0.02, "std of the gaussian mutation of the copies", low=0, low_open=True)
+
+
+@dataclass
+class CoevoCommon:
+    """The [ALGO] keys of competitive coevolution (evorobotpy2's coevo.py and coevo2.py)
+    beside OpenAI-ES's gradient keys; its budget is in generations (no maxmsteps)."""
+
+    SECTION: typing.ClassVar[str] = "ALGO"
+
+    selsize: int = key(
+        10,
+        "individuals chosen to evolve each generation, and competitors they meet",
+        low=1,
+    )
+    saveeach: int = key(
+        100, "save the population and its fitness matrix every this many generations", low=1
+    )
+
+
+@dataclass
+class CoevoConfig(CoevoCommon, GradientKeys):
+    """[ALGO] for algo = coevo (one population whose individuals meet each other)."""
+
+    popsize: int = key(40, "individuals of the population", low=2)
+    ngenerations: int = key(200, "generations (the budget)", low=1)
+
+
+@dataclass
+class Coevo2Config(CoevoCommon, GradientKeys):
+    """[ALGO] for algo = coevo2 (two populations, robot 0's and robot 1's)."""
+
+    popsize: int = key(80, "individuals of each of the two populations", low=2)
+    ngenerations: int = key(1000, "generations (the budget; the populations take turns)", low=1)
 
 
 # ---------------------------------------------------------------------- reinforcement learning

@@ -5,6 +5,11 @@ sizes and teams of networks (one per robot) through its block machine.
 Box actions take the network outputs as they are; Discrete actions take the argmax.
 Genotype files: the genotype (evonet's layout, see the net's docstring), then the
 normalisation vector (means, then standard deviations) when ``normalize = 1``.
+
+An environment whose body is evolved with its network (``envBodybrainCustom``) says so with a
+``BODY_PARAMETERS`` count and a ``set_body(params)`` method: the genotype then ends with those
+parameters, after the network's (evorobotpy2's layout), starting at 0; setting a genotype
+sets the body of the next episode.
 """
 
 from __future__ import annotations
@@ -137,16 +142,21 @@ class EvonetPolicy:
                 raise ConfigError(str(exc), file=config.path, section="POLICY") from exc
         self.maxsteps = p.maxsteps
         self.adapts_normalization = p.normalize == 1
+        self.body = env.unwrapped if hasattr(env.unwrapped, "set_body") else None
+        self.nbody = int(self.body.BODY_PARAMETERS) if self.body is not None else 0
 
     @property
     def nparams(self) -> int:
-        return self.net.nparams
+        return self.net.nparams + self.nbody
 
     def init_genotype(self, seed: int) -> np.ndarray:
-        return self.net.init_weights(seed)
+        return np.concatenate([self.net.init_weights(seed), np.zeros(self.nbody)])
 
     def set_genotype(self, genotype: np.ndarray) -> None:
-        self.net.set_genotype(genotype)
+        n = self.net.nparams
+        self.net.set_genotype(genotype[:n] if self.nbody else genotype)
+        if self.body is not None:
+            self.body.set_body(genotype[n : n + self.nbody])
 
     def episode(
         self,
@@ -234,10 +244,11 @@ class EvonetPolicy:
         )
         if vector.size != expected and not duplicated:
             p = self.config.policy
+            body = f" ({self.nbody} of them the body's)" if self.nbody else ""
             what = (
-                f"{self.nparams} parameters + {nnorm} normalisation values"
+                f"{self.nparams} parameters{body} + {nnorm} normalisation values"
                 if nnorm
-                else f"{self.nparams} parameters"
+                else f"{self.nparams} parameters{body}"
             )
             raise GenotypeError(
                 f"{source}: holds {vector.size} values, but the network of {self.config.path} "
@@ -248,7 +259,7 @@ class EvonetPolicy:
         vector = vector[:expected]
         if not np.all(np.isfinite(vector)):
             raise GenotypeError(f"{source}: holds non-finite values")
-        self.net.set_genotype(vector[: self.nparams])
+        self.set_genotype(vector[: self.nparams])
         if nnorm:
             try:
                 self.net.set_normalization(vector[self.nparams :])
