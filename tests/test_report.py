@@ -639,6 +639,7 @@ def _controls_csv(folder, rows):
             if mean == ""
             else int(float(mean) >= (5.0 if c == "locomotion" else -4.0)),
             "first_at_level": "",
+            "steps": 3_000_000 if mean != "" else 1_200_000,
         }
         for c, r, s, mean in rows
     ]
@@ -681,11 +682,16 @@ def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
     )
     table = tables.ppo_controls(str(tmp_path))
     assert "2: 4.90 m ✗" in table and "3: training" in table and "1: -3.20 ✓" in table
+    # a judged replication that never reached -4 did not by the judging step; one still
+    # training has not yet
+    assert "1: not by 3,000,000" in table
     # The claims rows follow the choice: the slime row measures reading 2's replications.
     got = measures.by_ppo_reading("slime", measures.slime_learns)(str(tmp_path))
     assert got.text.startswith("at 3·10⁶ steps, 2 of 2 score -4 per game or more")
     assert "PPO: reading 2 (its slime control passes: 2 of 2)" in got.beside
     assert "reading 1: at 3·10⁶ steps, 0 of 1" in got.beside
+    _controls_csv(tmp_path, [("slime", 2, 1, "")])
+    assert "1: not yet (1,200,000 steps done)" in tables.ppo_controls(str(tmp_path))
 
 
 def test_the_first_step_at_the_level_reads_the_training_mean_up_to_the_judging_step():

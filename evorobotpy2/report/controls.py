@@ -15,8 +15,9 @@ is the protocol's.
 
 Each replication's row in ``ppo_controls.csv``: the control, the reading, the condition,
 the seed, the steps its agent is judged at, the mean over its episodes (empty while it
-trains), whether it passes, and, for Slime Volley, the first step at which the mean of its
-last 100 training games reached −4 (empty: not by the judging step).
+trains), whether it passes, for Slime Volley the first step at which the mean of its last
+100 training games reached −4 (empty: not by the judging step, or not yet), and the steps
+its training has done.
 
 A control is *passed* when enough replications pass, *failed* when too few can still pass,
 *incomplete* otherwise. :func:`chosen` applies the choice rule per problem family: reading 2
@@ -47,6 +48,7 @@ FIELDS = (
     "mean",
     "passes",
     "first_at_level",
+    "steps",
 )
 
 WALKS_METRES = 5.0
@@ -149,6 +151,7 @@ def _replication(control: Control, reading: int, folder: str, seed: int) -> dict
         mean=repr(mean) if mean is not None else "",
         passes=int(mean >= control.level) if mean is not None else "",
         first_at_level=repr(first) if first is not None else "",
+        steps=int(stat[-1, 0]) if stat is not None and len(stat) else 0,
     )
     return row
 

@@ -471,6 +471,17 @@ def _control_value(row: dict, control: controls.Control) -> str:
     return f"{row['seed']}: {number(float(row['mean']))}{unit}{when} {mark}"
 
 
+def _first_at_level(row: dict) -> str:
+    """When a replication's training games first reached −4, "not by" the judging step, or
+    "not yet" while it has not got there."""
+    if row["first_at_level"]:
+        return f"{float(row['first_at_level']):,.0f}"
+    steps = int(row.get("steps") or 0)
+    if row["episodes"] and int(row["episodes"]) or steps >= controls.JUDGED_AT:
+        return f"not by {controls.JUDGED_AT:,}"
+    return f"not yet ({steps:,} steps done)"
+
+
 def ppo_controls(data: str) -> str:
     """The controls, per reading: each replication's value (✓ passes), the step at which
     its training games first reached −4 (Slime Volley), and the outcome."""
@@ -489,12 +500,7 @@ def ppo_controls(data: str) -> str:
             continue
         first = ""
         if c.column == "fitness":
-            first = "; ".join(
-                f"{r['seed']}: {float(r['first_at_level']):,.0f}"
-                if r["first_at_level"]
-                else f"{r['seed']}: not by {controls.JUDGED_AT:,}"
-                for r in mine
-            )
+            first = "; ".join(f"{r['seed']}: {_first_at_level(r)}" for r in mine)
         out.append(
             [
                 c.name,
