@@ -645,7 +645,8 @@ def _learning(
     initial_rows: list[dict] = []
     for c in conditions:
         folder = the_plan.folders[c.name]
-        if analysis.save_initial_agents(folder, seeds):
+        has_initial = analysis.save_initial_agents(folder, seeds)
+        if has_initial:
             got = analysis.postevaluate(
                 [folder],
                 _csv(the_plan, c, POSTEVAL_INIT, episodes),
@@ -657,7 +658,9 @@ def _learning(
             initial_rows.extend({**r, "condition": c.shown} for r in got if int(r["seed"]) in seeds)
         rows = analysis.learning_rows(folder, c.shown, seeds, best_rows, initial_rows, e.column)
         report.learning.extend(rows)
-        if e.protocol == 1:  # protocol 2's tests are the command line's (report.protocol2)
+        # protocol 2's tests are the command line's (report.protocol2); a condition without
+        # initial networks (an RL run) has no "best against initial" half to judge
+        if e.protocol == 1 and has_initial:
             report.verdicts.append(
                 analysis.learning_verdict(rows, best_rows, initial_rows, e.column)
             )
