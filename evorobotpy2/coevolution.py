@@ -7,9 +7,9 @@ networks (``nrobots = 2``, ``heterogeneous = 1``), robot 0's first.
   as robot 0 against another as robot 1; the fitness of a match is robot 0's reward. Every
   generation, the whole ``popsize × popsize`` matrix of matches is played again.
 - **coevo2**: two populations of ``popsize`` (robot 0's, robot 1's: predators and prey),
-  the matrix of each of the first against each of the second played once at the start and
-  then kept up to date; the two populations evolve in turn, one generation each. Robot
-  1's fitness is ``1 − reward``.
+  the matrix of each of the first against each of the second played once at the start
+  (saved as generation 0's) and then kept up to date; the two populations evolve in turn,
+  one generation each. Robot 1's fitness is ``1 − reward``.
 
 A generation of the evolving population: ``selsize`` competitors of the other side chosen
 to differ (the first at random, each next one the one whose results against the evolving
@@ -83,6 +83,36 @@ def _rng(*key: int) -> np.random.Generator:
     return np.random.default_rng([int(k) for k in key])
 
 
+def check_config(config: Config) -> None:
+    """What coevolution needs of an ini (said before any process starts)."""
+    p, a = config.policy, config.algo
+    if p.nrobots != 2 or p.heterogeneous != 1:
+        raise ConfigError(
+            f"algo = {config.exp.algo} evolves one network per robot of a two-robot "
+            f"world: it needs nrobots = 2 and heterogeneous = 1 (got nrobots = "
+            f"{p.nrobots}, heterogeneous = {p.heterogeneous})",
+            file=config.path,
+            section="POLICY",
+        )
+    if getattr(p, "normalize", 0):
+        raise ConfigError(
+            f"normalize = 1: algo = {config.exp.algo} collects no normalisation data (nor "
+            "did evorobotpy2's), so the inputs would pass unnormalised; use normalize = 0",
+            file=config.path,
+            section="POLICY",
+            key="normalize",
+            value="1",
+        )
+    if a.selsize > a.popsize:
+        raise ConfigError(
+            f"selsize = {a.selsize}: at most popsize ({a.popsize}) individuals are chosen",
+            file=config.path,
+            section="ALGO",
+            key="selsize",
+            value=str(a.selsize),
+        )
+
+
 class CoevolutionRun:
     """One replication of coevo (``two = False``) or coevo2 (``two = True``)."""
 
@@ -97,23 +127,8 @@ class CoevolutionRun:
         policy: Policy | None = None,
         progress: Callable[[str], None] | None = None,
     ) -> None:
-        p, a = config.policy, config.algo
-        if p.nrobots != 2 or p.heterogeneous != 1:
-            raise ConfigError(
-                f"algo = {config.exp.algo} evolves one network per robot of a two-robot "
-                f"world: it needs nrobots = 2 and heterogeneous = 1 (got nrobots = "
-                f"{p.nrobots}, heterogeneous = {p.heterogeneous})",
-                file=config.path,
-                section="POLICY",
-            )
-        if a.selsize > a.popsize:
-            raise ConfigError(
-                f"selsize = {a.selsize}: at most popsize ({a.popsize}) individuals are chosen",
-                file=config.path,
-                section="ALGO",
-                key="selsize",
-                value=str(a.selsize),
-            )
+        check_config(config)
+        a = config.algo
         self.config, self.seed, self.outdir, self.progress = config, seed, outdir, progress
         self.two = config.exp.algo == "coevo2"
         self.policy = policy if policy is not None else make_policy(config)
@@ -188,7 +203,7 @@ class CoevolutionRun:
     def generation_step(self) -> None:
         P, S = self.config.algo.popsize, self.config.algo.selsize
         evopop = self.generation % 2 if self.two else 0
-        if not self.two or self.generation == 0:
+        if not self.two:  # coevo plays its matrix anew; coevo2 once, before generation 0
             self._matrix()
         rng = _rng(self.seed, self.generation, 11)
         competitors = self._choose_competitors(evopop, rng)
@@ -304,11 +319,15 @@ class CoevolutionRun:
         """Run to ``ngenerations`` (``pause_at``: stop once that many steps are done)."""
         start = time.perf_counter()
         if self.generation == 0:
+            # the checkpoint of the start: a run resumed before its first generation is done
+            # starts over (coevo2's first matrix included)
+            self.save_checkpoint()
+            if self.two:
+                self._matrix()
             save_npy(self._file(f"S{self.seed}G0.npy"), self.pop)
             save_npy(self._file(f"S{self.seed}FitG0.npy"), self.fmatrix)
-        self.save_checkpoint()
         while self.generation < self.config.algo.ngenerations:
-            if pause_at is not None and self.steps >= pause_at:
+            if pause_at is not None and self.steps >= pause_at and self.generation > 0:
                 break
             self.generation_step()
             if self.progress is not None:
@@ -334,6 +353,7 @@ class CoevolutionAlgorithm:
     def workers(self, config: Config, n: int, argv):
         from .evolution import OpenAIESAlgorithm
 
+        check_config(config)  # before any MPI process starts
         return OpenAIESAlgorithm().workers(config, n, argv)
 
     def train(

@@ -101,12 +101,31 @@ def test_coevo2s_populations_take_turns(tmp_path):
     run.evaluator = Objective(np.full(5, 0.3))
     P = 4
     before = run.pop.copy()
+    run._matrix()  # before generation 0, as run() does
     run.generation_step()  # the predators' turn
     assert np.array_equal(run.pop[P:], before[P:])
     assert not np.array_equal(run.pop[:P], before[:P])
     middle = run.pop.copy()
     run.generation_step()  # the prey's
     assert np.array_equal(run.pop[:P], middle[:P])
+
+
+def test_coevo2s_first_matrix_is_saved_as_generation_0s(tmp_path):
+    run = CoevolutionRun(config("ErPredprey", ngenerations="1"), 1, str(tmp_path))
+    run.evaluator = Objective(np.full(5, 0.3))
+    run.run()
+    saved = np.load(tmp_path / "S1FitG0.npy")[:4, :4]
+    predators = np.load(tmp_path / "S1G0.npy")[:4, :5]
+    # each predator's objective value, whoever the prey (played, not zeros)
+    expected = 1.0 / (1.0 + 10.0 * np.mean((predators - 0.3) ** 2, axis=1))
+    np.testing.assert_allclose(saved, expected[:, None] * np.ones(4))
+
+
+def test_a_coevolution_ini_is_checked_before_any_process_starts(tmp_path):
+    from evorobotpy2.coevolution import CoevolutionAlgorithm
+
+    with pytest.raises(ConfigError, match="normalize = 1"):
+        CoevolutionAlgorithm().workers(config("ErPredprey", normalize="1"), 2, [])
 
 
 def test_coevolution_climbs_towards_a_known_optimum(tmp_path):
