@@ -371,12 +371,13 @@ STEPS_PER_SECOND = {
     # steps, beside a PPO Hopper run, went at 460.
     ("PPO", "SlimeVolley"): 614,
     ("PPO", "SlimeVolleySymmetric"): 614,
-    # PPO reading 2 (the zoo's 16 or 8 environments, docs/reproduce.md). Walker2D: the
-    # first whole 2 M-step run (walker2d_v0_ppo_zoo seed 1, 20 December 2026, AMD EPYC,
-    # beside another run, the suite and benchmarks): 646 steps/s. Hopper and Slime Volley,
-    # until runs of their own: reading 1's throughput times the ratio that
+    # PPO reading 2 (the zoo's 16 or 8 environments, docs/reproduce.md). Walker2D: its
+    # three whole 2 M-step runs (walker2d_v0_ppo_zoo seeds 1-3, 20 December 2026, AMD EPYC,
+    # each beside another run; their provenance, `bench/archive_throughput.py`): median
+    # 706 steps/s (644 to 710). Hopper and Slime
+    # Volley, until runs of their own: reading 1's throughput times the ratio that
     # bench/bench_ppo_envs.py measured side by side (1.65 and 1.80; docs/performance.md).
-    ("PPO", "Walker2DBulletEnv", 16): 646,
+    ("PPO", "Walker2DBulletEnv", 16): 706,
     ("PPO", "HopperBulletEnv", 16): 1180,
     ("PPO", "SlimeVolley", 8): 1105,
     ("PPO", "SlimeVolleySymmetric", 8): 1105,
