@@ -447,9 +447,13 @@ def reproduce(
 
 def store_finished(the_plan: Plan, echo: Callable[[str], None] = print) -> int:
     """Store in the archive every replication trained in its run folder and not archived
-    yet (a SLURM array's, one run before the archive existed); returns how many."""
+    yet (a SLURM array's, one run before the archive existed); returns how many. A
+    replication paused in its run folder whose checkpoint the archive does not keep yet
+    (its reproduce process ended before the run paused) has it kept now."""
     stored = 0
     for job in the_plan.jobs:
+        if job.archive is not None and job.paused() and job.keep_unfinished():
+            echo(f"kept {job.name}'s checkpoint at its pause in {job.archive.root}")
         if (
             job.archive is not None
             and not job.archived

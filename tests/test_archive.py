@@ -10,6 +10,7 @@ import contextlib
 import csv
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -536,6 +537,12 @@ def test_a_paused_reproduction_keeps_its_milestone_agent_and_continues_to_the_bu
     ).exists()
     assert ar.verify(str(root), echo=lambda _: None) == []
     assert ex.plan(paused).left() == []  # paused: nothing more to do at this pause
+    # A run that paused after its reproduce process had ended (killed, the machine lost):
+    # reproduce run again keeps its checkpoint and agents from the run folder.
+    shutil.rmtree(kept)
+    ex.reproduce(ex.plan(paused), echo=lines.append)
+    assert any("kept ppo seed 1's checkpoint at its pause" in line for line in lines)
+    assert archive.unfinished_seeds("ppo") == [1] and (kept / "bestgS1_at0.003M.zip").exists()
     ex.reproduce(
         ex.plan(ex.Request(("tinyslime",), str(tmp_path / "work"), archive=str(root))),
         echo=lines.append,
