@@ -374,13 +374,15 @@ STEPS_PER_SECOND = {
     # PPO reading 2 (the zoo's 16 or 8 environments, docs/reproduce.md). Walker2D: its
     # three whole 2 M-step runs (walker2d_v0_ppo_zoo seeds 1-3, 20 December 2026, AMD EPYC,
     # each beside another run; their provenance, `bench/archive_throughput.py`): median
-    # 706 steps/s (644 to 710). Hopper and Slime
-    # Volley, until runs of their own: reading 1's throughput times the ratio that
-    # bench/bench_ppo_envs.py measured side by side (1.65 and 1.80; docs/performance.md).
+    # 706 steps/s (644 to 710). Slime Volley: its control's three replications to 3 M steps
+    # (slimevolley_ppo_zoo seeds 1-3, 20 December 2026, AMD EPYC, their live logs): three
+    # runs on the two cores at 392 steps/s each (588 a core), 530-590 with a core each.
+    # Hopper, until runs of its own: reading 1's throughput times the ratio that
+    # bench/bench_ppo_envs.py measured side by side (1.65; docs/performance.md).
     ("PPO", "Walker2DBulletEnv", 16): 706,
     ("PPO", "HopperBulletEnv", 16): 1180,
-    ("PPO", "SlimeVolley", 8): 1105,
-    ("PPO", "SlimeVolleySymmetric", 8): 1105,
+    ("PPO", "SlimeVolley", 8): 590,
+    ("PPO", "SlimeVolleySymmetric", 8): 590,
     # RL on Hopper, bench_costs.py of 2026-12-15 with speedups = 1, from CPU seconds (the
     # machine was shared: CPU time is what one idle core would take): PPO 1,168 s, TD3
     # 8,610 s, SAC 13,046 s per million steps (docs/performance.md).
