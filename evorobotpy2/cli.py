@@ -153,7 +153,7 @@ def es_parser() -> argparse.ArgumentParser:
         metavar="KEY=VALUE",
         help="override an ini key without editing the file (SECTION.KEY=VALUE where two "
         "sections have it; repeatable), e.g. --set maxmsteps=0.01 for a short run; the run "
-        "folder keeps the resolved ini",
+        "folder keeps the resolved ini; a replay (-t) takes them too, e.g. --set pepisodes=1",
     )
     p.add_argument(
         "--pause-at",
@@ -294,7 +294,7 @@ def _replay(args: argparse.Namespace, path: str) -> int:
     if ini is None:
         ini = ini_beside(path)
         print(f"using {ini}", flush=True)
-    config = load_config(ini)
+    config = load_config(ini, _overrides(args.set))  # --set pepisodes=1 and the like
     from .envs import successor_note
 
     if successor_note(config.exp.environment):
@@ -319,7 +319,7 @@ def _named_test(args: argparse.Namespace, name: str) -> int:
         ini = args.fileini or ini_in_folder(args.outdir, name)
     except InputError:
         raise InputError(f"{name}: no such file") from None
-    config = load_config(ini)
+    config = load_config(ini, _overrides(args.set))
     config.algorithm.implementation().named_test(
         config, args.seed, name, args.outdir, render=args.render
     )

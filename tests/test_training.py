@@ -124,6 +124,12 @@ def test_replay_round_trip(cartpole_run, es):
     # evorobotpy2's -p -g spelling gives the same replay.
     again = es("-f", ini, "-s", 1, "-p", "-g", run / "bestgS1.npy")
     assert again.stdout == proc.stdout
+    # --set applies to a replay as to a run: one episode, the first of the three.
+    one = es("-f", ini, "-s", 1, "-t", run / "bestgS1.npy", "--set", "pepisodes=1")
+    assert one.returncode == 0, one.stderr
+    assert [x for x in one.stdout.splitlines() if x.startswith("Trial ")] == trials[:1]
+    wrong = es("-f", ini, "-t", run / "bestgS1.npy", "--set", "pepisodes=x")
+    assert wrong.returncode == 2 and "pepisodes" in wrong.stderr
 
 
 @pytest.mark.slow
