@@ -385,7 +385,9 @@ def reproduce_main(argv: Sequence[str] | None = None) -> int:
     p.add_argument(
         "--print-commands",
         action="store_true",
-        help="print the command of every replication left, then the analysis command",
+        help="print the command of every replication left, then the analysis command (the "
+        "archive's kept checkpoints are put in -o DIR first, so that the printed --continue "
+        "commands resume them)",
     )
     p.add_argument("--slurm", action="store_true", help="write SLURM scripts instead of running")
     p.add_argument("--partition", help="SLURM partition")
