@@ -96,6 +96,32 @@ class ButtonActions(gym.ActionWrapper):
         return np.where(np.asarray(action) > 0, 1.0, -1.0).astype(np.float32)
 
 
+class TimeFeature(gym.ObservationWrapper):
+    """The observation with the time left appended, ``1 - t / max_steps`` after ``t``
+    steps (1 at a reset): what rl-baselines3-zoo's TimeFeatureWrapper gives its PyBullet
+    agents, so that a value function can tell a time limit from a fall."""
+
+    def __init__(self, env: gym.Env, max_steps: int) -> None:
+        super().__init__(env)
+        space = env.observation_space
+        low = np.append(space.low, 0.0).astype(space.dtype)
+        high = np.append(space.high, 1.0).astype(space.dtype)
+        self.observation_space = gym.spaces.Box(low, high, dtype=space.dtype)
+        self.max_steps, self.steps = max_steps, 0
+
+    def reset(self, **kwargs):
+        self.steps = 0
+        return super().reset(**kwargs)
+
+    def step(self, action):
+        self.steps += 1
+        return super().step(action)
+
+    def observation(self, observation):
+        left = 1.0 - self.steps / self.max_steps
+        return np.append(observation, left).astype(self.observation_space.dtype)
+
+
 def rl_env(
     config: Config,
     render_mode: str | None = None,
@@ -112,6 +138,15 @@ def rl_env(
         from stable_baselines3.common.atari_wrappers import ClipRewardEnv, EpisodicLifeEnv
 
         env = ClipRewardEnv(EpisodicLifeEnv(env))
+    if config.algo.time_feature:
+        space = env.observation_space
+        if not (isinstance(space, gym.spaces.Box) and len(space.shape) == 1):
+            env.close()
+            raise InputError(
+                f"{config.path} [ALGO] time_feature = 1: vector observations only; "
+                f"{config.exp.environment} observes {space}"
+            )
+        env = TimeFeature(env, config.policy.maxsteps)
     return gym.wrappers.TimeLimit(env, config.policy.maxsteps)
 
 

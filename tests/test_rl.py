@@ -170,6 +170,118 @@ def test_slime_volley_buttons_are_binary_for_rl(write_ini, tmp_path):
         run.close()
 
 
+ZOO_EXPLORATION_INI = """
+[EXP]
+environment = Pendulum-v1
+algo = PPO
+
+[ALGO]
+maxmsteps = {budget}
+evaleach = 1000
+n_envs = 2
+n_steps = 256
+batch_size = 64
+use_sde = 1
+sde_sample_freq = 4
+log_std_init = -2
+time_feature = 1
+
+[POLICY]
+pepisodes = 1
+maxsteps = 200
+"""
+
+
+def test_the_time_feature_counts_down_from_1_to_0_over_maxsteps(write_ini, tmp_path):
+    from evorobotpy2 import rl
+
+    config = load_config(write_ini(ZOO_EXPLORATION_INI.format(budget=0.001)))
+    env = rl.rl_env(config)
+    try:
+        assert env.observation_space.shape == (4,)  # Pendulum's 3, and the time left
+        obs, _ = env.reset(seed=1)
+        lefts = [obs[-1]]
+        done = False
+        while not done:
+            obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
+            lefts.append(obs[-1])
+            done = terminated or truncated
+        assert len(lefts) == 201 and truncated  # reset, then 200 steps to the limit
+        assert lefts[0] == 1.0 and lefts[-1] == 0.0
+        assert np.allclose(np.diff(lefts), -1 / 200)
+        obs, _ = env.reset()
+        assert obs[-1] == 1.0  # a new episode starts with all its time
+    finally:
+        env.close()
+
+
+def test_ppo_explores_with_gsde_when_asked(write_ini, tmp_path):
+    config = load_config(write_ini(ZOO_EXPLORATION_INI.format(budget=0.001)))
+    run = rl_run(config, tmp_path)
+    try:
+        assert run.model.use_sde and run.model.sde_sample_freq == 4
+        assert type(run.model.policy.action_dist).__name__ == "StateDependentNoiseDistribution"
+        assert run.model.policy.observation_space.shape == (4,)
+        ep = run.eval_agent.episode(3)  # the deterministic post-evaluation sees the feature too
+        assert ep.finite and ep.steps == 200
+    finally:
+        run.close()
+    plain = load_config(
+        write_ini(
+            ZOO_EXPLORATION_INI.format(budget=0.001).replace("use_sde = 1", "use_sde = 0"),
+            name="plain.ini",
+        )
+    )
+    run = rl_run(plain, tmp_path / "plain")
+    try:
+        assert type(run.model.policy.action_dist).__name__ == "DiagGaussianDistribution"
+    finally:
+        run.close()
+
+
+def test_gsde_and_the_time_feature_refuse_what_they_cannot_serve(write_ini, es, tmp_path):
+    buttons = write_ini(
+        "[EXP]\nenvironment = SlimeVolley-v0\nalgo = PPO\n[ALGO]\nuse_sde = 1\n",
+        name="slime.ini",
+    )
+    proc = es("-f", buttons, "-o", tmp_path / "s")
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert "slime.ini [ALGO]" in proc.stderr and "continuous actions" in proc.stderr
+    grid = write_ini(
+        "[EXP]\nenvironment = FrozenLake-v1\nalgo = PPO\n[ALGO]\ntime_feature = 1\n",
+        name="lake.ini",
+    )
+    proc = es("-f", grid, "-o", tmp_path / "f")
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert "[ALGO] time_feature = 1: vector observations only" in proc.stderr
+    bad = write_ini(
+        ZOO_EXPLORATION_INI.format(budget=0.001).replace(
+            "sde_sample_freq = 4", "sde_sample_freq = -3"
+        ),
+        name="freq.ini",
+    )
+    proc = es("-f", bad, "-o", tmp_path / "b")
+    assert proc.returncode == 2 and "sde_sample_freq = -3" in proc.stderr
+
+
+@pytest.mark.slow
+def test_a_gsde_run_with_the_time_feature_gives_the_same_files_twice_and_in_subprocesses(
+    write_ini, es, tmp_path
+):
+    ini = write_ini(ZOO_EXPLORATION_INI.format(budget=0.002048))
+    for name, w in (("a", 1), ("b", 1), ("w2", 2)):
+        proc = es("-f", ini, "-s", 2, "-w", w, "-o", tmp_path / name)
+        assert proc.returncode == 0, proc.stderr
+    for name in ("b", "w2"):
+        for f in ("statS2.npy", "S2.fit"):
+            assert (tmp_path / name / f).read_bytes() == (tmp_path / "a" / f).read_bytes()
+        assert policy_parameters(tmp_path / name / "bestS2.zip") == policy_parameters(
+            tmp_path / "a" / "bestS2.zip"
+        )
+    replay = es("-t", tmp_path / "a" / "bestgS2.zip", "-s", 2)
+    assert replay.returncode == 0 and replay.stdout.count("Trial ") == 1, replay.stderr
+
+
 @pytest.mark.slow
 def test_ppo_learns_cartpole_and_replays(ppo_run, es):
     run, ini, _ = ppo_run

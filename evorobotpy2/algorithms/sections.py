@@ -267,6 +267,13 @@ class RLCommonConfig:
     )
     activation_fn: str = key("tanh", "hidden activation", choices=("tanh", "relu"))
     weight_decay: float = key(0.0, "weight decay of the Adam optimiser", low=0)
+    time_feature: int = key(
+        0,
+        "1: the observation ends with the time left, 1 - t / maxsteps (1 at the start, 0 at "
+        "the limit), in training and replays alike: rl-baselines3-zoo's TimeFeatureWrapper "
+        "of its PyBullet entries (vector observations only)",
+        choices=(0, 1),
+    )
     threads: int = key(
         1,
         "torch threads of the training process (1: runs and environment processes that "
@@ -329,9 +336,22 @@ class PPOConfig(RLCommonConfig):
     )
     log_std_init: float = key(0.0, "initial log std of the gaussian policy")
     ortho_init: int = key(1, "1: orthogonal initialisation", choices=(0, 1))
+    use_sde: int = key(
+        0,
+        "1: generalised state-dependent exploration (gSDE; continuous actions only): the "
+        "action noise is a function of the state, its matrix drawn anew every "
+        "sde_sample_freq steps",
+        choices=(0, 1),
+    )
+    sde_sample_freq: int = key(
+        -1,
+        "with use_sde = 1, steps between two draws of gSDE's noise matrix; -1: once per rollout",
+        low=-1,
+    )
 
     def sb3_kwargs(self, activations: dict[str, Any]) -> dict[str, Any]:
         kw = super().sb3_kwargs(activations)
+        kw.update(use_sde=bool(self.use_sde), sde_sample_freq=self.sde_sample_freq)
         policy_kwargs = kw["policy_kwargs"]
         policy_kwargs.update(log_std_init=self.log_std_init, ortho_init=bool(self.ortho_init))
         if "optimizer_kwargs" in policy_kwargs:
