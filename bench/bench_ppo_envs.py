@@ -44,9 +44,14 @@ PAIRS = {
 }
 
 
-def train(ini: str, steps: int, tmp: str, tag: str) -> tuple[int, float, float]:
-    """(steps, wall seconds, CPU seconds) of one short run of ``ini``."""
-    config = load_config(os.path.join(HERE, "ini", "study", ini), {"maxmsteps": str(steps / 1e6)})
+def train(
+    ini: str, steps: int, tmp: str, tag: str, settings: dict[str, str] | None = None
+) -> tuple[int, float, float]:
+    """(steps, wall seconds, CPU seconds) of one short run of ``ini`` (with ``settings``
+    over its keys)."""
+    config = load_config(
+        os.path.join(HERE, "ini", "study", ini), {"maxmsteps": str(steps / 1e6), **(settings or {})}
+    )
     path = os.path.join(tmp, f"{tag}_{ini}")
     with open(path, "w") as fh:
         fh.write(config.ini_text())

@@ -336,15 +336,17 @@ def test_es_and_rl_print_the_same_progress_line_and_write_the_same_files(
 
 
 @pytest.mark.slow
-def test_same_seed_same_files(write_ini, ppo_ini, es, tmp_path):
-    ini = write_ini(ppo_ini(0.006).replace("evaleach = 5000", "evaleach = 2000"))
+@pytest.mark.parametrize("adam", ["", "fused_adam = 1"])
+def test_same_seed_same_files(write_ini, ppo_ini, es, tmp_path, adam):
+    text = ppo_ini(0.006).replace("evaleach = 5000", f"evaleach = 2000\n{adam}")
+    ini = write_ini(text)
     for out in ("a", "b"):
         assert es("-f", ini, "-s", 3, "-o", tmp_path / out).returncode == 0
     for name in ("statS3.npy", "S3.fit"):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
 
 
-@pytest.mark.parametrize("extra", ["", "weight_decay = 0.0001", "speedups = 0"])
+@pytest.mark.parametrize("extra", ["", "weight_decay = 0.0001", "speedups = 0", "fused_adam = 1"])
 def test_ppo_keeps_stable_baselines3s_adam_eps_whatever_optimizer_kwargs_we_pass(
     write_ini, ppo_ini, tmp_path, extra
 ):
@@ -353,7 +355,10 @@ def test_ppo_keeps_stable_baselines3s_adam_eps_whatever_optimizer_kwargs_we_pass
     try:
         defaults = run.model.policy.optimizer.defaults
         assert defaults["eps"] == 1e-5
-        assert defaults["foreach"] is (None if extra == "speedups = 0" else True)
+        assert defaults["foreach"] is (
+            None if extra in ("speedups = 0", "fused_adam = 1") else True
+        )
+        assert defaults["fused"] is (True if extra == "fused_adam = 1" else None)
         assert defaults["weight_decay"] == (0.0001 if "weight" in extra else 0)
     finally:
         run.close()

@@ -287,6 +287,13 @@ class RLCommonConfig:
         "instead of an error); 0: torch's and stable-baselines3's defaults",
         choices=(0, 1),
     )
+    fused_adam: int = key(
+        0,
+        "1: torch's fused CPU Adam instead of the multi-tensor one: about 0.7 times the time "
+        "of a minibatch step of the study's Slime Volley network (bench/bench_adam.py), with "
+        "numbers that differ in their last bits (runs reproduce with the same setting only)",
+        choices=(0, 1),
+    )
 
     @property
     def schedule_stretch(self) -> float:
@@ -303,7 +310,9 @@ class RLCommonConfig:
         optimizer: dict[str, Any] = {}
         if self.weight_decay > 0:
             optimizer["weight_decay"] = self.weight_decay
-        if self.speedups:
+        if self.fused_adam:
+            optimizer["fused"] = True
+        elif self.speedups:
             # The multi-tensor Adam: the for-loop one's numbers, bit for bit, in fewer calls.
             optimizer["foreach"] = True
         if optimizer:
