@@ -172,6 +172,14 @@ def _ppo_experiments() -> list[Experiment]:
             **SLIME,
         ),
         Experiment(
+            "ppo-pipeline-locomotion",
+            "The locomotion pipeline's control: rl-baselines3-zoo's own tuned PPO on Walker2D "
+            "with the upright bonus (not the study's settings)",
+            {"walker2d_v0": (_study("walker2d_v0_ppo_rlzoo", "the zoo's tuned PPO"),)},
+            column="distance",
+            replications=2,
+        ),
+        Experiment(
             "ppo-zoo-locomotion",
             "PPO reading 2 on Hopper and Walker2D without and with the upright incentive",
             {

@@ -637,7 +637,7 @@ def _controls_csv(folder, rows):
             "mean": mean,
             "passes": ""
             if mean == ""
-            else int(float(mean) >= (5.0 if c == "locomotion" else -4.0)),
+            else int(float(mean) >= (5.0 if c.startswith("locomotion") else -4.0)),
             "first_at_level": "",
             "steps": 3_000_000 if mean != "" else 1_200_000,
         }
@@ -665,6 +665,7 @@ def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
             ("slime", 2, 2, "-1.0"),
             ("pipeline", 0, 1, "-4.5"),
             ("pipeline", 0, 2, "-4.6"),
+            ("locomotion pipeline", 0, 1, "6.0"),  # 1 of 2 is enough: seed 2 need not run
         ],
     )
     status = {(o.control.name, o.reading): o.status for o in controls.outcomes(str(tmp_path))}
@@ -674,6 +675,7 @@ def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
         ("slime", 1): "incomplete",
         ("slime", 2): "passes",
         ("pipeline", 0): "fails",
+        ("locomotion pipeline", 0): "passes",
     }
     assert controls.chosen(str(tmp_path), "locomotion") == 1
     assert controls.chosen(str(tmp_path), "slime") == 2
@@ -682,6 +684,11 @@ def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
     )
     table = tables.ppo_controls(str(tmp_path))
     assert "2: 4.90 m ✗" in table and "3: training" in table and "1: -3.20 ✓" in table
+    assert (
+        "locomotion pipeline | rl-baselines3-zoo's tuned settings | walker2d_v0_ppo_rlzoo | "
+        "1: 6.00 m ✓" in table
+    )
+    assert "pipeline | slimevolleygym's settings |" in table
     # a judged replication that never reached -4 did not by the judging step; one still
     # training has not yet
     assert "1: not by 3,000,000" in table

@@ -12,6 +12,9 @@ is the protocol's.
   final agent (10⁷ steps) stands for it.
 - **The pipeline**: slimevolleygym's own PPO settings, seeds 1-2, 3·10⁶ steps; passes with
   1 of 2 at −4 or more.
+- **The locomotion pipeline** (docs/reproduce.md, "PPO: the locomotion pipeline's
+  control"): rl-baselines3-zoo's tuned Walker2D PPO, seeds 1-2, 2·10⁶ steps; passes with 1
+  of 2 best agents at :data:`WALKS_METRES` or more. It decides no claims row.
 
 Each replication's row in ``ppo_controls.csv``: the control, the reading, the condition,
 the seed, the steps its agent is judged at, the mean over its episodes (empty while it
@@ -70,6 +73,7 @@ class Control:
     episodes: int
     level: float  # a replication passes at this mean or more
     milestone: str = ""  # judged at a milestone agent (empty: the final one)
+    settings: str = ""  # a pipeline's control: whose settings it runs (reading 0)
 
 
 CONTROLS = (
@@ -103,6 +107,18 @@ CONTROLS = (
         "fitness",
         50,
         SLIME_LEVEL,
+        settings="slimevolleygym's settings",
+    ),
+    Control(
+        "locomotion pipeline",
+        "",
+        {0: "walker2d_v0_ppo_rlzoo"},
+        (1, 2),
+        1,
+        "distance",
+        5,
+        WALKS_METRES,
+        settings="rl-baselines3-zoo's tuned settings",
     ),
 )
 

@@ -489,9 +489,9 @@ def ppo_controls(data: str) -> str:
     if not rows:
         return "(no control replication in the archive yet)"
     out = []
-    names = {1: "reading 1", 2: "reading 2", 0: "slimevolleygym's settings"}
     for o in controls.outcomes(data):
         c = o.control
+        names = {1: "reading 1", 2: "reading 2", 0: c.settings}
         mine = [r for r in rows if r["control"] == c.name and int(r["reading"]) == o.reading]
         if not mine:
             out.append(
