@@ -43,7 +43,7 @@ import time
 import warnings
 import zipfile
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
@@ -583,7 +583,10 @@ class RLRun:
         except Paused:
             self.save_checkpoint()
             self.recorder.close()
-            return self.recorder.result()
+            # Where the checkpoint is: past the last post-evaluation when evaleach is not a
+            # multiple of the rollout.
+            where = f"{int(model.num_timesteps)} steps of {self.config.maxsteps_budget}"
+            return replace(self.recorder.result(), paused_at=where)
         except (RuntimeError, ValueError) as exc:
             self.recorder.close()
             raise EvorobotError(f"{self.name} training failed: {exc}") from exc

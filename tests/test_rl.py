@@ -280,6 +280,15 @@ def test_a_gsde_run_with_the_time_feature_gives_the_same_files_twice_and_in_subp
         )
     replay = es("-t", tmp_path / "a" / "bestgS2.zip", "-s", 2)
     assert replay.returncode == 0 and replay.stdout.count("Trial ") == 1, replay.stderr
+    # Paused after its second rollout and resumed (Pendulum's episodes start afresh: the
+    # same budget and schedule, not the same numbers), it ends where the whole run ends.
+    out = tmp_path / "paused"
+    paused = es("-f", ini, "-s", 2, "-o", out, "--pause-at", "0.001")
+    assert paused.returncode == 0 and "paused at 1024 steps of 2048" in paused.stdout
+    resumed = es("-f", ini, "-s", 2, "-o", out, "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    whole = read_stat(str(tmp_path / "a" / "statS2.npy"))[:, 0].tolist()
+    assert read_stat(str(out / "statS2.npy"))[:, 0].tolist() == whole
 
 
 @pytest.mark.slow
