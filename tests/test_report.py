@@ -701,6 +701,69 @@ def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
     assert "1: not yet (1,200,000 steps done)" in tables.ppo_controls(str(tmp_path))
 
 
+def test_the_symmetrical_slime_row_reads_the_chosen_readings_agents_after_training(tmp_path):
+    """PPO on the symmetrical game (docs/reproduce.md, "The symmetrical game's row"):
+    training while its condition trains; then the share of finished best agents at −4 or
+    more over their 50 games, under the reading the Slime control chose, inconclusive at
+    an n no test can decide, yes or no by the majority from n = 6."""
+    from evorobotpy2.report import answers, scoring
+
+    def row():
+        (got,) = [
+            r
+            for r in claims.evaluate(str(tmp_path))
+            if r.claim.claim == "PPO learns the symmetrical Slime Volley"
+        ]
+        return got
+
+    _controls_csv(tmp_path, [("slime", 2, 1, "-3.2"), ("slime", 2, 2, "-1.0")])
+    (tmp_path / "training.csv").write_text(
+        "condition,seed,steps,budget\nslimevolley_symmetric_ppo_zoo,1,3500000,10000000\n"
+    )
+    training = row()
+    assert training.verdict == "training" and training.answer.word == "not run"
+    posteval = tmp_path / f"{measures.SLIME_SYMMETRIC}_posteval.csv"
+    _games(
+        posteval,
+        {("PPO-zoo, symmetrical game", 1): [-3, -4, -2], ("PPO, symmetrical game", 1): [-5] * 3},
+    )
+    one = row()
+    assert one.measurement.text.startswith("at the end of training, 1 of 1 score -4 per game")
+    assert "1: -3.00" in one.measurement.text
+    assert "PPO: reading 2 (its slime control passes: 2 of 2)" in one.measurement.beside
+    assert "reading 1: at the end of training, 0 of 1" in one.measurement.beside
+    assert one.verdict == "underpowered"
+    assert one.answer == answers.Answer(
+        "inconclusive",
+        "reading 2: 1 of 1 at −4 or more after training; n = 1: no test can reach p < 0.05",
+    )
+    # six replications, two of them at the random level: the majority decides the answer,
+    # the binomial test (p = 0.69) the test verdict
+    scores = [-3.0, -2.0, -4.0, -4.9, -1.0, -4.8]
+    _games(posteval, {("PPO-zoo, symmetrical game", k + 1): [x] * 3 for k, x in enumerate(scores)})
+    six = row()
+    assert six.answer == answers.Answer("yes", "reading 2: 4 of 6 at −4 or more after training")
+    assert six.measurement.p == pytest.approx(scipy_stats.binomtest(4, 6).pvalue)
+    assert six.verdict == "no (direction only)"
+    # the scoring description shows every PPO replication, the symmetrical game's too
+    described = {(r["condition"], r["top"]) for r in scoring.rows(str(tmp_path))}
+    assert ("PPO-zoo, symmetrical game", (-1.0, 5)) in described
+
+
+def test_the_scoring_description_keeps_a_finished_reading_2_ppo_replication(tmp_path):
+    """A PPO-zoo replication of the standard game that finishes leaves the unfinished
+    table: the description must then show it from the finished rows (it showed only
+    reading 1's label)."""
+    from evorobotpy2.report import scoring
+
+    _games(
+        tmp_path / "slime_ppo_standard_posteval.csv",
+        {("PPO, standard game", 1): [-5, -4], ("PPO-zoo, standard game", 1): [-1, -2]},
+    )
+    got = {r["condition"]: r["top"] for r in scoring.rows(str(tmp_path))}
+    assert got == {"PPO, standard game": (-4.5, 1), "PPO-zoo, standard game": (-1.5, 1)}
+
+
 def test_the_first_step_at_the_level_reads_the_training_mean_up_to_the_judging_step():
     from evorobotpy2.report.controls import _first_at_level
 

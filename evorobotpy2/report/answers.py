@@ -232,6 +232,21 @@ def ppo_slime(data: str, m: Measurement, verdict: str, adjusted: float | None) -
     return Answer("inconclusive", f"its control is incomplete ({what})")
 
 
+def ppo_slime_effective(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
+    """PPO develops effective agents on the symmetrical game: a claim about what its agents
+    do, answered by how many score −4 per game or more (inconclusive at an n where the test
+    cannot reach p < 0.05, whatever the counts)."""
+    from . import controls
+
+    if m.direction is None:
+        return generic(data, m, verdict, adjusted)
+    counts = m.effect.split(" = ")[0]  # "k of n", from measures.share_text
+    what = f"reading {controls.chosen(data, 'slime')}: {counts} at −4 or more after training"
+    if underpowered(m):
+        return Answer("inconclusive", f"{what}; n = {m.n}: no test can reach p < 0.05")
+    return Answer("yes" if m.direction else "no", what)
+
+
 def slime_plays(reading: str, label: str) -> Answering:
     """OpenAI-ES "solves" a Slime Volley game: whether its best agents play it (win as
     many points as they lose), with what they learnt beside."""

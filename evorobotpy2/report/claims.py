@@ -163,7 +163,11 @@ def counts(data: str) -> str:
     training = sum(r.answer.reason == "training here" for r in rows)
     return (
         f"{len(rows)} claims, reproduced here? {detail}"
-        + (f" ({training} of the not run are training)" if training else "")
+        + (
+            f" ({training} of the not run {'is' if training == 1 else 'are'} training)"
+            if training
+            else ""
+        )
         + ". Each row's reason and test are in the claims table of docs/results.md."
     )
 

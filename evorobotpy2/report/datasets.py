@@ -122,6 +122,15 @@ def _datasets() -> dict[str, Dataset]:
             ),
             curves=SLIME_CURVES,
         ),
+        # Figure 5, bottom: PPO on the symmetrical game, 50 of its games, both readings.
+        "slime_ppo_symmetric": Dataset(
+            50,
+            _pairs(
+                ("PPO, symmetrical game", "slimevolley_symmetric_ppo"),
+                ("PPO-zoo, symmetrical game", "slimevolley_symmetric_ppo_zoo"),
+            ),
+            curves=SLIME_CURVES,
+        ),
     }
     for reading, suffix, bonus in READINGS:
         # Protocol 1's sweep: seeds 1-3 of the symmetrical conditions under each reading.

@@ -409,9 +409,12 @@ CLAIMS: list[Claim] = [
         "protocol 2",
         "PPO learns the symmetrical Slime Volley",
         "PPO develops effective agents (figure 5, bottom)",
-        None,
-        _c("figure5", "slimevolley_symmetric_ppo"),
+        m.by_ppo_reading("slime", m.slime_effective),
+        # the chosen reading's condition (the Slime control chose reading 2), costed and
+        # followed while it trains; reading 1's is measured beside it
+        _c("ppo-zoo-slime", "slimevolley_symmetric_ppo_zoo"),
         TEN_M,
+        answer=a.ppo_slime_effective,
     ),
     Claim(
         "5",

@@ -395,6 +395,31 @@ def cost(csv: str, cheaper: str, dearer: Sequence[str]) -> Measure:
     return measure
 
 
+def _slime_share(
+    when: str, ppo: str, scores: dict[int, tuple[float, str]], games: str
+) -> Measurement:
+    """The share of replications whose agent scores :data:`controls.SLIME_LEVEL` per game
+    or more (``scores``: seed -> its mean score and a remark), binomial test against ½."""
+    from . import controls
+
+    k = sum(score >= controls.SLIME_LEVEL for score, _ in scores.values())
+    s = stats.share(k, len(scores))
+    listed = ", ".join(
+        f"{seed}: {number(score)}{remark}" for seed, (score, remark) in scores.items()
+    )
+    return Measurement(
+        f"{when}, {k} of {len(scores)} score {controls.SLIME_LEVEL:g} per game or more over "
+        f"50 {games} ({ppo}; seed: score {listed}; random policy {RANDOM_SLIME_SCORE})",
+        "share",
+        s.proportion > 0.5,
+        "binomial vs ½",
+        str(s.n),
+        s.pvalue,
+        effect=share_text(s),
+        smallest_p=s.smallest_p,
+    )
+
+
 def slime_learns(ppo: str = "PPO") -> Measure:
     """PPO (the label ``ppo``) learns the standard game quickly: the share of its control
     replications (docs/reproduce.md, "PPO reading 2") whose agent at 3·10⁶ steps scores
@@ -412,29 +437,38 @@ def slime_learns(ppo: str = "PPO") -> Measure:
         ]
         if not rows:
             return Measurement("", "share", None)
-        k = sum(int(r["passes"]) for r in rows)
-        s = stats.share(k, len(rows))
-        scores = ", ".join(
-            f"{r['seed']}: {number(float(r['mean']))}"
-            + (
+        scores = {
+            int(r["seed"]): (
+                float(r["mean"]),
                 ""
                 if int(r["judged_at"]) == controls.JUDGED_AT
-                else f" (at {int(r['judged_at']):,})"
+                else f" (at {int(r['judged_at']):,})",
             )
             for r in rows
-        )
-        return Measurement(
-            f"at 3·10⁶ steps, {k} of {len(rows)} score {controls.SLIME_LEVEL:g} per game or "
-            f"more over 50 games ({ppo}; seed: score {scores}; random policy "
-            f"{RANDOM_SLIME_SCORE})",
-            "share",
-            s.proportion > 0.5,
-            "binomial vs ½",
-            str(s.n),
-            s.pvalue,
-            effect=share_text(s),
-            smallest_p=s.smallest_p,
-        )
+        }
+        return _slime_share("at 3·10⁶ steps", ppo, scores, "games")
+
+    return measure
+
+
+SLIME_SYMMETRIC = "slime_ppo_symmetric"
+
+
+def slime_effective(ppo: str = "PPO") -> Measure:
+    """PPO (the label ``ppo``) develops effective agents on the symmetrical game
+    (docs/reproduce.md, "The symmetrical game's row"): the share of its finished
+    replications whose best agent, after the whole training, scores −4 per game or more
+    over its 50 post-evaluation games of the symmetrical game, binomial test against ½."""
+    label = f"{ppo}, symmetrical game"
+
+    def measure(data: str) -> Measurement:
+        rows = read_csv(os.path.join(data, f"{SLIME_SYMMETRIC}_posteval.csv"))
+        means = per_replication([r for r in rows if r["condition"] == label], "fitness")
+        seeds = sorted({int(r["seed"]) for r in rows if r["condition"] == label})
+        if not seeds:
+            return Measurement("", "share", None)
+        scores = {seed: (score, "") for seed, score in zip(seeds, means[label], strict=True)}
+        return _slime_share("at the end of training", ppo, scores, "symmetrical games")
 
     return measure
 

@@ -1,8 +1,10 @@
 """Does anything learn to *score* in this project's Slime Volley at the study's budget?
 
 A description, not a test (no verdict comes from it): per protocol 2 reading and condition,
-and for PPO's control, from the 50 standard games each best agent (and each initial network)
-was post-evaluated on, the same games as protocol 2's measures. A replication is the unit:
+and for PPO's conditions, from the 50 games each best agent (and each initial network)
+was post-evaluated on: the standard games of protocol 2's measures, except for PPO on the
+symmetrical game, whose own post-evaluation plays 50 symmetrical games. A replication is
+the unit:
 
 - "beats its initial network": its best agent's mean score over the 50 games is above its
   own initial network's (paired by seed; protocol 2's L-tests on (iii) give the p);
@@ -22,7 +24,9 @@ from ..analysis import read_csv
 from .datasets import DATASETS
 from .verdicts import number
 
-CONTROL = "slime_ppo_standard"
+# PPO on the standard game (both readings and the pipeline's control) and on the
+# symmetrical one: every replication, finished or its best agent so far.
+PPO_DATASETS = ("slime_ppo_standard", "slime_ppo_symmetric")
 READING_NAMES = {"survival_lives": "survival-lives", "game_lives": "game-lives"}
 
 
@@ -39,8 +43,8 @@ def _read(data: str, name: str) -> list[dict]:
 
 
 def rows(data: str) -> list[dict]:
-    """One dict per reading and condition that has finished replications (and the PPO
-    control, finished or its best agent so far): reading, condition, n, beats (k of n or
+    """One dict per reading and condition that has finished replications (and each PPO
+    replication, finished or its best agent so far): reading, condition, n, beats (k of n or
     ""), not_lost (best, initial; None when only the mean is at hand), top (the highest
     mean score, its seed)."""
     out = []
@@ -53,23 +57,25 @@ def rows(data: str) -> list[dict]:
             seeds = sorted(set(best) & set(initial))
             if seeds:
                 out.append(_row(shown, label, {s: best[s] for s in seeds}, initial))
-    label = DATASETS[CONTROL].conditions[0][0]
-    control = _games(_read(data, f"{CONTROL}_posteval"), label)
-    if control:
-        out.append(_row("the package's game", label, control, {}))
-    for r in _read(data, f"{CONTROL}_unfinished"):
-        if r["mean"]:  # its best agent so far, post-evaluated on the same 50 games
-            steps = f"{int(r['steps']):,} of {int(r['budget']):,} steps"
-            out.append(
-                {
-                    "reading": f"the package's game (still training: {steps})",
-                    "condition": r["condition"],
-                    "n": 1,
-                    "beats": "",
-                    "not_lost": None,
-                    "top": (float(r["mean"]), int(r["seed"])),
-                }
-            )
+    for name in PPO_DATASETS:
+        finished = _read(data, f"{name}_posteval")
+        for label, _ in DATASETS[name].conditions:
+            games = _games(finished, label)
+            if games:
+                out.append(_row("the package's game", label, games, {}))
+        for r in _read(data, f"{name}_unfinished"):
+            if r["mean"]:  # its best agent so far, post-evaluated on the same 50 games
+                steps = f"{int(r['steps']):,} of {int(r['budget']):,} steps"
+                out.append(
+                    {
+                        "reading": f"the package's game (still training: {steps})",
+                        "condition": r["condition"],
+                        "n": 1,
+                        "beats": "",
+                        "not_lost": None,
+                        "top": (float(r["mean"]), int(r["seed"])),
+                    }
+                )
     return out
 
 
