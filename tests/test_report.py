@@ -644,6 +644,9 @@ def _controls_csv(folder, rows):
         for c, r, s, mean in rows
     ]
     write_csv(str(folder / controls.CONTROLS_CSV), full, controls.FIELDS)
+    # the claims row judges the Slime control's replications (and any later ones) alike
+    judged = [r for r in full if r["control"] == "slime" and r["mean"] != ""]
+    write_csv(str(folder / controls.QUICKLY_CSV), judged, controls.FIELDS)
 
 
 def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
@@ -748,6 +751,43 @@ def test_the_symmetrical_slime_row_reads_the_chosen_readings_agents_after_traini
     # the scoring description shows every PPO replication, the symmetrical game's too
     described = {(r["condition"], r["top"]) for r in scoring.rows(str(tmp_path))}
     assert ("PPO-zoo, symmetrical game", (-1.0, 5)) in described
+
+
+def test_the_standard_slime_row_counts_every_judged_replication_not_only_the_controls(tmp_path):
+    """The control decides the reading; the claim is answered by the agents at 3·10⁶
+    steps of every replication judged so far: inconclusive at n = 3 (no test can reach
+    p < 0.05) though the control passes, yes or no by the majority from n = 6, and the
+    section-6 thesis follows that answer."""
+    from evorobotpy2.analysis import write_csv
+    from evorobotpy2.report import controls
+
+    def rows():
+        got = {r.claim.claim: r for r in claims.evaluate(str(tmp_path))}
+        return got["PPO quickly learns the standard Slime Volley"], got[
+            "PPO tolerates environmental variation better than OpenAI-ES (PPO learns the "
+            "standard game, OpenAI-ES does not)"
+        ]
+
+    _controls_csv(
+        tmp_path, [("slime", 2, 1, "-2.0"), ("slime", 2, 2, "-4.2"), ("slime", 2, 3, "-2.1")]
+    )
+    es = {("standard game, standard", seed): [-5, -4.5] for seed in range(1, 11)}
+    _games(tmp_path / "protocol2_survival_lives_posteval.csv", es)  # below -4: ES fails
+    _games(tmp_path / "protocol2_survival_lives_initial.csv", es)
+    quickly, thesis = rows()
+    assert quickly.answer.word == "inconclusive"
+    assert quickly.answer.reason == (
+        "reading 2: 2 of 3 at −4 or more by 3·10⁶ steps; n = 3: no test can reach p < 0.05"
+    )
+    assert thesis.answer.word == "inconclusive" and "n = 3" in thesis.answer.reason
+    # seeds 4-10 of the campaign, judged from their agents kept at 3·10⁶ steps
+    later = read_csv(str(tmp_path / controls.QUICKLY_CSV))
+    for seed, mean in zip(range(4, 11), [-1.0, -3.0, -4.5, -2.5, -3.9, -4.9, -0.5], strict=True):
+        later.append({**later[0], "seed": seed, "mean": mean, "passes": int(mean >= -4)})
+    write_csv(str(tmp_path / controls.QUICKLY_CSV), later, controls.FIELDS)
+    quickly, thesis = rows()
+    assert quickly.measurement.text.startswith("at 3·10⁶ steps, 7 of 10 score -4 per game")
+    assert quickly.answer.word == "yes" and thesis.answer.word == "yes"
 
 
 def test_the_scoring_description_keeps_a_finished_reading_2_ppo_replication(tmp_path):

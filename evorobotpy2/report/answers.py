@@ -217,34 +217,40 @@ def by_ppo_reading(family: str, make: Callable[[str], Answering]) -> Answering:
     return answer
 
 
+def _slime_share(data: str, m: Measurement, when: str) -> Answer:
+    """A claim that PPO's Slime Volley agents score −4 per game or more: what most of them
+    do, inconclusive at an n where the share's test cannot reach p < 0.05, whatever the
+    counts (the page's rule for claims about behaviour)."""
+    from . import controls
+
+    counts = m.effect.split(" = ")[0]  # "k of n", from measures.share_text
+    what = f"reading {controls.chosen(data, 'slime')}: {counts} at −4 or more {when}"
+    if underpowered(m):
+        return Answer("inconclusive", f"{what}; n = {m.n}: no test can reach p < 0.05")
+    return Answer("yes" if m.direction else "no", what)
+
+
 def ppo_slime(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
-    """PPO learns the standard Slime Volley quickly: what its control showed, under the
-    reading the claims rows read."""
+    """PPO learns the standard Slime Volley quickly: no when the control of the reading the
+    rows read failed, else what its replications' agents at 3·10⁶ steps do."""
     from . import controls
 
     reading = controls.chosen(data, "slime")
     o = controls.outcome(data, "slime", reading)
-    what = f"reading {reading}: {o.passing} of {o.judged} at −4 or more by 3·10⁶ steps"
-    if o.status == "passes":
-        return Answer("yes", what)
-    if o.status == "fails":
-        return Answer("no", f"its control failed ({what})")
-    return Answer("inconclusive", f"its control is incomplete ({what})")
+    if o.status != "passes" or m.direction is None:
+        what = f"reading {reading}: {o.passing} of {o.judged} at −4 or more by 3·10⁶ steps"
+        if o.status == "fails":
+            return Answer("no", f"its control failed ({what})")
+        return Answer("inconclusive", f"its control is incomplete ({what})")
+    return _slime_share(data, m, "by 3·10⁶ steps")
 
 
 def ppo_slime_effective(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
-    """PPO develops effective agents on the symmetrical game: a claim about what its agents
-    do, answered by how many score −4 per game or more (inconclusive at an n where the test
-    cannot reach p < 0.05, whatever the counts)."""
-    from . import controls
-
+    """PPO develops effective agents on the symmetrical game: what its agents after the
+    whole training do."""
     if m.direction is None:
         return generic(data, m, verdict, adjusted)
-    counts = m.effect.split(" = ")[0]  # "k of n", from measures.share_text
-    what = f"reading {controls.chosen(data, 'slime')}: {counts} at −4 or more after training"
-    if underpowered(m):
-        return Answer("inconclusive", f"{what}; n = {m.n}: no test can reach p < 0.05")
-    return Answer("yes" if m.direction else "no", what)
+    return _slime_share(data, m, "after training")
 
 
 def slime_plays(reading: str, label: str) -> Answering:
@@ -315,9 +321,11 @@ def incentive_synthesis(data: str, m: Measurement, verdict: str, adjusted: float
 
 
 def variation_thesis(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
-    """Section 6's thesis: yes when PPO's Slime control passes and most OpenAI-ES agents
-    stay below −4 on the standard game; no when PPO's control fails; else inconclusive."""
-    from . import controls
+    """Section 6's thesis: yes when PPO learns the standard game (its row's answer: its
+    control passes, and most of its agents reach −4 at an n a test can decide) and most
+    OpenAI-ES agents stay below −4 there; no when PPO's control fails; inconclusive when
+    PPO's row is."""
+    from . import controls, measures
 
     if m.direction is None:
         return Answer("not run", "")
@@ -325,6 +333,13 @@ def variation_thesis(data: str, m: Measurement, verdict: str, adjusted: float | 
     o = controls.outcome(data, "slime", reading)
     if o.status == "fails":
         return Answer("no", f"PPO's standard-game control failed (reading {reading})")
+    ppo = ppo_slime(data, measures.by_ppo_reading("slime", measures.slime_learns)(data), "", None)
+    if m.direction and ppo.word == "no":
+        return Answer("no", f"PPO does not learn the standard game either ({ppo.reason})")
+    if m.direction and ppo.word == "inconclusive":
+        return Answer(
+            "inconclusive", f"OpenAI-ES does not learn the standard game; PPO: {ppo.reason}"
+        )
     if m.direction:
         return Answer(
             "yes", f"PPO (reading {reading}) learns the standard game, OpenAI-ES does not"

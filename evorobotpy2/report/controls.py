@@ -22,6 +22,11 @@ trains), whether it passes, for Slime Volley the first step at which the mean of
 100 training games reached −4 (empty: not by the judging step, or not yet), and the steps
 its training has done.
 
+The claims row "PPO quickly learns the standard Slime Volley" judges by the Slime
+control's rule every replication of the two readings' standard-game conditions that has
+an agent to judge, not only the control's seeds 1-3: ``slime_quickly.csv``
+(:func:`collect_quickly`), rows of the same fields.
+
 A control is *passed* when enough replications pass, *failed* when too few can still pass,
 *incomplete* otherwise. :func:`chosen` applies the choice rule per problem family: reading 2
 if it passes, else reading 1 if it passes, else reading 1 (and the page says that neither
@@ -185,6 +190,30 @@ def collect(find: Callable[[str], str | None], out: str) -> str:
                 row = _replication(control, reading, folder, seed)
                 if row["episodes"] or row["first_at_level"] or _exists(folder, seed):
                     rows.append(row)
+    write_csv(out, rows, FIELDS)
+    return out
+
+
+QUICKLY_CSV = "slime_quickly.csv"
+
+
+def collect_quickly(find: Callable[[str], str | None], out: str) -> str:
+    """``slime_quickly.csv``: every replication of the Slime control's conditions (held or
+    training) judged by its rule, one row each that has an agent to judge."""
+    from ..archive import Archive
+
+    control = next(c for c in CONTROLS if c.name == "slime")
+    rows = []
+    for reading, condition in control.conditions.items():
+        folder = find(condition)
+        if folder is None:
+            continue
+        folder = os.path.abspath(folder)
+        archive = Archive(os.path.dirname(folder))
+        for seed in sorted({*archive.seeds(condition), *archive.unfinished_seeds(condition)}):
+            row = _replication(control, reading, folder, seed)
+            if row["mean"] != "":
+                rows.append(row)
     write_csv(out, rows, FIELDS)
     return out
 

@@ -105,6 +105,7 @@ def collect(
 
     if any(find(c) for control in controls.CONTROLS for c in control.conditions.values()):
         written.append(controls.collect(find, os.path.join(data, controls.CONTROLS_CSV)))
+        written.append(controls.collect_quickly(find, os.path.join(data, controls.QUICKLY_CSV)))
     return written
 
 

@@ -421,10 +421,11 @@ def _slime_share(
 
 
 def slime_learns(ppo: str = "PPO") -> Measure:
-    """PPO (the label ``ppo``) learns the standard game quickly: the share of its control
-    replications (docs/reproduce.md, "PPO reading 2") whose agent at 3·10⁶ steps scores
-    −4 per game or more over 50 games, binomial test against ½, with their scores and the
-    random policy's beside."""
+    """PPO (the label ``ppo``) learns the standard game quickly: the share of its
+    replications (the control's seeds and any later one with an agent kept at 3·10⁶ steps;
+    docs/reproduce.md, "PPO reading 2") whose agent at 3·10⁶ steps scores −4 per game or
+    more over 50 games, binomial test against ½, with their scores and the random
+    policy's beside."""
     from . import controls
 
     reading = next(r for r, label in PPO_LABELS.items() if label == ppo)
@@ -432,8 +433,8 @@ def slime_learns(ppo: str = "PPO") -> Measure:
     def measure(data: str) -> Measurement:
         rows = [
             r
-            for r in read_csv(os.path.join(data, controls.CONTROLS_CSV))
-            if r["control"] == "slime" and int(r["reading"]) == reading and r["mean"] != ""
+            for r in read_csv(os.path.join(data, controls.QUICKLY_CSV))
+            if int(r["reading"]) == reading and r["mean"] != ""
         ]
         if not rows:
             return Measurement("", "share", None)
