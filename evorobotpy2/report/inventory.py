@@ -400,7 +400,7 @@ CLAIMS: list[Claim] = [
         "PPO quickly learns the standard Slime Volley",
         "PPO quickly develops effective agents (figure 5, top)",
         m.by_ppo_reading("slime", m.slime_learns),
-        _c("figure5", "slimevolley_ppo"),
+        _c("ppo-zoo-slime", "slimevolley_ppo_zoo"),  # the chosen reading's, as below
         TEN_M + ", seed 1",
         answer=a.ppo_slime,
     ),
