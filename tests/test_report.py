@@ -197,7 +197,7 @@ def test_claims_are_measured_from_the_data_and_corrected_within_their_family(tmp
     raw = [r.measurement.p for r in family]
     assert [r.adjusted for r in family] == pytest.approx(stats.holm(raw))
     assert len(family) == 3  # walks, fails with, stands (the synthesis has no test)
-    table = claims.table(str(tmp_path), lambda conditions, held: 1.0)
+    table = claims.table(str(tmp_path), lambda conditions, held, done=None: 1.0)
     grid, notes = table.split("\n\nNotes to the table:\n\n")
     assert len(grid.splitlines()) == 2 + len(claims.CLAIMS)
     assert "| not run" in grid and "CPU-hours" in grid
@@ -725,6 +725,12 @@ def test_the_symmetrical_slime_row_reads_the_chosen_readings_agents_after_traini
     )
     training = row()
     assert training.verdict == "training" and training.answer.word == "not run"
+    # its cost: the rest of n = 10, less the steps seed 1 has done
+    conditions = training.claim.conditions
+    whole = page.hours(conditions)
+    left = page.hours(conditions, 0, {("slimevolley_symmetric_ppo_zoo", 1): 3_500_000})
+    assert whole - left == pytest.approx(whole / 10 * 0.35)
+    assert f"about {left:,.0f} CPU-hours more to n = 10" in claims.table(str(tmp_path), page.hours)
     posteval = tmp_path / f"{measures.SLIME_SYMMETRIC}_posteval.csv"
     _games(
         posteval,

@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 from ..analysis import read_csv
 from ..stats import holm
@@ -85,13 +86,33 @@ def _training(data: str, conditions: Sequence[tuple[str, str]]) -> str:
     )
 
 
-def _costed(
-    row: Row, hours: Callable[[Sequence[tuple[str, str]], int], float], data: str
-) -> tuple[str, str]:
+class Hours(Protocol):
+    """:func:`evorobotpy2.report.page.hours`: the CPU-hours of bringing ``conditions`` from
+    ``held`` replications to the figure's, less the steps ``done`` by those under way."""
+
+    def __call__(
+        self,
+        conditions: Sequence[tuple[str, str]],
+        held: int = 0,
+        done: Mapping[tuple[str, int], int] | None = None,
+    ) -> float: ...
+
+
+def _costed(row: Row, hours: Hours, data: str) -> tuple[str, str]:
     """The "measured here" cell and the note under the table (empty: none)."""
     if row.verdict == "training":
         training = _training(data, row.claim.conditions)
-        return "training here", f"{training}; each run resumes from the archive"
+        names = {n for _, n in row.claim.conditions}
+        done = {
+            (r["condition"], int(r["seed"])): int(r["steps"])
+            for r in read_csv(os.path.join(data, "training.csv"))
+            if r["condition"] in names
+        }
+        left = hours(row.claim.conditions, 0, done)
+        return "training here", (
+            f"{training}; each run resumes from the archive; about {left:,.0f} CPU-hours "
+            "more to n = 10"
+        )
     if row.verdict == "not run":
         if row.claim.family == "literature":
             return "a literature claim, not tested here", row.claim.note
@@ -104,7 +125,7 @@ def _costed(
     return row.measurement.text, row.measurement.beside
 
 
-def table(data: str, hours: Callable[[Sequence[tuple[str, str]], int], float]) -> str:
+def table(data: str, hours: Hours) -> str:
     """The claims table, then its notes (what a cell would not hold: other readings,
     secondary measures, commands), each linked from its row; ``hours(conditions, held)``
     estimates the CPU-hours of bringing those conditions to 10 replications from

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 from ..errors import InputError
 from . import claims, draw, scoring, tables
@@ -17,20 +17,28 @@ from .datasets import DATASETS
 STUDY_FIGURES = ("figure1", "figure2", "figure3", "figure4", "figure5", "figure6")
 
 
-def hours(conditions: Sequence[tuple[str, str]], held: int = 0) -> float:
+def hours(
+    conditions: Sequence[tuple[str, str]],
+    held: int = 0,
+    done: Mapping[tuple[str, int], int] | None = None,
+) -> float:
     """CPU-hours on one core to bring each (figure, condition) from ``held`` replications
-    to the figure's (the study's 10; figure 1's 5), from the measured throughputs."""
+    to the figure's (the study's 10; figure 1's 5), from the measured throughputs; ``done``
+    gives the steps already trained by replications under way, (condition, seed) -> steps,
+    which are not counted again."""
     from ..experiments import EXPERIMENTS, Request, plan
     from ..figures import steps_per_second
 
+    done = done or {}
     total = 0.0
     for figure, condition in dict.fromkeys(conditions):
         wanted = EXPERIMENTS[figure].replications
         if held >= wanted:
             continue
         request = Request((figure,), only=(condition,), seeds=tuple(range(held + 1, wanted + 1)))
-        jobs = plan(request, write=False).jobs
-        total += sum(j.budget / 3600.0 / steps_per_second(j.config) for j in jobs)
+        for j in plan(request, write=False).jobs:
+            left = j.budget - min(j.budget, done.get((condition, j.seed), 0))
+            total += left / 3600.0 / steps_per_second(j.config)
     return total
 
 
