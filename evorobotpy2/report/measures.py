@@ -68,6 +68,21 @@ def share_text(s: stats.Share) -> str:
     return f"{s.k} of {s.n} = {s.proportion:.0%} [{s.interval.low:.0%}, {s.interval.high:.0%}]"
 
 
+def share_measurement(text: str, s: stats.Share) -> Measurement:
+    """A behaviour in most replications: the binomial test of share ``s`` against ½, the
+    study's way when more than half do it."""
+    return Measurement(
+        text,
+        "share",
+        s.proportion > 0.5,
+        "binomial vs ½",
+        str(s.n),
+        s.pvalue,
+        effect=share_text(s),
+        smallest_p=s.smallest_p,
+    )
+
+
 def leaning(test: stats.RankSum) -> float:
     """Which way a rank-sum comparison leans: the Hodges-Lehmann shift, or P(superiority)
     - ½ when the shift is 0 (positive: the first sample above; 0: neither way)."""
@@ -142,16 +157,8 @@ def share(
         got = count(data, csv, condition, what, full, moves_at)
         if got is None:
             return Measurement("", "share", None)
-        s = stats.share(*got)
-        return Measurement(
-            f"{name or what}: {got[0]} of {got[1]} ({condition})",
-            "share",
-            s.proportion > 0.5,
-            "binomial vs ½",
-            str(s.n),
-            s.pvalue,
-            effect=share_text(s),
-            smallest_p=s.smallest_p,
+        return share_measurement(
+            f"{name or what}: {got[0]} of {got[1]} ({condition})", stats.share(*got)
         )
 
     return measure
@@ -403,20 +410,13 @@ def _slime_share(
     from . import controls
 
     k = sum(score >= controls.SLIME_LEVEL for score, _ in scores.values())
-    s = stats.share(k, len(scores))
     listed = ", ".join(
         f"{seed}: {number(score)}{remark}" for seed, (score, remark) in scores.items()
     )
-    return Measurement(
+    return share_measurement(
         f"{when}, {k} of {len(scores)} score {controls.SLIME_LEVEL:g} per game or more over "
         f"50 {games} ({ppo}; seed: score {listed}; random policy {RANDOM_SLIME_SCORE})",
-        "share",
-        s.proportion > 0.5,
-        "binomial vs ½",
-        str(s.n),
-        s.pvalue,
-        effect=share_text(s),
-        smallest_p=s.smallest_p,
+        stats.share(k, len(scores)),
     )
 
 
