@@ -127,9 +127,8 @@ def _costed(row: Row, hours: Hours, data: str) -> tuple[str, str]:
 
 def table(data: str, hours: Hours) -> str:
     """The claims table, then its notes (what a cell would not hold: other readings,
-    secondary measures, commands), each linked from its row; ``hours(conditions, held)``
-    estimates the CPU-hours of bringing those conditions to 10 replications from
-    ``held``."""
+    secondary measures, commands), each linked from its row; ``hours`` (:class:`Hours`)
+    estimates the CPU-hours of bringing a row's conditions to 10 replications."""
     from .tables import markdown
 
     out, notes = [], []
