@@ -463,12 +463,13 @@ def slime_effective(ppo: str = "PPO") -> Measure:
     label = f"{ppo}, symmetrical game"
 
     def measure(data: str) -> Measurement:
-        rows = read_csv(os.path.join(data, f"{SLIME_SYMMETRIC}_posteval.csv"))
-        means = per_replication([r for r in rows if r["condition"] == label], "fitness")
-        seeds = sorted({int(r["seed"]) for r in rows if r["condition"] == label})
-        if not seeds:
+        games: dict[int, list[float]] = {}
+        for r in read_csv(os.path.join(data, f"{SLIME_SYMMETRIC}_posteval.csv")):
+            if r["condition"] == label:
+                games.setdefault(int(r["seed"]), []).append(float(r["fitness"]))
+        if not games:
             return Measurement("", "share", None)
-        scores = {seed: (score, "") for seed, score in zip(seeds, means[label], strict=True)}
+        scores = {seed: (float(np.mean(g)), "") for seed, g in sorted(games.items())}
         return _slime_share("at the end of training", ppo, scores, "symmetrical games")
 
     return measure
