@@ -875,6 +875,40 @@ def test_a_walking_claim_is_answered_by_agents_that_travel_and_last(tmp_path):
     ) == answers.Answer("yes", "p = 0.01 after Holm")
 
 
+def test_a_standing_claim_counts_as_the_behaviour_table_does(tmp_path):
+    """An agent that stays in place but falls in one of its episodes "falls", in the
+    claim's answer as in the per-replication table (verdicts.behaviour on the mean
+    length); the answer says how many fallers stood in most episodes."""
+    from evorobotpy2.report import answers, measures
+
+    still = [(0.1, 1000)] * 5
+    once = [(0.1, 1000)] * 4 + [(0.8, 90)]  # stands in 4 of 5, falls once
+    often = [(0.4, 1000)] * 2 + [(0.8, 90)] * 3
+    _episodes(
+        tmp_path,
+        "d.csv",
+        [("ES", 1, still), ("ES", 2, once), ("ES", 3, once), ("ES", 4, often)]
+        + [("ES", 5, [(6.0, 1000)] * 5), ("ES", 6, [(2.0, 200)] * 5)],
+    )
+    table = measures.count(str(tmp_path), "d.csv", "ES", "stands", 1000)
+    enough = Measurement("x", "difference", True, "Fisher", "6 vs 6", 0.5, smallest_p=0.002)
+    got = answers.behaviour("d.csv", "ES", "stands", verb="stand still")(
+        str(tmp_path), enough, "no (direction only)", 0.5
+    )
+    assert table == (1, 6)
+    assert got == answers.Answer(
+        "no",
+        "1 of 6 stand still (median 0.44 m); 1 walk, 1 lunge and fall, "
+        "3 fall (2 of them in fewer than half of their episodes)",
+    )
+    # With a longer walk (BipedalWalkerHardcore's 8.4 units), the 6 m walker is counted
+    # as travelling less, not hidden and not called a walker.
+    found = answers.agents(str(tmp_path), "d.csv", "ES", 1000)
+    assert answers.count_text(found, " m", 8.4) == (
+        "1 travel 1 to 8.4 m and last, 1 lunge and fall, 3 fall, 1 stand"
+    )
+
+
 def test_the_generic_answer_follows_the_test_verdict():
     from evorobotpy2.report.answers import generic
 

@@ -92,11 +92,18 @@ class Agent:
     def walks(self, at: float = STILL_METRES) -> bool:
         return self.distance >= at and 2 * self.lasting >= self.episodes
 
+    # Below ``at`` an agent stands or falls by the behaviour rule of the per-replication
+    # tables (verdicts.behaviour, fixed before the n = 10 runs): it stands only when it
+    # lasts the whole of every episode, so a row's answer and its table count alike.
     def falls(self, at: float = STILL_METRES) -> bool:
-        return self.distance < at and 2 * self.lasting < self.episodes
+        return self.distance < at and self.lasting < self.episodes
 
     def stands(self, at: float = STILL_METRES) -> bool:
-        return self.distance < at and 2 * self.lasting >= self.episodes
+        return self.distance < at and self.lasting == self.episodes
+
+    def falls_seldom(self, at: float = STILL_METRES) -> bool:
+        """Falls, but in fewer than half of its episodes."""
+        return self.falls(at) and 2 * self.lasting >= self.episodes
 
     def lunges(self, at: float = STILL_METRES) -> bool:
         """Travels ``at`` or more, but most of its episodes end early: it falls."""
@@ -121,10 +128,15 @@ def agents(data: str, csv: str, condition: str, full: int) -> list[Agent]:
     ]
 
 
-def count_text(agents_: Sequence[Agent], unit: str) -> str:
-    """What the others do, briefly: "1 falls, 2 stand"."""
+def count_text(agents_: Sequence[Agent], unit: str, walks_at: float = STILL_METRES) -> str:
+    """What the agents do, briefly: "1 lunge and fall, 2 stand". The kinds part every
+    agent once: walkers (``walks_at`` or more, and lasts), shorter travellers that last
+    (when ``walks_at`` is above the 1 m of moving), lungers, fallers, standers."""
+    short = f"travel {STILL_METRES:g} to {walks_at:g}{unit} and last"
     parts = []
     for what, test in (
+        ("walk", lambda a: a.walks(walks_at)),
+        (short, lambda a: a.walks() and not a.walks(walks_at)),
         ("lunge and fall", Agent.lunges),
         ("fall", Agent.falls),
         ("stand", Agent.stands),
@@ -156,7 +168,10 @@ def behaviour(
         median = number(float(np.median([a.distance for a in found])))
         what = verb or claim
         others = [a for a in found if not test(a, walks_at)]
-        rest = count_text(others, unit) if claim == "walks" else ""
+        rest = count_text(others, unit, walks_at) if claim in ("walks", "stands") else ""
+        mostly = sum(a.falls_seldom(walks_at) for a in others)
+        if claim == "stands" and mostly:
+            rest += f" ({mostly} of them in fewer than half of their episodes)"
         reason = f"{k} of {len(found)} {what} (median {median}{unit})" + (
             f"; {rest}" if rest else ""
         )
