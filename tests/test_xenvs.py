@@ -1,6 +1,7 @@
 """xenvs locomotors: conformance with pybullet_envs' recordings, seeding, info, rendering,
 independence of several environments, gymnasium's checker."""
 
+import warnings
 from pathlib import Path
 
 import gymnasium as gym
@@ -46,12 +47,17 @@ def test_every_id_is_registered_with_1000_steps():
 
 @pytest.mark.parametrize("env_id", xenvs.LOCOMOTOR_IDS)
 def test_gymnasium_check_env(env_id):
-    """gymnasium's checker raises on a spec violation (spaces, reset/step signatures, seeding)."""
+    """gymnasium's checker raises on a spec violation (spaces, reset/step signatures,
+    seeding) and warns on a softer one (dtypes, bounds, observations outside the space):
+    neither may happen."""
     env = gym.make(env_id)
     try:
-        check_env(env.unwrapped, skip_render_check=True)
+        with warnings.catch_warnings(record=True) as warned:
+            warnings.simplefilter("always")
+            check_env(env.unwrapped, skip_render_check=True)
     finally:
         env.close()
+    assert [str(w.message) for w in warned] == []
 
 
 def rollout(env, seed, actions):
