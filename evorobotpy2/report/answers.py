@@ -169,9 +169,9 @@ def behaviour(
         what = verb or claim
         others = [a for a in found if not test(a, walks_at)]
         rest = count_text(others, unit, walks_at) if claim in ("walks", "stands") else ""
-        mostly = sum(a.falls_seldom(walks_at) for a in others)
-        if claim == "stands" and mostly:
-            rest += f" ({mostly} of them in fewer than half of their episodes)"
+        seldom = sum(a.falls_seldom(walks_at) for a in others) if claim == "stands" else 0
+        if seldom:
+            rest += f" ({seldom} of them in fewer than half of their episodes)"
         reason = f"{k} of {len(found)} {what} (median {median}{unit})" + (
             f"; {rest}" if rest else ""
         )
