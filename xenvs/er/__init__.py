@@ -3,7 +3,8 @@ gymnasium environment under evorobotpy2's own id, registered by :mod:`xenvs`:
 
 - ``ErDpole`` (:mod:`.dpole`): the double pole on a cart;
 - ``ErDiscrim`` (:mod:`.discrim`): a Khepera telling a cylinder from the walls;
-- ``ErPredprey`` (:mod:`.predprey`) and ``ErStaybehind`` (:mod:`.staybehind`): two marXbots.
+- ``ErPredprey`` (:mod:`.predprey`) and ``ErStaybehind`` (:mod:`.staybehind`): two marXbots,
+  on the arena they share (:mod:`.pair`).
 
 They share the robot world of :mod:`.world` (arena, differential drive, collisions, the
 sampled sensor tables of :mod:`.world`'s ``samples/``) and GSL's ``taus2`` generator

@@ -29,74 +29,16 @@ Versions: the only one, evorobotpy2's (id ``ErPredprey``).
 
 from __future__ import annotations
 
-import gymnasium as gym
-import numpy as np
+from typing import ClassVar
 
-from . import world
 from ._core import PredpreyCore
-
-WORLD = 3000.0
-SPEEDS = (500.0 * 0.80, 500.0)  # the predator is 20% slower
-WHEELS = 0  # each wheel's speed
+from .pair import MarxbotPair
 
 
-class ErPredprey(gym.Env):
+class ErPredprey(MarxbotPair):
     """evorobotpy2's predator and prey (the module docstring is its specification)."""
 
-    metadata = {
-        "render_modes": ["rgb_array"],
-        "render_fps": 10,
-        "picklable": True,
-        "episode_steps_kwarg": "steps",
-        "nrobots": 2,
-    }
-
-    def __init__(
-        self,
-        steps: int = 1000,
-        render_mode: str | None = None,
-        width: int = 400,
-        height: int = 400,
-    ) -> None:
-        if int(steps) < 1:
-            raise ValueError(f"steps must be >= 1 (the time sensor's horizon), got {steps}")
-        self.width, self.height = width, height
-        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (48,), np.float32)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
-        self.render_mode = render_mode
-        robots = [
-            world.Robot(r, world.MARXBOT, max_speed=SPEEDS[r], wheels=WHEELS) for r in range(2)
-        ]
-        self.core = PredpreyCore(
-            WORLD, WORLD, world.walls(WORLD, WORLD), robots, world.tables(world.MARXBOT), int(steps)
-        )
-
-    @property
-    def steps_max(self) -> int:
-        return self.core.steps_max
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        return self.core.reset(seed), {}
-
-    def step(self, action):
-        obs, reward, terminated = self.core.step(action)
-        return obs, reward, terminated, False, {}
-
-    def render(self):
-        from .draw import arena
-
-        wall = world.table("marxbot-wall")
-        core = self.core
-        return arena(
-            WORLD,
-            WORLD,
-            core.get_robots(),
-            core.get_objects(),
-            [core.infrared(r) for r in range(2)],
-            wall.start + wall.ndistances * wall.step,
-            self.width,
-            self.height,
-            gradient=True,
-            camera_sectors=[core.camera(r)[0] for r in range(2)],
-        )
+    core_class: ClassVar[type] = PredpreyCore
+    observation_size: ClassVar[int] = 48
+    speeds: ClassVar[tuple[float, float]] = (500.0 * 0.80, 500.0)  # the predator is 20% slower
+    wheels: ClassVar[int] = 0  # each wheel's speed
