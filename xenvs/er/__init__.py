@@ -6,9 +6,9 @@ gymnasium environment under evorobotpy2's own id, registered by :mod:`xenvs`:
 - ``ErPredprey`` (:mod:`.predprey`) and ``ErStaybehind`` (:mod:`.staybehind`): two marXbots,
   on the arena they share (:mod:`.pair`).
 
-They share the robot world of :mod:`.world` (arena, differential drive, collisions, the
-sampled sensor tables of :mod:`.world`'s ``samples/``) and GSL's ``taus2`` generator
-(:mod:`.taus2`). Each reproduces episodes recorded from evorobotpy2's compiled module
-(``tests/data/er``), where evorobotpy2 is not at fault; each module docstring says where it
-is, and what this project does instead.
+They share the gymnasium face of :mod:`.core_env`, the robot world of :mod:`.world`
+(arena, differential drive, collisions, the sampled sensor tables of :mod:`.world`'s
+``samples/``) and GSL's ``taus2`` generator (:mod:`.taus2`). Each reproduces episodes
+recorded from evorobotpy2's compiled module (``tests/data/er``), where evorobotpy2 is not at
+fault; each module docstring says where it is, and what this project does instead.
 """

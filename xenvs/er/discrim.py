@@ -31,11 +31,12 @@ import numpy as np
 
 from . import world
 from ._core import DiscrimCore
+from .core_env import CoreEnv
 
 WORLD = 400.0
 
 
-class ErDiscrim(gym.Env):
+class ErDiscrim(CoreEnv):
     """evorobotpy2's discrimination task (the module docstring is its specification)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10, "picklable": True}
@@ -52,14 +53,6 @@ class ErDiscrim(gym.Env):
         self.core = DiscrimCore(
             WORLD, WORLD, objects, [world.Robot(0)], world.tables(world.KHEPERA)
         )
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        return self.core.reset(seed), {}
-
-    def step(self, action):
-        obs, reward, terminated = self.core.step(action)
-        return obs, reward, terminated, False, {}
 
     def render(self):
         from .draw import arena

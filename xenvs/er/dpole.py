@@ -29,11 +29,12 @@ import gymnasium as gym
 import numpy as np
 
 from ._core import DpoleCore
+from .core_env import CoreEnv
 
 LENGTH_1, LENGTH_2 = 0.5, 0.25  # the poles' half-lengths (the physics: _core.DpoleCore)
 
 
-class ErDpole(gym.Env):
+class ErDpole(CoreEnv):
     """evorobotpy2's double pole (the module docstring is its specification)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50, "picklable": True}
@@ -48,14 +49,6 @@ class ErDpole(gym.Env):
     @property
     def state(self) -> list[float]:
         return self.core.state
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        return self.core.reset(seed), {}
-
-    def step(self, action):
-        obs, reward, terminated = self.core.step(action)
-        return obs, reward, terminated, False, {}
 
     def render(self):
         from .draw import double_pole

@@ -10,9 +10,7 @@ Invariants:
 - both robots start at (1000, 1500) facing +x and (2000, 1500) facing −x, set by the core;
   ``steps`` is the time sensor's horizon (evorobotpy2's ``maxsteps``, passed in by this
   project), at least 1;
-- ``reset(seed=S)`` seeds the core's generator, ``reset()`` continues it; the episode ends
-  only when the core says so (``terminated``), never by truncation: the caller's
-  ``maxsteps`` is the time limit.
+- seeding and the episode's end are :class:`xenvs.er.core_env.CoreEnv`'s.
 """
 
 from __future__ import annotations
@@ -23,11 +21,12 @@ import gymnasium as gym
 import numpy as np
 
 from . import world
+from .core_env import CoreEnv
 
 WORLD = 3000.0  # the arena's side, mm
 
 
-class MarxbotPair(gym.Env):
+class MarxbotPair(CoreEnv):
     """Two marXbots in a walled arena with a gradient floor (subclasses set the class
     attributes below)."""
 
@@ -69,14 +68,6 @@ class MarxbotPair(gym.Env):
     @property
     def steps_max(self) -> int:
         return self.core.steps_max
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        return self.core.reset(seed), {}
-
-    def step(self, action):
-        obs, reward, terminated = self.core.step(action)
-        return obs, reward, terminated, False, {}
 
     def render(self):
         from .draw import arena
