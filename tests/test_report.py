@@ -704,6 +704,27 @@ def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
     assert "1: not yet (1,200,000 steps done)" in tables.ppo_controls(str(tmp_path))
 
 
+def test_a_ppo_row_names_what_the_other_reading_still_lacks(tmp_path):
+    """A row read under reading 1 says beside it which of reading 2's conditions have no
+    replication yet: reading 2's Walker2D v0 control is there, its v5 condition is not."""
+    from evorobotpy2.analysis import write_csv
+    from evorobotpy2.report import inventory
+
+    _controls_csv(tmp_path, [("locomotion", 1, s, "0.1") for s in (1, 2, 3)])
+    rows = [
+        {"condition": c, "seed": s, "episode": 0, "distance": d}
+        for c, d in (("PPO v0", 0.3), ("PPO v5", 0.0), ("PPO-zoo v0", 16.0))
+        for s in (1, 2, 3)
+    ]
+    write_csv(str(tmp_path / inventory.P34_W), rows, ["condition", "seed", "episode", "distance"])
+    got = measures.by_ppo_reading(
+        "locomotion",
+        lambda ppo: measures.rank_sum(inventory.P34_W, f"{ppo} v0", f"{ppo} v5", "distance"),
+    )(str(tmp_path))
+    assert got.text == "median 0.30 (PPO v0) vs 0.00 (PPO v5)"
+    assert got.beside.endswith("reading 2: no replication yet of PPO-zoo v5")
+
+
 def test_the_symmetrical_slime_row_reads_the_chosen_readings_agents_after_training(tmp_path):
     """PPO on the symmetrical game (docs/reproduce.md, "The symmetrical game's row"):
     training while its condition trains; then the share of finished best agents at −4 or

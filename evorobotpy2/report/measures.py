@@ -41,6 +41,12 @@ def _groups(data: str, csv: str, column: str) -> dict[str, list[float]]:
     return per_replication(rows, column) if rows else {}
 
 
+def missing(kind: str, *conditions: str) -> Measurement:
+    """No measurement: ``conditions`` (page labels) have no replication in the data; the
+    text says which, for the rows that show another reading beside."""
+    return Measurement(f"no replication yet of {' or '.join(conditions)}", kind, None)
+
+
 def by_seed(rows: Sequence[dict], condition: str, value: Callable[[dict], float]) -> dict:
     """seed -> the mean of ``value`` over the condition's episodes of that replication."""
     out: dict[int, list[float]] = {}
@@ -98,7 +104,7 @@ def rank_sum(
     def measure(data: str) -> Measurement:
         groups = _groups(data, csv, column)
         if higher not in groups or lower not in groups:
-            return Measurement("", kind, None)
+            return missing(kind, *(c for c in (higher, lower) if c not in groups))
         a, b = groups[higher], groups[lower]
         test = stats.rank_sum(a, b)
         da, db = describe(a), describe(b)
@@ -156,7 +162,7 @@ def share(
     def measure(data: str) -> Measurement:
         got = count(data, csv, condition, what, full, moves_at)
         if got is None:
-            return Measurement("", "share", None)
+            return missing("share", condition)
         return share_measurement(
             f"{name or what}: {got[0]} of {got[1]} ({condition})", stats.share(*got)
         )
@@ -300,7 +306,7 @@ def by_ppo_reading(family: str, make: Callable[[str], Measure]) -> Measure:
         other = make(PPO_LABELS[3 - reading])(data)
         notes = [f"PPO: {controls.choice_text(data, family)}"]
         if other.direction is None:
-            notes.append(f"reading {3 - reading}: no replication yet")
+            notes.append(f"reading {3 - reading}: {other.text or 'no replication yet'}")
         else:
             p = f", {other.test} p = {p_value(other.p)}" if other.p is not None else ""
             effect = f", {other.effect}" if other.effect else ""
