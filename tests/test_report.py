@@ -706,11 +706,13 @@ def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
 
 def test_a_ppo_row_names_what_the_other_reading_still_lacks(tmp_path):
     """A row read under reading 1 says beside it which of reading 2's conditions have no
-    replication yet: reading 2's Walker2D v0 control is there, its v5 condition is not."""
+    replication yet (reading 2's Walker2D v0 control is there, its v5 condition is not),
+    and, neither reading passing, what the family's pipeline control says."""
     from evorobotpy2.analysis import write_csv
-    from evorobotpy2.report import inventory
+    from evorobotpy2.report import controls, inventory
 
-    _controls_csv(tmp_path, [("locomotion", 1, s, "0.1") for s in (1, 2, 3)])
+    failing = [("locomotion", r, s, "0.1") for r in (1, 2) for s in (1, 2, 3)]
+    _controls_csv(tmp_path, [*failing, ("locomotion pipeline", 0, 1, "")])
     rows = [
         {"condition": c, "seed": s, "episode": 0, "distance": d}
         for c, d in (("PPO v0", 0.3), ("PPO v5", 0.0), ("PPO-zoo v0", 16.0))
@@ -722,7 +724,14 @@ def test_a_ppo_row_names_what_the_other_reading_still_lacks(tmp_path):
         lambda ppo: measures.rank_sum(inventory.P34_W, f"{ppo} v0", f"{ppo} v5", "distance"),
     )(str(tmp_path))
     assert got.text == "median 0.30 (PPO v0) vs 0.00 (PPO v5)"
-    assert got.beside.endswith("reading 2: no replication yet of PPO-zoo v5")
+    assert got.beside == (
+        "PPO: reading 1, though neither reading passes the locomotion control; "
+        "reading 2: no replication yet of PPO-zoo v5"
+    )
+    for mean, says in (("6.0", "passes: the settings fail, not the pipeline"), ("1.0", None)):
+        _controls_csv(tmp_path, [*failing, *(("locomotion pipeline", 0, s, mean) for s in (1, 2))])
+        text = controls.choice_text(str(tmp_path), "locomotion")
+        assert text.endswith(f"(its pipeline's control {says or 'fails too'})")
 
 
 def test_the_symmetrical_slime_row_reads_the_chosen_readings_agents_after_training(tmp_path):

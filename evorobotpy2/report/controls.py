@@ -30,7 +30,8 @@ an agent to judge, not only the control's seeds 1-3: ``slime_quickly.csv``
 A control is *passed* when enough replications pass, *failed* when too few can still pass,
 *incomplete* otherwise. :func:`chosen` applies the choice rule per problem family: reading 2
 if it passes, else reading 1 if it passes, else reading 1 (and the page says that neither
-reproduces the study's PPO).
+reproduces the study's PPO, and what the family's pipeline control, the one whose
+``checks`` names it, says of the pipeline).
 """
 
 from __future__ import annotations
@@ -79,6 +80,7 @@ class Control:
     level: float  # a replication passes at this mean or more
     milestone: str = ""  # judged at a milestone agent (empty: the final one)
     settings: str = ""  # a pipeline's control: whose settings it runs (reading 0)
+    checks: str = ""  # a pipeline's control: the family whose pipeline it tests
 
 
 CONTROLS = (
@@ -113,6 +115,7 @@ CONTROLS = (
         50,
         SLIME_LEVEL,
         settings="slimevolleygym's settings",
+        checks="slime",
     ),
     Control(
         "locomotion pipeline",
@@ -124,6 +127,7 @@ CONTROLS = (
         5,
         WALKS_METRES,
         settings="rl-baselines3-zoo's tuned settings",
+        checks="locomotion",
     ),
 )
 
@@ -287,4 +291,11 @@ def choice_text(data: str, family: str) -> str:
         return f"reading 1 (its {control} control passes; reading 2's {second.status})"
     if second.status == "incomplete":
         return f"reading 1 until reading 2's {control} control is complete"
-    return f"reading 1, though neither reading passes the {control} control"
+    text = f"reading 1, though neither reading passes the {control} control"
+    pipeline = next((c.name for c in CONTROLS if c.checks == family), None)
+    status = outcome(data, pipeline, 0).status if pipeline else "incomplete"
+    if status == "passes":
+        return f"{text} (its pipeline's control passes: the settings fail, not the pipeline)"
+    if status == "fails":
+        return f"{text} (its pipeline's control fails too)"
+    return text
