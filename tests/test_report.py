@@ -728,10 +728,13 @@ def test_a_ppo_row_names_what_the_other_reading_still_lacks(tmp_path):
         "PPO: reading 1, though neither reading passes the locomotion control; "
         "reading 2: no replication yet of PPO-zoo v5"
     )
-    for mean, says in (("6.0", "passes: the settings fail, not the pipeline"), ("1.0", None)):
+    for mean, says in (
+        ("6.0", "passes: the settings fail, not the pipeline"),
+        ("1.0", "fails too"),
+    ):
         _controls_csv(tmp_path, [*failing, *(("locomotion pipeline", 0, s, mean) for s in (1, 2))])
         text = controls.choice_text(str(tmp_path), "locomotion")
-        assert text.endswith(f"(its pipeline's control {says or 'fails too'})")
+        assert text.endswith(f"(its pipeline's control {says})")
 
 
 def test_the_symmetrical_slime_row_reads_the_chosen_readings_agents_after_training(tmp_path):
