@@ -225,9 +225,12 @@ def variation_thesis() -> Measure:
         if not es or not o.judged:
             return Measurement("", "synthesis", None)
         es_k = sum(s >= controls.SLIME_LEVEL for s in es)
+        seeds = o.control.seeds
+        # The control's seeds only (its answer counts every replication judged so far).
         text = (
-            f"PPO (reading {reading}) on the standard game: {o.passing} of {o.judged} at −4 "
-            f"or more by 3·10⁶ steps (control {o.status}); standard OpenAI-ES: {es_k} of "
+            f"PPO (reading {reading})'s control, seeds {seeds[0]}-{seeds[-1]} on the standard "
+            f"game: {o.passing} of {o.judged} at −4 or more by 3·10⁶ steps ({o.status}); "
+            f"standard OpenAI-ES: {es_k} of "
             f"{len(es)} at 10⁷ steps (median {number(float(np.median(es)))})"
         )
         holds = o.status == "passes" and 2 * es_k < len(es)
