@@ -141,6 +141,13 @@ PROTOCOL2_READINGS = ("survival-lives", "game-lives")
 # with this suffix.
 PPO_ZOO = "_ppo_zoo"
 PPO_ZOO_LABEL = "PPO (reading 2)"
+# PPO reading 3 ("PPO reading 3"): reading 2 with the zoo's learning rate, lin_2.5e-4.
+PPO_ZOOLR = "_ppo_zoolr"
+PPO_ZOOLR_LABEL = "PPO (reading 3)"
+# rl-baselines3-zoo's own tuned PPO (the locomotion pipeline's control's settings): not the
+# study's; shown beside the study's PPO by reading 3's choice rule, never as its answer.
+PPO_RLZOO = "_ppo_rlzoo"
+PPO_RLZOO_LABEL = "the zoo's tuned PPO"
 
 
 def _ppo_readings(stem: str) -> tuple[Condition, ...]:
@@ -148,8 +155,26 @@ def _ppo_readings(stem: str) -> tuple[Condition, ...]:
     return (_study(stem + "_ppo", "PPO (reading 1)"), _study(stem + PPO_ZOO, PPO_ZOO_LABEL))
 
 
+def _locomotion_campaign(name: str, suffix: str, title: str) -> Experiment:
+    """One PPO setting (the ini suffix ``suffix``) on Hopper and Walker2D without and with
+    the upright incentive, figures 3-4's PPO cells, to the study's n."""
+    return Experiment(
+        name,
+        title + " on Hopper and Walker2D without and with the upright incentive",
+        {
+            problem: (
+                _study(f"{problem}_v5{suffix}", "without the incentive"),
+                _study(f"{problem}_v0{suffix}", "with the incentive"),
+            )
+            for problem in ("hopper", "walker2d")
+        },
+        column="distance",
+    )
+
+
 def _ppo_experiments() -> list[Experiment]:
-    """Reading 2's controls, then its campaign (docs/reproduce.md, "PPO reading 2")."""
+    """Readings 2 and 3's controls and campaigns, and the tuned PPO's (docs/reproduce.md,
+    "PPO reading 2", "PPO reading 3")."""
     return [
         Experiment(
             "ppo-control-locomotion",
@@ -179,17 +204,23 @@ def _ppo_experiments() -> list[Experiment]:
             column="distance",
             replications=2,
         ),
+        _locomotion_campaign("ppo-zoo-locomotion", PPO_ZOO, "PPO reading 2"),
         Experiment(
-            "ppo-zoo-locomotion",
-            "PPO reading 2 on Hopper and Walker2D without and with the upright incentive",
+            "ppo-control-zoolr",
+            "PPO reading 3's locomotion control (the zoo's learning rate): Walker2D with the "
+            "upright bonus, beside readings 1 and 2",
             {
-                problem: (
-                    _study(f"{problem}_v5{PPO_ZOO}", "without the incentive"),
-                    _study(f"{problem}_v0{PPO_ZOO}", "with the incentive"),
+                "walker2d_v0": (
+                    *_ppo_readings("walker2d_v0"),
+                    _study("walker2d_v0" + PPO_ZOOLR, PPO_ZOOLR_LABEL),
                 )
-                for problem in ("hopper", "walker2d")
             },
             column="distance",
+            replications=3,
+        ),
+        _locomotion_campaign("ppo-zoolr-locomotion", PPO_ZOOLR, "PPO reading 3"),
+        _locomotion_campaign(
+            "ppo-rlzoo-locomotion", PPO_RLZOO, "The zoo's tuned PPO (not the study's settings)"
         ),
         Experiment(
             "ppo-zoo-slime",
