@@ -101,7 +101,7 @@ def test_steps_to_the_level_print_censoring_and_compare_training_steps_with_trai
         )
     ] + [
         {
-            "condition": "PPO v0",
+            "condition": "PPO-1 v0",
             "seed": s,
             "level": 1000.0,
             "steps": st,
@@ -115,7 +115,7 @@ def test_steps_to_the_level_print_censoring_and_compare_training_steps_with_trai
     m = measures.more_steps()(str(tmp_path))
     assert "2,000,001" not in m.text + m.effect + m.beside
     assert "OpenAI-ES reached it in 1 of 3 (median beyond the budget (2,000,000))" in m.text
-    assert "PPO in 2 of 2 (median 370,000)" in m.text
+    assert "PPO-1 in 2 of 2 (median 370,000)" in m.text
     assert "post-evaluations taken out at their most: median beyond the budget" in m.beside
     assert m.effect.startswith("P(superiority) 0.83; shift at least")
 
@@ -283,7 +283,7 @@ def test_the_scoring_description_counts_replications_and_games_not_lost_5_0(tmp_
     # PPO's control while it trains: its best agent so far, from the kept checkpoint
     (tmp_path / "slime_ppo_standard_unfinished.csv").write_text(
         "condition,seed,steps,budget,episodes,mean,training\n"
-        '"PPO, standard game",1,3000000,10000000,50,-4.84,-4.6\n'
+        '"PPO-1, standard game",1,3000000,10000000,50,-4.84,-4.6\n'
     )
     ppo = scoring.rows(str(tmp_path))[-1]
     assert ppo["top"] == (-4.84, 1) and "3,000,000 of 10,000,000 steps" in ppo["reading"]
@@ -592,7 +592,7 @@ def test_steps_to_level_reads_the_first_record_at_the_level_and_censors_at_the_b
     assert got == [
         ("OpenAI-ES v0", "1", 5000.0, "1"),
         ("OpenAI-ES v0", "2", 2_000_000.0, "0"),
-        ("PPO v0", "1", 10000.0, "1"),
+        ("PPO-1 v0", "1", 10000.0, "1"),
     ]
 
 
@@ -675,6 +675,7 @@ def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
     assert status == {
         ("locomotion", 1): "fails",
         ("locomotion", 2): "incomplete",  # 1 of 2 judged pass: seed 3 decides
+        ("locomotion", 3): "incomplete",  # none judged yet
         ("slime", 1): "incomplete",
         ("slime", 2): "passes",
         ("pipeline", 0): "fails",
@@ -682,7 +683,8 @@ def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
     }
     assert controls.chosen(str(tmp_path), "locomotion") == 1
     assert controls.chosen(str(tmp_path), "slime") == 2
-    assert "until reading 2's locomotion control is complete" in controls.choice_text(
+    # reading 3 comes first in the locomotors' order (its rule), and is not judged yet
+    assert "until reading 3's locomotion control is complete" in controls.choice_text(
         str(tmp_path), "locomotion"
     )
     table = tables.ppo_controls(str(tmp_path))
@@ -711,11 +713,18 @@ def test_a_ppo_row_names_what_the_other_reading_still_lacks(tmp_path):
     from evorobotpy2.analysis import write_csv
     from evorobotpy2.report import controls, inventory
 
-    failing = [("locomotion", r, s, "0.1") for r in (1, 2) for s in (1, 2, 3)]
+    failing = [("locomotion", r, s, "0.1") for r in (1, 2, 3) for s in (1, 2, 3)]
     _controls_csv(tmp_path, [*failing, ("locomotion pipeline", 0, 1, "")])
     rows = [
         {"condition": c, "seed": s, "episode": 0, "distance": d}
-        for c, d in (("PPO v0", 0.3), ("PPO v5", 0.0), ("PPO-zoo v0", 16.0))
+        for c, d in (
+            ("PPO-1 v0", 0.3),
+            ("PPO-1 v5", 0.0),
+            ("PPO-2 v0", 16.0),
+            ("PPO-3 v0", 0.2),
+            ("PPO-3 v5", 0.1),
+            ("tuned PPO v0", 24.0),
+        )
         for s in (1, 2, 3)
     ]
     write_csv(str(tmp_path / inventory.P34_W), rows, ["condition", "seed", "episode", "distance"])
@@ -723,10 +732,15 @@ def test_a_ppo_row_names_what_the_other_reading_still_lacks(tmp_path):
         "locomotion",
         lambda ppo: measures.rank_sum(inventory.P34_W, f"{ppo} v0", f"{ppo} v5", "distance"),
     )(str(tmp_path))
-    assert got.text == "median 0.30 (PPO v0) vs 0.00 (PPO v5)"
-    assert got.beside == (
-        "PPO: reading 1, though neither reading passes the locomotion control; "
-        "reading 2: no replication yet of PPO-zoo v5"
+    assert got.text == "median 0.30 (PPO-1 v0) vs 0.00 (PPO-1 v5)"
+    assert got.beside.startswith(
+        "PPO: reading 1, though none of the 3 readings passes the locomotion control; "
+        "reading 2: no replication yet of PPO-2 v5; reading 3: median 0.20 (PPO-3 v0) vs "
+        "0.10 (PPO-3 v5)"
+    )
+    # no reading passing, the zoo's tuned PPO is shown beside, never as the answer
+    assert got.beside.endswith(
+        "the zoo's tuned PPO, not the study's settings: no replication yet of tuned PPO v5"
     )
     for mean, says in (
         ("6.0", "passes: the settings fail, not the pipeline"),
@@ -735,6 +749,53 @@ def test_a_ppo_row_names_what_the_other_reading_still_lacks(tmp_path):
         _controls_csv(tmp_path, [*failing, *(("locomotion pipeline", 0, s, mean) for s in (1, 2))])
         text = controls.choice_text(str(tmp_path), "locomotion")
         assert text.endswith(f"(its pipeline's control {says})")
+
+
+def test_reading_3_is_the_locomotors_ppo_when_its_control_passes(tmp_path):
+    """Reading 3's choice rule (docs/reproduce.md, "PPO reading 3"): it reads the locomotor
+    rows when its control passes, whatever readings 1 and 2 did, and then the tuned PPO is
+    not shown beside; the Slime Volley family's order is reading 2's rule, unchanged."""
+    from evorobotpy2.report import controls
+
+    failing = [("locomotion", r, s, "0.1") for r in (1, 2) for s in (1, 2, 3)]
+    walking = [
+        ("locomotion", 3, 1, "12.0"),
+        ("locomotion", 3, 2, "0.4"),
+        ("locomotion", 3, 3, "8.0"),
+    ]
+    _controls_csv(tmp_path, [*failing, *walking, ("slime", 2, 1, "-5"), ("slime", 2, 2, "-5")])
+    data = str(tmp_path)
+    assert controls.outcome(data, "locomotion", 3).status == "passes"
+    assert controls.chosen(data, "locomotion") == 3
+    assert controls.choice_text(data, "locomotion") == (
+        "reading 3 (its locomotion control passes: 2 of 3)"
+    )
+    assert controls.tuned_beside(data, "locomotion") == ""
+    assert controls.chosen(data, "slime") == 1
+    assert controls.readings("slime") == (1, 2)
+
+
+def test_a_collapse_is_judged_by_reading_3s_threshold():
+    """A curve that peaked at 250 or more and later fell below a quarter of its peak
+    collapsed (recovered when it ends at half its peak again); a curve that never got to
+    250, or never fell that far, did not."""
+    import numpy as np
+
+    from evorobotpy2.report import controls
+    from evorobotpy2.results import STAT_COLUMNS
+
+    def stat(curve):
+        rows = np.zeros((len(curve), len(STAT_COLUMNS)))
+        rows[:, 0] = 20000 * np.arange(1, len(curve) + 1)
+        rows[:, STAT_COLUMNS.index("avgfit")] = curve
+        return rows
+
+    assert controls.collapse(stat([20, 300, 600, 140, 30, 40])) == (
+        "peak 600 at 60,000, below a quarter at 80,000, not recovered"
+    )
+    assert controls.collapse(stat([20, 800, 100, 500])).endswith("recovered")
+    assert controls.collapse(stat([20, 240, 10])) == ""  # never learned by the threshold
+    assert controls.collapse(stat([20, 600, 160, 600])) == ""  # never below a quarter
 
 
 def test_the_symmetrical_slime_row_reads_the_chosen_readings_agents_after_training(tmp_path):
@@ -767,7 +828,7 @@ def test_the_symmetrical_slime_row_reads_the_chosen_readings_agents_after_traini
     posteval = tmp_path / f"{measures.SLIME_SYMMETRIC}_posteval.csv"
     _games(
         posteval,
-        {("PPO-zoo, symmetrical game", 1): [-3, -4, -2], ("PPO, symmetrical game", 1): [-5] * 3},
+        {("PPO-2, symmetrical game", 1): [-3, -4, -2], ("PPO-1, symmetrical game", 1): [-5] * 3},
     )
     one = row()
     assert one.measurement.text.startswith("at the end of training, 1 of 1 score -4 per game")
@@ -782,14 +843,14 @@ def test_the_symmetrical_slime_row_reads_the_chosen_readings_agents_after_traini
     # six replications, two of them at the random level: the majority decides the answer,
     # the binomial test (p = 0.69) the test verdict
     scores = [-3.0, -2.0, -4.0, -4.9, -1.0, -4.8]
-    _games(posteval, {("PPO-zoo, symmetrical game", k + 1): [x] * 3 for k, x in enumerate(scores)})
+    _games(posteval, {("PPO-2, symmetrical game", k + 1): [x] * 3 for k, x in enumerate(scores)})
     six = row()
     assert six.answer == answers.Answer("yes", "reading 2: 4 of 6 at −4 or more after training")
     assert six.measurement.p == pytest.approx(scipy_stats.binomtest(4, 6).pvalue)
     assert six.verdict == "no (direction only)"
     # the scoring description shows every PPO replication, the symmetrical game's too
     described = {(r["condition"], r["top"]) for r in scoring.rows(str(tmp_path))}
-    assert ("PPO-zoo, symmetrical game", (-1.0, 5)) in described
+    assert ("PPO-2, symmetrical game", (-1.0, 5)) in described
 
 
 def test_the_standard_slime_row_counts_every_judged_replication_not_only_the_controls(tmp_path):
@@ -830,17 +891,17 @@ def test_the_standard_slime_row_counts_every_judged_replication_not_only_the_con
 
 
 def test_the_scoring_description_keeps_a_finished_reading_2_ppo_replication(tmp_path):
-    """A PPO-zoo replication of the standard game that finishes leaves the unfinished
+    """A PPO-2 replication of the standard game that finishes leaves the unfinished
     table: the description must then show it from the finished rows (it showed only
     reading 1's label)."""
     from evorobotpy2.report import scoring
 
     _games(
         tmp_path / "slime_ppo_standard_posteval.csv",
-        {("PPO, standard game", 1): [-5, -4], ("PPO-zoo, standard game", 1): [-1, -2]},
+        {("PPO-1, standard game", 1): [-5, -4], ("PPO-2, standard game", 1): [-1, -2]},
     )
     got = {r["condition"]: r["top"] for r in scoring.rows(str(tmp_path))}
-    assert got == {"PPO, standard game": (-4.5, 1), "PPO-zoo, standard game": (-1.5, 1)}
+    assert got == {"PPO-1, standard game": (-4.5, 1), "PPO-2, standard game": (-1.5, 1)}
 
 
 def test_the_first_step_at_the_level_reads_the_training_mean_up_to_the_judging_step():

@@ -1,10 +1,12 @@
 """PPO's positive controls and the choice of PPO reading they make (docs/reproduce.md, "PPO
-reading 2", fixed before the runs): the rules are here as code, so that the page's choice
-is the protocol's.
+reading 2" and "PPO reading 3", each fixed before its runs): the rules are here as code, so
+that the page's choice is the protocol's.
 
-- **Locomotion**: PPO on Walker2D with the upright bonus, seeds 1-3 of each reading; a
-  replication passes when its best agent travels :data:`WALKS_METRES` or more on average
-  over its 5 post-evaluation episodes; a reading passes with 2 of 3.
+- **Locomotion**: PPO on Walker2D with the upright bonus, seeds 1-3 of each reading (1, 2
+  and 3); a replication passes when its best agent travels :data:`WALKS_METRES` or more on
+  average over its 5 post-evaluation episodes; a reading passes with 2 of 3. Each
+  replication's training curve is also judged for a collapse (:func:`collapse`, reading
+  3's threshold), which decides nothing.
 - **Slime Volley**: PPO on the standard game, seeds 1-3 of each reading, judged at 3·10⁶
   steps: the best agent kept at that step (``[ALGO] milestones = 3``: ``bestgS{seed}_at3M``)
   over 50 standard games; a replication passes at :data:`SLIME_LEVEL` (−4) per game or
@@ -28,10 +30,11 @@ an agent to judge, not only the control's seeds 1-3: ``slime_quickly.csv``
 (:func:`collect_quickly`), rows of the same fields.
 
 A control is *passed* when enough replications pass, *failed* when too few can still pass,
-*incomplete* otherwise. :func:`chosen` applies the choice rule per problem family: reading 2
-if it passes, else reading 1 if it passes, else reading 1 (and the page says that neither
-reproduces the study's PPO, and what the family's pipeline control, the one whose
-``checks`` names it, says of the pipeline).
+*incomplete* otherwise. :func:`chosen` applies the choice rule per problem family: the
+first reading of the family's :data:`PREFERRED` order that passes (locomotion: 3, then 2;
+Slime Volley: 2), else reading 1 (and the page says that no reading reproduces the study's
+PPO, and what the family's pipeline control, the one whose ``checks`` names it, says of the
+pipeline; for the locomotors it then shows the zoo's tuned PPO beside, :data:`BESIDE`).
 """
 
 from __future__ import annotations
@@ -58,14 +61,30 @@ FIELDS = (
     "passes",
     "first_at_level",
     "steps",
+    "collapse",
 )
 
 WALKS_METRES = 5.0
 SLIME_LEVEL = -4.0
 JUDGED_AT = 3_000_000
 MILESTONE = "at3M"
-# The labels of the two readings on the page.
-READING_LABELS = {1: "reading 1 (one environment)", 2: "reading 2 (the zoo's environments)"}
+# The labels of the readings on the page.
+READING_LABELS = {
+    1: "reading 1 (one environment)",
+    2: "reading 2 (the zoo's environments)",
+    3: "reading 3 (the zoo's learning rate)",
+}
+# The choice rule's order per family: the first of these readings whose control passes is
+# the family's PPO, else reading 1 (reading 3's rule, fixed before its runs, puts it first).
+PREFERRED = {"locomotion": (3, 2), "slime": (2,)}
+# What a family's rows show beside when no reading passes its control (never as the
+# answer): the locomotors, the zoo's tuned PPO (docs/reproduce.md, "PPO reading 3").
+BESIDE = {"locomotion": "the zoo's tuned PPO, not the study's settings"}
+# Reading 3's collapse threshold: a curve that peaked at COLLAPSE_PEAK or more and later
+# fell below the peak times COLLAPSE_BELOW collapsed; back at RECOVERED times it, recovered.
+COLLAPSE_PEAK = 250.0
+COLLAPSE_BELOW = 0.25
+RECOVERED = 0.5
 
 
 @dataclass(frozen=True)
@@ -87,7 +106,7 @@ CONTROLS = (
     Control(
         "locomotion",
         "locomotion",
-        {1: "walker2d_v0_ppo", 2: "walker2d_v0_ppo_zoo"},
+        {1: "walker2d_v0_ppo", 2: "walker2d_v0_ppo_zoo", 3: "walker2d_v0_ppo_zoolr"},
         (1, 2, 3),
         2,
         "distance",
@@ -130,6 +149,23 @@ CONTROLS = (
         checks="locomotion",
     ),
 )
+
+
+def collapse(stat: np.ndarray) -> str:
+    """Reading 3's collapse judgement of a training curve (``statS`` rows; the mean return
+    of the last 100 training episodes, ``avgfit``): "" when it did not collapse, else the
+    peak, its step, the first step below a quarter of it, and whether it recovered."""
+    if not len(stat):
+        return ""
+    steps, curve = stat[:, 0], stat[:, STAT_COLUMNS.index("avgfit")]
+    top = int(np.argmax(curve))
+    peak = float(curve[top])
+    below = np.nonzero(curve[top + 1 :] < COLLAPSE_BELOW * peak)[0]
+    if peak < COLLAPSE_PEAK or not len(below):
+        return ""
+    fell = float(steps[top + 1 + below[0]])
+    end = "recovered" if curve[-1] >= RECOVERED * peak else "not recovered"
+    return f"peak {peak:.0f} at {steps[top]:,.0f}, below a quarter at {fell:,.0f}, {end}"
 
 
 def _first_at_level(stat: np.ndarray, level: float, until: int) -> float | None:
@@ -177,6 +213,7 @@ def _replication(control: Control, reading: int, folder: str, seed: int) -> dict
         passes=int(mean >= control.level) if mean is not None else "",
         first_at_level=repr(first) if first is not None else "",
         steps=int(stat[-1, 0]) if stat is not None and len(stat) else 0,
+        collapse=collapse(stat) if stat is not None and control.column == "distance" else "",
     )
     return row
 
@@ -276,22 +313,39 @@ def outcome(data: str, control: str, reading: int) -> Outcome:
 def chosen(data: str, family: str) -> int:
     """The PPO reading of ``family``'s claims rows (the choice rule)."""
     control = next(c.name for c in CONTROLS if c.family == family)
-    if outcome(data, control, 2).status == "passes":
-        return 2
+    for reading in PREFERRED[family]:
+        if outcome(data, control, reading).status == "passes":
+            return reading
     return 1
+
+
+def readings(family: str) -> tuple[int, ...]:
+    """The PPO readings that ``family``'s control compares."""
+    return tuple(next(c for c in CONTROLS if c.family == family).conditions)
+
+
+def tuned_beside(data: str, family: str) -> str:
+    """What ``family``'s rows show beside the study's PPO when no reading passes its control
+    (:data:`BESIDE`), "" otherwise."""
+    control = next(c.name for c in CONTROLS if c.family == family)
+    passes = any(outcome(data, control, r).status == "passes" for r in readings(family))
+    incomplete = any(outcome(data, control, r).status == "incomplete" for r in PREFERRED[family])
+    return "" if passes or incomplete else BESIDE.get(family, "")
 
 
 def choice_text(data: str, family: str) -> str:
     """Why ``family`` reads the reading it reads, in a clause."""
     control = next(c.name for c in CONTROLS if c.family == family)
-    first, second = outcome(data, control, 1), outcome(data, control, 2)
-    if second.status == "passes":
-        return f"reading 2 (its {control} control passes: {second.passing} of {second.judged})"
-    if first.status == "passes":
-        return f"reading 1 (its {control} control passes; reading 2's {second.status})"
-    if second.status == "incomplete":
-        return f"reading 1 until reading 2's {control} control is complete"
-    text = f"reading 1, though neither reading passes the {control} control"
+    reading = chosen(data, family)
+    o = outcome(data, control, reading)
+    if o.status == "passes":
+        return f"reading {reading} (its {control} control passes: {o.passing} of {o.judged})"
+    pending = [r for r in PREFERRED[family] if outcome(data, control, r).status == "incomplete"]
+    if pending:
+        return f"reading 1 until reading {pending[0]}'s {control} control is complete"
+    shown = readings(family)
+    which = "neither reading" if len(shown) == 2 else f"none of the {len(shown)} readings"
+    text = f"reading 1, though {which} passes the {control} control"
     pipeline = next((c.name for c in CONTROLS if c.checks == family), None)
     status = outcome(data, pipeline, 0).status if pipeline else "incomplete"
     if status == "passes":

@@ -65,10 +65,14 @@ def _datasets() -> dict[str, Dataset]:
             _pairs(
                 ("OpenAI-ES v5", "hopper_v5"),
                 ("OpenAI-ES v0", "hopper_v0"),
-                ("PPO v5", "hopper_v5_ppo"),
-                ("PPO v0", "hopper_v0_ppo"),
-                ("PPO-zoo v5", "hopper_v5_ppo_zoo"),
-                ("PPO-zoo v0", "hopper_v0_ppo_zoo"),
+                ("PPO-1 v5", "hopper_v5_ppo"),
+                ("PPO-1 v0", "hopper_v0_ppo"),
+                ("PPO-2 v5", "hopper_v5_ppo_zoo"),
+                ("PPO-2 v0", "hopper_v0_ppo_zoo"),
+                ("PPO-3 v5", "hopper_v5_ppo_zoolr"),
+                ("PPO-3 v0", "hopper_v0_ppo_zoolr"),
+                ("tuned PPO v5", "hopper_v5_ppo_rlzoo"),
+                ("tuned PPO v0", "hopper_v0_ppo_rlzoo"),
             ),
             column="distance",
             unit=" m",
@@ -78,10 +82,14 @@ def _datasets() -> dict[str, Dataset]:
             _pairs(
                 ("OpenAI-ES v5", "walker2d_v5"),
                 ("OpenAI-ES v0", "walker2d_v0"),
-                ("PPO v5", "walker2d_v5_ppo"),
-                ("PPO v0", "walker2d_v0_ppo"),
-                ("PPO-zoo v5", "walker2d_v5_ppo_zoo"),
-                ("PPO-zoo v0", "walker2d_v0_ppo_zoo"),
+                ("PPO-1 v5", "walker2d_v5_ppo"),
+                ("PPO-1 v0", "walker2d_v0_ppo"),
+                ("PPO-2 v5", "walker2d_v5_ppo_zoo"),
+                ("PPO-2 v0", "walker2d_v0_ppo_zoo"),
+                ("PPO-3 v5", "walker2d_v5_ppo_zoolr"),
+                ("PPO-3 v0", "walker2d_v0_ppo_zoolr"),
+                ("tuned PPO v5", "walker2d_v5_ppo_rlzoo"),
+                ("tuned PPO v0", "walker2d_v0_ppo_rlzoo"),
             ),
             column="distance",
             unit=" m",
@@ -112,12 +120,13 @@ def _datasets() -> dict[str, Dataset]:
             ),
         ),
         # Figure 5's control: PPO on the standard game (the package's), 50 standard games,
-        # under both PPO readings, beside the pipeline's control (slimevolleygym's PPO).
+        # under PPO readings 1 and 2 (PPO-1, PPO-2), beside the pipeline's control
+        # (slimevolleygym's PPO).
         "slime_ppo_standard": Dataset(
             50,
             _pairs(
-                ("PPO, standard game", "slimevolley_ppo"),
-                ("PPO-zoo, standard game", "slimevolley_ppo_zoo"),
+                ("PPO-1, standard game", "slimevolley_ppo"),
+                ("PPO-2, standard game", "slimevolley_ppo_zoo"),
                 ("slimevolleygym's PPO, standard game", "slimevolley_ppo_slimevolleygym"),
             ),
             curves=SLIME_CURVES,
@@ -126,8 +135,8 @@ def _datasets() -> dict[str, Dataset]:
         "slime_ppo_symmetric": Dataset(
             50,
             _pairs(
-                ("PPO, symmetrical game", "slimevolley_symmetric_ppo"),
-                ("PPO-zoo, symmetrical game", "slimevolley_symmetric_ppo_zoo"),
+                ("PPO-1, symmetrical game", "slimevolley_symmetric_ppo"),
+                ("PPO-2, symmetrical game", "slimevolley_symmetric_ppo_zoo"),
             ),
             curves=SLIME_CURVES,
         ),

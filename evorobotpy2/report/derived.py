@@ -75,8 +75,10 @@ STEPS_TO_LEVEL = "steps_to_level.csv"
 STEPS_FIELDS = ("condition", "seed", "level", "steps", "reached", "budget", "post_steps_max")
 LEVEL_CONDITIONS = (
     ("OpenAI-ES v0", "hopper_v0"),
-    ("PPO v0", "hopper_v0_ppo"),
-    ("PPO-zoo v0", "hopper_v0_ppo_zoo"),
+    ("PPO-1 v0", "hopper_v0_ppo"),
+    ("PPO-2 v0", "hopper_v0_ppo_zoo"),
+    ("PPO-3 v0", "hopper_v0_ppo_zoolr"),
+    ("tuned PPO v0", "hopper_v0_ppo_rlzoo"),
 )
 
 SAME_AGENTS = "same_agents.csv"

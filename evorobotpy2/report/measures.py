@@ -290,27 +290,36 @@ def robust(robot: str) -> Measure:
     return measure
 
 
-# The PPO readings' labels in the page's datasets (docs/reproduce.md, "PPO reading 2").
-PPO_LABELS = {1: "PPO", 2: "PPO-zoo"}
+# The PPO readings' names in the page's datasets (docs/reproduce.md, "PPO reading 2", "PPO
+# reading 3"), and the zoo's tuned PPO's, which is no reading of the study.
+PPO_LABELS = {1: "PPO-1", 2: "PPO-2", 3: "PPO-3"}
+TUNED_LABEL = "tuned PPO"
 
 
 def by_ppo_reading(family: str, make: Callable[[str], Measure]) -> Measure:
     """``make(label)``'s measurement under ``family``'s PPO reading, the one its control
     chooses (:func:`~evorobotpy2.report.controls.chosen`), which decides the verdict; the
-    other reading's beside it, with the reason for the choice."""
+    other readings' beside it, with the reason for the choice, and the zoo's tuned PPO's
+    when no reading passes (:func:`~evorobotpy2.report.controls.tuned_beside`)."""
     from . import controls
+
+    def beside(name: str, other: Measurement) -> str:
+        if other.direction is None:
+            return f"{name}: {other.text or 'no replication yet'}"
+        p = f", {other.test} p = {p_value(other.p)}" if other.p is not None else ""
+        effect = f", {other.effect}" if other.effect else ""
+        return f"{name}: {other.text}{p}{effect}"
 
     def measure(data: str) -> Measurement:
         reading = controls.chosen(data, family)
         main = make(PPO_LABELS[reading])(data)
-        other = make(PPO_LABELS[3 - reading])(data)
         notes = [f"PPO: {controls.choice_text(data, family)}"]
-        if other.direction is None:
-            notes.append(f"reading {3 - reading}: {other.text or 'no replication yet'}")
-        else:
-            p = f", {other.test} p = {p_value(other.p)}" if other.p is not None else ""
-            effect = f", {other.effect}" if other.effect else ""
-            notes.append(f"reading {3 - reading}: {other.text}{p}{effect}")
+        for r in controls.readings(family):
+            if r != reading:
+                notes.append(beside(f"reading {r}", make(PPO_LABELS[r])(data)))
+        tuned = controls.tuned_beside(data, family)
+        if tuned:
+            notes.append(beside(tuned, make(TUNED_LABEL)(data)))
         return dataclasses.replace(main, beside="; ".join(filter(None, (main.beside, *notes))))
 
     return measure
@@ -328,7 +337,7 @@ def _censored_median(rows: Sequence[dict], steps: Callable[[dict], float]) -> st
     return f"{float(np.mean(middle)):,.0f}"
 
 
-def more_steps(ppo: str = "PPO") -> Measure:
+def more_steps(ppo: str = "PPO-1") -> Measure:
     """OpenAI-ES needs more environment steps than PPO (the datasets' label ``ppo``) to
     reach :data:`derived.LEVEL` on Hopper v0: rank-sum on the steps, a replication that
     never reaches it ranked above every one that does (censored at the budget); effect:
@@ -387,12 +396,18 @@ def more_steps(ppo: str = "PPO") -> Measure:
     return measure
 
 
+# bench_costs.py's rows are named by algorithm; its PPO is reading 1's setting.
+COST_ROWS = {PPO_LABELS[1]: "PPO"}
+
+
 def cost(csv: str, cheaper: str, dearer: Sequence[str]) -> Measure:
-    """Seconds per million steps from bench_costs (a CSV: algorithm, seconds)."""
+    """Seconds per million steps from bench_costs (a CSV: algorithm, seconds; a page name
+    of :data:`COST_ROWS` reads its row)."""
 
     def measure(data: str) -> Measurement:
+        named = {v: k for k, v in COST_ROWS.items()}
         rows = {
-            r["algorithm"]: float(r["seconds_per_million_steps"])
+            named.get(r["algorithm"], r["algorithm"]): float(r["seconds_per_million_steps"])
             for r in read_csv(os.path.join(data, csv))
         }
         if cheaper not in rows or not all(d in rows for d in dearer):
@@ -426,7 +441,7 @@ def _slime_share(
     )
 
 
-def slime_learns(ppo: str = "PPO") -> Measure:
+def slime_learns(ppo: str = "PPO-1") -> Measure:
     """PPO (the label ``ppo``) learns the standard game quickly: the share of its
     replications (the control's seeds and any later one with an agent kept at 3·10⁶ steps;
     docs/reproduce.md, "PPO reading 2") whose agent at 3·10⁶ steps scores −4 per game or
@@ -461,7 +476,7 @@ def slime_learns(ppo: str = "PPO") -> Measure:
 SLIME_SYMMETRIC = "slime_ppo_symmetric"
 
 
-def slime_effective(ppo: str = "PPO") -> Measure:
+def slime_effective(ppo: str = "PPO-1") -> Measure:
     """PPO (the label ``ppo``) develops effective agents on the symmetrical game
     (docs/reproduce.md, "The symmetrical game's row"): the share of its finished
     replications whose best agent, after the whole training, scores −4 per game or more

@@ -491,16 +491,17 @@ def ppo_controls(data: str) -> str:
     out = []
     for o in controls.outcomes(data):
         c = o.control
-        names = {1: "reading 1", 2: "reading 2", 0: c.settings}
+        names = {r: f"reading {r}" for r in c.conditions if r} | {0: c.settings}
         mine = [r for r in rows if r["control"] == c.name and int(r["reading"]) == o.reading]
         if not mine:
             out.append(
                 [c.name, names[o.reading], c.conditions[o.reading], "(none yet)", "", o.text]
             )
             continue
-        first = ""
         if c.column == "fitness":
             first = "; ".join(f"{r['seed']}: {_first_at_level(r)}" for r in mine)
+        else:  # the locomotors: reading 3's collapse judgement of each training curve
+            first = "; ".join(f"{r['seed']}: {r.get('collapse') or 'no'}" for r in mine)
         out.append(
             [
                 c.name,
@@ -516,7 +517,7 @@ def ppo_controls(data: str) -> str:
         "PPO",
         "condition",
         "per replication (seed: value, ✓ passes)",
-        "training games first at −4 (steps)",
+        "training games first at −4 (steps); locomotion: collapsed?",
         "outcome",
     ]
     return markdown(header, out)
