@@ -55,10 +55,17 @@ def require_folder(path: str) -> None:
 
 
 def ini_in_folder(folder: str, what: str | None = None) -> str:
-    """The one ini in ``folder`` (es.py leaves a copy of its ini beside the runs); ``what``
-    names what asked (an agent file) in the error when there is none, or several."""
+    """The ini of the runs in ``folder``: its resolved ini (``NAME.resolved.ini``, what an
+    es.py --set run ran) when it has one, else its one ini (es.py leaves a copy of its ini
+    beside the runs); ``what`` names what asked (an agent file) in the error when there is
+    none, or several."""
+    from .checkpoint import RESOLVED
+
     require_folder(folder or ".")
     inis = sorted(glob.glob(os.path.join(folder, "*.ini")))
+    resolved = [p for p in inis if p.endswith(RESOLVED)]
+    if len(resolved) == 1:
+        return resolved[0]
     if len(inis) == 1:
         return inis[0]
     who = what or folder

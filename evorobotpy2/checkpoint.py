@@ -41,35 +41,102 @@ def settings(config: Any) -> dict[str, dict[str, Any]]:
     }
 
 
-def folder_ini(config: Any, folder: str) -> str:
+# The resolved ini of a run whose settings differ from its ini file (es.py --set): kept in
+# the run folder under a name of its own, so that the user's file is never written.
+RESOLVED = ".resolved.ini"
+# Files that say a folder holds runs (an ini alone is not a run).
+RUN_FILES = ("statS*.npy", "S*.fit", "checkpointS*", "bestgS*", "S*G*.npy")
+
+
+def resolved_name(source: str) -> str:
+    """The resolved ini's file name for the ini file ``source``."""
+    name = os.path.basename(source)
+    stem = name[: -len(".ini")] if name.endswith(".ini") else name
+    return stem + RESOLVED
+
+
+def holds_runs(folder: str) -> bool:
+    import glob
+
+    return any(glob.glob(os.path.join(folder, pattern)) for pattern in RUN_FILES)
+
+
+def setting_differences(mine: Any, theirs: Any, here: str, there: str) -> list[str]:
+    """The settings of ``mine`` and ``theirs`` (two configs) that differ, each as
+    "[SECTION] key: VALUE in HERE, VALUE in THERE"."""
+    a, b = settings(mine), settings(theirs)
+    out = []
+    for section in sorted(set(a) | set(b)):
+        x, y = a.get(section, {}), b.get(section, {})
+        for key in sorted(set(x) | set(y)):
+            if x.get(key) != y.get(key):
+                out.append(f"[{section}] {key}: {x.get(key)!r} in {here}, {y.get(key)!r} in {there}")
+    return out
+
+
+def _same_file(a: str, b: str) -> bool:
+    return os.path.exists(a) and os.path.exists(b) and os.path.samefile(a, b)
+
+
+def folder_ini(config: Any, folder: str, *, resolved: bool = False, what: str = "") -> str:
     """Where ``config``'s ini goes in run folder ``folder``, which holds the runs of one
-    configuration: an ini already there with the same settings (anything but the budget and
-    the saving interval equal), else the ini's own name. Refused (:class:`InputError`) when
-    an ini there describes other settings. es.py and reproduce.py both ask this."""
+    configuration. With ``resolved`` (``config`` is its ini file with overrides: es.py
+    --set) the resolved ini, :func:`resolved_name`, never the user's file; otherwise an ini
+    already there with the same settings (the ini file itself when it is in the folder),
+    else a copy under the ini's own name.
+
+    The inis that describe the runs there: its resolved ini when it has one (the rule let
+    no run of other settings beside it); else, when it holds runs (:data:`RUN_FILES`), every
+    ini; else every ini but ``config``'s own file. Refused (:class:`InputError`, naming both files and the settings that
+    differ) when one of them has other settings (anything but the budget and the saving
+    interval). ``what`` names the run's settings in that message (default: the ini's path).
+    es.py and reproduce.py both ask this."""
     import glob
 
     from .config import load_config
     from .errors import InputError
 
-    mine = settings(config)
     present = sorted(glob.glob(os.path.join(folder, "*.ini")))
-    for other in present:
-        if settings(load_config(other)) != mine:
+    kept = [p for p in present if p.endswith(RESOLVED)]
+    own = [p for p in present if _same_file(p, config.path)]
+    if kept:
+        describing = kept
+    elif holds_runs(folder):
+        describing = present
+    else:
+        describing = [p for p in present if p not in own]
+    here = what or config.path
+    for other in describing:
+        theirs = load_config(other)
+        if settings(theirs) != settings(config):
+            differ = setting_differences(config, theirs, here, os.path.basename(other))
             raise InputError(
-                f"{folder} holds the runs of another configuration ({os.path.basename(other)} "
-                f"describes other settings than {config.path}): use another -o DIR"
+                f"{folder} holds the runs of another configuration: {os.path.basename(other)} "
+                f"there describes other settings than {here} ({'; '.join(differ)}); use "
+                "another -o DIR"
             )
-    return present[0] if present else os.path.join(folder, os.path.basename(config.path))
+    if resolved:
+        target = os.path.join(folder, resolved_name(config.path))
+        if _same_file(target, config.path):
+            raise InputError(
+                f"{config.path}: its name ends in {RESOLVED}, the name of the resolved ini "
+                "es.py --set writes beside the runs; rename it"
+            )
+        return target
+    equal = own + describing  # every one of them has the run's settings
+    return equal[0] if equal else os.path.join(folder, os.path.basename(config.path))
 
 
 def keep_ini_copy(config: Any, outdir: str) -> str:
     """Leave a copy of the ini beside the runs (replays and the analysis read it there), in
-    the one place :func:`folder_ini` allows; return its path."""
+    the one place :func:`folder_ini` allows; return its path. The ini file itself is never
+    written, nor a resolved ini (:data:`RESOLVED`) replaced by a plain copy."""
     import shutil
 
     target = folder_ini(config, outdir)
-    if not (os.path.exists(target) and os.path.samefile(target, config.path)):
-        shutil.copyfile(config.path, target)
+    if _same_file(target, config.path) or target.endswith(RESOLVED):
+        return target
+    shutil.copyfile(config.path, target)
     return target
 
 

@@ -153,7 +153,8 @@ def es_parser() -> argparse.ArgumentParser:
         metavar="KEY=VALUE",
         help="override an ini key without editing the file (SECTION.KEY=VALUE where two "
         "sections have it; repeatable), e.g. --set maxmsteps=0.01 for a short run; the run "
-        "folder keeps the resolved ini; a replay (-t) takes them too, e.g. --set pepisodes=1",
+        "folder keeps the resolved ini as NAME.resolved.ini (the ini itself is never "
+        "written); a replay (-t) takes them too, e.g. --set pepisodes=1",
     )
     p.add_argument(
         "--pause-at",
@@ -254,18 +255,29 @@ def _overrides(items: Sequence[str]) -> dict[str, str]:
     return out
 
 
+RESOLVED_HEADER = "as it runs (every key written out)"
+
+
 def _resolved_ini(config, source: str, items: Sequence[str], outdir: str):
-    """Write ``config`` (an ini with ``--set`` overrides) into the run folder, every key
-    written out, and return it loaded from there: replays, resumes and the analysis then
-    read what ran."""
+    """Write ``config`` (an ini with ``--set`` overrides) into the run folder as its resolved
+    ini (``NAME.resolved.ini``, every key written out; the user's ini is never written),
+    and return it loaded from there: replays, resumes and the analysis then read what ran."""
     from .checkpoint import folder_ini
     from .config import load_config
     from .files import save_text
 
     output_folder(outdir)
-    target = folder_ini(config, outdir)
-    header = f"# {source} with --set {' --set '.join(items)}, as it runs (every key written out)\n"
-    save_text(target, header + config.ini_text())
+    given = f"{source} with --set {' --set '.join(items)}"
+    target = folder_ini(config, outdir, resolved=True, what=given)
+    if os.path.exists(target):
+        with open(target, encoding="utf-8", errors="replace") as f:
+            first = f.readline()
+        if RESOLVED_HEADER not in first:
+            raise InputError(
+                f"{target}: not a resolved ini written by es.py --set (its first line does "
+                f"not say so), and es.py writes its --set runs' settings there: rename it"
+            )
+    save_text(target, f"# {given}, {RESOLVED_HEADER}\n" + config.ini_text())
     return load_config(target)
 
 

@@ -206,4 +206,6 @@ def test_coevolution_tests_say_what_is_wrong(es, tmp_path):
     with pytest.raises(InputError, match="a coevolution test is"):
         from evorobotpy2.tournaments import Tournament
 
-        Tournament(load_config(str(tmp_path / "ErStaybehind.ini")), 1, str(tmp_path)).run("x-1")
+        Tournament(load_config(str(tmp_path / "ErStaybehind.resolved.ini")), 1, str(tmp_path)).run(
+            "x-1"
+        )
