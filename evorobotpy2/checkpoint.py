@@ -70,7 +70,9 @@ def setting_differences(mine: Any, theirs: Any, here: str, there: str) -> list[s
         x, y = a.get(section, {}), b.get(section, {})
         for key in sorted(set(x) | set(y)):
             if x.get(key) != y.get(key):
-                out.append(f"[{section}] {key}: {x.get(key)!r} in {here}, {y.get(key)!r} in {there}")
+                out.append(
+                    f"[{section}] {key}: {x.get(key)!r} in {here}, {y.get(key)!r} in {there}"
+                )
     return out
 
 
@@ -86,11 +88,11 @@ def folder_ini(config: Any, folder: str, *, resolved: bool = False, what: str = 
     else a copy under the ini's own name.
 
     The inis that describe the runs there: its resolved ini when it has one (the rule let
-    no run of other settings beside it); else, when it holds runs (:data:`RUN_FILES`), every
-    ini; else every ini but ``config``'s own file. Refused (:class:`InputError`, naming both files and the settings that
-    differ) when one of them has other settings (anything but the budget and the saving
-    interval). ``what`` names the run's settings in that message (default: the ini's path).
-    es.py and reproduce.py both ask this."""
+    no run of other settings beside it); else, when it holds runs (:data:`RUN_FILES`),
+    every ini; else every ini but ``config``'s own file. Refused (:class:`InputError`,
+    naming both files and the settings that differ) when one of them has other settings
+    (anything but the budget and the saving interval). ``what`` names the run's settings
+    in that message (default: the ini's path). es.py and reproduce.py both ask this."""
     import glob
 
     from .config import load_config

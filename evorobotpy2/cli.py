@@ -119,9 +119,23 @@ def es_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("-t", "--testfile", metavar="FILE", help="replay the agent in FILE")
     p.add_argument(
-        "-p", "--postevaluate", action="store_true", help="replay the agent given with -g"
+        "-p",
+        "--postevaluate",
+        action="store_true",
+        help="replay the agent given with -g (without -g: the seed's initial policy, "
+        "as evorobotpy2 tests it)",
     )
-    p.add_argument("-g", "--genotype", metavar="FILE", help="agent file for -p")
+    p.add_argument(
+        "-g", "--genotype", metavar="FILE", help="agent file for -p (as given, else in -o DIR)"
+    )
+    p.add_argument(
+        "-d",
+        "--displayneurons",
+        action="store_true",
+        help="with a replay (-t FILE, -p -g FILE): the network's activations at every step, "
+        "headless: written to -o DIR as STEM_neurons.csv and drawn in STEM_neurons.png "
+        "(with --video: a panel beside the world)",
+    )
     p.add_argument("--render", action="store_true", help="show the replay in a window")
     p.add_argument(
         "--video",
@@ -194,11 +208,13 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
         raise InputError(f"-w {args.workers}: the number of workers must be >= 1")
     if args.pause_at is not None and args.pause_at <= 0:
         raise InputError(f"--pause-at {args.pause_at:g}: millions of steps, > 0")
-    if args.postevaluate and not args.genotype:
-        raise InputError("-p needs the agent file: es.py -f INI -p -g FILE")
     testfile = args.testfile or args.genotype
     if testfile:
-        return _replay(args, testfile)
+        return _replay(args, _agent_path(testfile, args.outdir))
+    if args.postevaluate:
+        return _initial_policy(args)
+    if args.displayneurons:
+        raise InputError("-d shows the network's neurons in a replay: -t FILE -d or -p -g FILE -d")
     if not args.fileini:
         raise InputError("-f INI is required to train (es.py -f hopper.ini -s 1)")
     if args.render or args.video:
@@ -222,6 +238,8 @@ def _es(args: argparse.Namespace, argv: list[str]) -> int:
         if isinstance(role, Helper):  # the work was done by other processes
             return EXIT_OK
         keep_ini_copy(config, args.outdir)
+        for line in role.lines:  # evorobotpy2's lines on the policy and its network
+            print(line, flush=True)
         for seed in range(args.seed, args.seed + args.nreplications):
             print(f"{header(config, seed)} {role.description}", flush=True)
             resume = args.resume or (
@@ -294,6 +312,8 @@ def _replay(args: argparse.Namespace, path: str) -> int:
     if not _speaks():
         return EXIT_OK  # a replay runs on one process
     if not os.path.exists(path) and not os.path.dirname(path):
+        if args.displayneurons:
+            raise InputError(f"{path}: no such file (-d shows an agent file's neurons)")
         return _named_test(args, path)  # evorobotpy2's -p -g P-100-5 and the like
     if args.video:
         from . import video
@@ -311,11 +331,52 @@ def _replay(args: argparse.Namespace, path: str) -> int:
 
     if successor_note(config.exp.environment):
         print(successor_note(config.exp.environment), file=sys.stderr, flush=True)
+    neurons = args.displayneurons
     if args.video:
-        video.record(config, args.seed, path, args.video, size=size)
+        result = video.record(
+            config, args.seed, path, args.video, size=size, neurons=neurons, describe=True
+        )
     else:
-        replay(config, args.seed, path, render=args.render)
+        result = replay(config, args.seed, path, render=args.render, neurons=neurons, describe=True)
+    if neurons:
+        output_folder(args.outdir)
+        stem = os.path.join(args.outdir, os.path.splitext(os.path.basename(path))[0] + "_neurons")
+        result.neurons.save_csv(stem + ".csv")
+        title = f"{path}: the network's activations, seed {args.seed}"
+        result.neurons.save_picture(stem + ".png", title)
+        print(f"wrote {stem}.csv and {stem}.png", flush=True)
     return EXIT_OK
+
+
+def _agent_path(path: str, outdir: str) -> str:
+    """evorobotpy2's ``-g FILE``: as given, else in the run folder ``-o DIR`` (where
+    evorobotpy2 looks); a name found in neither stays as given (a coevolution test's
+    name, or a missing file, said later)."""
+    if os.path.exists(path) or os.path.isabs(path):
+        return path
+    inside = os.path.join(outdir, path)
+    return inside if os.path.exists(inside) else path
+
+
+def _initial_policy(args: argparse.Namespace) -> int:
+    """evorobotpy2's ``-p`` without ``-g``: replay the policy seed ``-s`` starts from
+    (its initial network), with the ini ``-f``."""
+    import tempfile
+
+    from .config import load_config
+
+    if not args.fileini:
+        raise InputError("-p without -g tests the seed's initial policy: it needs -f INI")
+    config = load_config(args.fileini, _overrides(args.set))
+    with tempfile.TemporaryDirectory() as folder:
+        path = os.path.join(folder, f"initS{args.seed}{config.algorithm.agent_suffix}")
+        if not config.algorithm.implementation().save_initial_agent(config, args.seed, path):
+            raise InputError(
+                f"-p without -g: algo = {config.exp.algo} has no initial policy to test; "
+                "give the agent with -g FILE"
+            )
+        print(f"testing the initial policy of seed {args.seed} ({args.fileini})", flush=True)
+        return _replay(args, path)
 
 
 def _named_test(args: argparse.Namespace, name: str) -> int:

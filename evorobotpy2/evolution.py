@@ -393,7 +393,8 @@ class OpenAIESAlgorithm(Algorithm):
                 evaluator = SerialEvaluator(policy)
             try:
                 pool = Workers(policy, evaluator)
-                yield Trainer(pool, pool.describe())
+                describe = getattr(policy, "describe", None)
+                yield Trainer(pool, pool.describe(), tuple(describe() if describe else ()))
             finally:
                 evaluator.close()
         finally:

@@ -269,6 +269,13 @@ cdef class Evonet:
                 v += self._gauss() * exp(p[self._logstd_start + j])
             out[j] = <float>v
 
+    @property
+    def neurons(self):
+        """float64 (ninputs + nhiddens*nlayers + noutputs,): every neuron's activation after
+        the last :meth:`activate`, evonet's order (the inputs as the network saw them,
+        normalised and clipped; the hidden layers; the outputs before any action noise)."""
+        return np.array(self._act, dtype=np.float64)
+
     # ------------------------------------------------------------------ normalisation
     @property
     def normalization(self):
@@ -703,6 +710,13 @@ cdef class BlockNet:
             elif self.action_noise == 2:
                 v += self._gauss() * exp(p0[self._logstd_start + j])
             out[j] = <float>v
+
+    @property
+    def neurons(self):
+        """float64 (nnetworks * nneurons,): every neuron's activation after the last
+        :meth:`activate`, network after network, evonet's order in each (inputs as the
+        network saw them, hidden units, outputs before any action noise)."""
+        return np.array(self._act, dtype=np.float64).ravel()
 
     # ------------------------------------------------------------------ normalisation
     @property

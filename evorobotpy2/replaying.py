@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -18,6 +19,7 @@ from .rollout import POSTEVAL_SEED_OFFSET, Episode, StepHook
 @dataclass(frozen=True)
 class ReplayResult:
     episodes: list[Episode]
+    neurons: Any = None  # the NeuronRecorder of a replay with neurons=True
 
     @property
     def average(self) -> float:
@@ -39,14 +41,30 @@ def replay(
     episodes: int | None = None,
     echo: Callable[[str], None] | None = print,
     on_step: StepHook | None = None,
+    neurons: bool = False,
+    describe: bool = False,
 ) -> ReplayResult:
     """Run ``episodes`` (default: pepisodes, or episodes when pepisodes = 0) episodes;
     ``render`` shows them in a window; ``render_mode`` and ``on_step`` let a caller watch
-    them otherwise (a video)."""
+    them otherwise (a video). ``neurons`` keeps every step's network activations
+    (:class:`~evorobotpy2.neurons.NeuronRecorder`, in the result; ``on_step`` is called
+    after it, and can read its latest values); ``describe`` echoes evorobotpy2's lines on
+    the policy and network first."""
     if render and not has_display():
         raise DisplayError("--render needs a display (DISPLAY is not set); replay without it")
     agent = load_agent(config, path, "human" if render else render_mode, render_kwargs)
     try:
+        recorder = None
+        if neurons:
+            from .neurons import NeuronRecorder, network_of
+
+            recorder = NeuronRecorder(network_of(agent, path), then=on_step)
+            if on_step is not None and hasattr(on_step, "watch"):
+                on_step.watch(recorder)
+            on_step = recorder
+        if describe and echo is not None:
+            for line in describe_agent(agent):
+                echo(line)
         n = episodes if episodes is not None else config.post_episodes
         done = []
         for k in range(n):
@@ -54,9 +72,16 @@ def replay(
             done.append(ep)
             if echo is not None:
                 echo(f"Trial {k} Fit {ep.reward:.4f} Steps {ep.steps}")
-        result = ReplayResult(done)
+        result = ReplayResult(done, recorder)
         if echo is not None:
             echo(f"Average Fitness {result.average:.4f} Total Steps {result.total_steps}")
         return result
     finally:
         agent.close()
+
+
+def describe_agent(agent: Any) -> list[str]:
+    """evorobotpy2's start-up lines for ``agent``'s policy (none for agents that are not
+    on its networks)."""
+    describe = getattr(getattr(agent, "policy", None), "describe", None)
+    return describe() if callable(describe) else []

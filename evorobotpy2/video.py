@@ -205,11 +205,17 @@ class VideoFile:
 
 
 class FrameRecorder:
-    """A rollout hook (``on_step``) that writes a frame after every step."""
+    """A rollout hook (``on_step``) that writes a frame after every step; once given a
+    :class:`~evorobotpy2.neurons.NeuronRecorder` (:meth:`watch`), each frame has the
+    network's activations of that step in a panel at its right."""
 
     def __init__(self, video: VideoFile, size: tuple[int, int], labels: bool = True) -> None:
         self.video, self.size, self.labels = video, size, labels
         self.episode = -1
+        self.neurons: Any = None
+
+    def watch(self, neurons: Any) -> None:
+        self.neurons = neurons
 
     def __call__(self, env: Any, step: int, total: float, info: dict) -> None:
         if step == 0:
@@ -219,6 +225,15 @@ class FrameRecorder:
         if self.labels:
             text = f"step {step}  reward {total:.1f}"
             frame = overlay(frame, f"episode {self.episode + 1}  {text}" if self.episode else text)
+        if self.neurons is not None:
+            from .neurons import panel
+
+            height = frame.shape[0]
+            width = 2 * (height // 3)  # even: H.264 frames have even sides
+            groups = self.neurons.policy.neuron_groups()[:3]
+            frame = np.concatenate(
+                [frame[..., :3], panel(self.neurons.latest(), groups, (width, height))], axis=1
+            )
         self.video.add(frame)
 
 
@@ -232,9 +247,12 @@ def record(
     episodes: int | None = None,
     echo: Callable[[str], None] | None = print,
     labels: bool = True,
+    neurons: bool = False,
+    describe: bool = False,
 ):
     """Replay the agent at ``agent_path`` (evorobotpy2's replay protocol, seed ``seed``)
-    and write its frames to ``video_path``; returns the replay's result."""
+    and write its frames to ``video_path``; returns the replay's result. ``neurons``: the
+    network's activations beside the world, and in the result (``replay``'s)."""
     from .replaying import replay
 
     check_target(video_path)
@@ -250,6 +268,8 @@ def record(
             episodes=episodes,
             echo=echo,
             on_step=FrameRecorder(video, size, labels),
+            neurons=neurons,
+            describe=describe,
         )
     if echo is not None:
         echo(f"wrote {video_path}: {video.frames} frames at {fps:g} frames/s")

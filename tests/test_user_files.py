@@ -83,3 +83,86 @@ def test_set_on_a_coevolution_ini_in_its_folder(es, tmp_path):
     assert ini.read_bytes() == before
     assert (tmp_path / "S1G1.npy").exists() and not (tmp_path / "S1G2.npy").exists()
     assert load_config(str(tmp_path / "ErStaybehind.resolved.ini")).algo.ngenerations == 1
+
+
+def test_d_writes_the_networks_own_activations_of_the_replay(cartpole_run, es, tmp_path):
+    """es.py -t FILE -d (evorobotpy2's display of the neurons, headless): the CSV holds,
+    step by step, the activations the network itself computed in that replay (the same
+    agent replayed here with a hook on its net), and the picture is drawn from them."""
+    import csv
+
+    import evorobotpy2 as er
+    from evorobotpy2.rollout import POSTEVAL_SEED_OFFSET
+
+    run, ini, _ = cartpole_run
+    proc = es("-t", run / "bestgS1.npy", "-d", "-o", tmp_path, "--set", "pepisodes=2")
+    assert proc.returncode == 0, proc.stderr
+    assert f"wrote {tmp_path / 'bestgS1_neurons'}.csv" in proc.stdout
+    assert (tmp_path / "bestgS1_neurons.png").stat().st_size > 0
+    with open(tmp_path / "bestgS1_neurons.csv") as f:
+        rows = list(csv.DictReader(f))
+    names = [c for c in rows[0] if c not in ("episode", "step", "robot")]
+    assert names[:5] == ["input_0", "input_1", "input_2", "input_3", "hidden_0"]
+    assert names[-2:] == ["output_0", "output_1"] and len(names) == 4 + 10 + 2
+    agent = er.load_agent(str(run / "bestgS1.npy"))
+    seen = []
+
+    def watch(env, step, total, info):
+        if step:
+            seen.append(agent.policy.net.neurons.copy())
+
+    lengths = [
+        agent.episode(1 + POSTEVAL_SEED_OFFSET if k == 0 else None, watch).steps for k in range(2)
+    ]
+    agent.close()
+    assert [int(r["episode"]) for r in rows] == [0] * lengths[0] + [1] * lengths[1]
+    assert [int(r["step"]) for r in rows[: lengths[0]]] == list(range(1, lengths[0] + 1))
+    written = np.array([[float(r[c]) for c in names] for r in rows])
+    assert np.array_equal(written, np.array(seen))  # the same floats, not just close
+
+
+def test_p_without_g_tests_the_seeds_initial_policy(cartpole_ini, es, tmp_path):
+    """evorobotpy2's -p without -g: the policy seed -s starts from, replayed with evorobotpy2's
+    protocol; the same numbers as the initial network a run of that seed saves."""
+    from evorobotpy2.analysis import save_initial_agents
+
+    ini = tmp_path / "cartpole.ini"
+    ini.write_text(cartpole_ini(0.01))
+    proc = es("-f", ini, "-p", "-s", 4, "-o", tmp_path / "out")
+    assert proc.returncode == 0, proc.stderr
+    assert "testing the initial policy of seed 4" in proc.stdout
+    (tmp_path / "run").mkdir()
+    (tmp_path / "run" / "cartpole.ini").write_bytes(ini.read_bytes())
+    (path,) = save_initial_agents(str(tmp_path / "run"), [4])
+    again = es("-t", path, "-s", 4)
+    trials = [line for line in proc.stdout.splitlines() if line.startswith("Trial ")]
+    assert len(trials) == 3  # pepisodes
+    assert trials == [line for line in again.stdout.splitlines() if line.startswith("Trial ")]
+    assert es("-p", "-s", 1).returncode == 2  # no ini to build the policy from
+
+
+def test_p_g_finds_the_file_in_the_run_folder_and_training_refuses_d(cartpole_run, es, tmp_path):
+    run, ini, _ = cartpole_run
+    proc = es("-f", ini, "-p", "-g", "bestgS1.npy", "-o", run, cwd=tmp_path)
+    assert proc.returncode == 0 and "Average Fitness" in proc.stdout, proc.stderr
+    missing = es("-f", ini, "-p", "-g", "bestgS9.npy", "-o", run, cwd=tmp_path)
+    assert missing.returncode == 2 and "bestgS9.npy: no such file" in missing.stderr
+    train = es("-f", ini, "-s", 1, "-d", "-o", tmp_path / "x")
+    assert train.returncode == 2 and "-d shows the network's neurons in a replay" in train.stderr
+
+
+def test_training_and_replay_print_evorobotpy2s_lines_on_the_policy_and_network(es, tmp_path):
+    """The lines evorobotpy2 users read to check what they configured: policy.py's
+    "Policy: ..." and evonet's "Network 3->10->1 LSTM ..." (ErDpole.ini as it ships)."""
+    ini = INIS / "ErDpole.ini"
+    tiny = ["--set", "maxmsteps=0.002", "--set", "episodes=1", "--set", "pepisodes=1"]
+    proc = es("-f", ini, "-s", 1, "-o", tmp_path, *tiny)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert (
+        "Policy: episodes 1 postevaluation episodes 1 maxsteps 1000 input normalization 0 "
+        "nrobots 1 heterogeneous 0"
+    ) in lines
+    assert "Network 3->10->1 LSTM with bias linear output:tanh init:xavier" in lines
+    replay = es("-t", tmp_path / "bestgS1.npy")
+    assert "Network 3->10->1 LSTM with bias linear output:tanh init:xavier" in replay.stdout

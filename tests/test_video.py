@@ -226,3 +226,27 @@ def test_the_typical_agent_by_the_survival_readings_units(two_conditions):
         for s in (1, 2, 3)
     }
     assert value == pytest.approx(sorted(units.values())[1]) and units[seed] == value
+
+
+@pytest.mark.video
+def test_a_video_with_d_has_the_networks_panel_beside_the_world(cartpole_run, es, tmp_path):
+    """es.py -t FILE -d --video: each frame is the world with a panel of that step's
+    activations at its right (wider than the world alone, the world's part the same
+    frame as without -d), and the CSV is written beside."""
+    run, _, _ = cartpole_run
+    args = ("-t", run / "bestgS1.npy", "--set", "pepisodes=1", "--video-size", "320x240")
+    plain = es(*args, "--video", tmp_path / "plain.mp4")
+    shown = es(*args, "-d", "--video", tmp_path / "d.mp4", "-o", tmp_path)
+    assert plain.returncode == 0 and shown.returncode == 0, shown.stderr
+    world, both = (
+        video.read_frames(str(tmp_path / "plain.mp4")),
+        video.read_frames(str(tmp_path / "d.mp4")),
+    )
+    assert len(world) == len(both)
+    height, width = world[0].shape[:2]
+    assert both[0].shape == (height, width + 2 * (height // 3), 3)
+    middle = len(both) // 2
+    assert np.abs(both[middle][:, :width].astype(int) - world[middle].astype(int)).mean() < 3
+    panels = [f[:, width:] for f in both]
+    assert np.abs(panels[0].astype(int) - panels[middle].astype(int)).mean() > 0.1  # it moves
+    assert (tmp_path / "bestgS1_neurons.csv").exists()

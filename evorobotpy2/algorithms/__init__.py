@@ -56,6 +56,7 @@ class Trainer:
 
     workers: Any
     description: str  # for the header line: "workers 2", "environments 1 in this process"
+    lines: tuple[str, ...] = ()  # evorobotpy2's start-up lines on the policy and network
 
 
 @dataclass(frozen=True)

@@ -149,6 +149,51 @@ class EvonetPolicy:
     def nparams(self) -> int:
         return self.net.nparams + self.nbody
 
+    def describe(self) -> list[str]:
+        """evorobotpy2's start-up lines for this policy: policy.py's "Policy: ..." and
+        evonet's "Network 3->10->1 LSTM ..." (its words, in its order)."""
+        p = self.config.policy
+        lines = [
+            f"Policy: episodes {p.episodes} postevaluation episodes {p.pepisodes} maxsteps "
+            f"{p.maxsteps} input normalization {p.normalize} nrobots {p.nrobots} "
+            f"heterogeneous {p.heterogeneous}"
+        ]
+        if p.nhiddens == 0:
+            layers: list[int] = []
+        elif p.nhiddens2 and p.nlayers == 2:
+            layers = [p.nhiddens * 2 - p.nhiddens2, p.nhiddens2]
+        else:
+            layers = [p.nhiddens] * p.nlayers
+        words = [
+            "Network " + "->".join(str(n) for n in (self.ninputs, *layers, self.noutputs)),
+            ("feedforward", "recurrent", "fully recurrent", "LSTM")[p.architecture],
+        ]
+        if p.bias:
+            words.append("with bias")
+        names = {1: "logistic", 2: "tanh", 3: "linear", 4: "binary"}
+        # evonet's LSTM units are linear inside (its gates are not)
+        words.append(names[3 if p.architecture == 3 else p.afunction])
+        words.append("output:" + names[p.out_type])
+        words.append(("init:xavier", "init: norm-incoming", "init: uniform")[p.winit])
+        if p.normalize:
+            words.append("input-normalization")
+        if p.clip:
+            words.append("clip")
+        if p.action_noise == 1:
+            words.append(f"motor-noise {p.action_noise_range:.2f}")
+        elif p.action_noise == 2:
+            words.append("diagonal gaussian")
+        if self.nbody:
+            words.append(f"body parameters {self.nbody}")
+        lines.append(" ".join(words))
+        return lines
+
+    def neuron_groups(self) -> tuple[int, int, int, int]:
+        """(inputs, hidden units, outputs, networks) of :attr:`net`'s ``neurons``."""
+        nneurons = self.net.neurons.size // self.config.policy.nrobots
+        hidden = nneurons - self.ninputs - self.noutputs
+        return self.ninputs, hidden, self.noutputs, self.config.policy.nrobots
+
     def init_genotype(self, seed: int) -> np.ndarray:
         return np.concatenate([self.net.init_weights(seed), np.zeros(self.nbody)])
 
