@@ -52,6 +52,7 @@ setup(
         "bin/es.py",
         "bin/plotstat.py",
         "bin/plotave.py",
+        "bin/plotmatrix.py",
         "bin/postevaluate.py",
         "bin/compare.py",
         "bin/reproduce.py",

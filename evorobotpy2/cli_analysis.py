@@ -1,6 +1,6 @@
-"""Command lines of the analysis scripts: plotstat.py, plotave.py, postevaluate.py,
-compare.py and reproduce.py (thin wrappers in bin/ around :mod:`evorobotpy2.analysis` and
-:mod:`evorobotpy2.experiments`)."""
+"""Command lines of the analysis scripts: plotstat.py, plotave.py, plotmatrix.py,
+postevaluate.py, compare.py and reproduce.py (thin wrappers in bin/ around
+:mod:`evorobotpy2.analysis` and :mod:`evorobotpy2.experiments`)."""
 
 from __future__ import annotations
 
@@ -8,6 +8,8 @@ import argparse
 import glob
 import os
 from collections.abc import Sequence
+
+import numpy as np
 
 from . import analysis
 from .cli import guarded, output_folder
@@ -109,16 +111,54 @@ def _plotstat(args) -> int:
 def plotave_main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(
         prog="plotave.py",
-        description="Mean ± standard deviation of bestgfit over the statS*.npy files of a folder.",
+        description="evorobotpy2's plotave.py: the average and standard deviation of the "
+        "generalization performance (the value after bestgfit in each S*.fit file of the "
+        "folder), printed, and the values written to FOLDERNAME.st in the folder. With "
+        "--curve (or a FILE, or -o): the mean ± sd curve of bestgfit over the statS*.npy "
+        "files instead.",
     )
-    p.add_argument("file", nargs="?", help="one statS*.npy file (default: every file)")
+    p.add_argument("file", nargs="?", help="with the curve: one statS*.npy file (default: all)")
     p.add_argument("--folder", default=".", help="folder to read (default .)")
-    p.add_argument("-o", "--output", help="write the figure to this PNG/SVG file")
+    p.add_argument("--curve", action="store_true", help="draw the bestgfit curve")
+    p.add_argument("-o", "--output", help="the curve's figure, a PNG/SVG file")
     args = p.parse_args(argv)
-    return guarded("plotave.py", lambda: _plotave(args))
+    if args.curve or args.file or args.output:
+        return guarded("plotave.py", lambda: _plotave_curve(args))
+    return guarded("plotave.py", lambda: _generalization(args.folder))
 
 
-def _plotave(args) -> int:
+def _generalization(folder: str) -> int:
+    """evorobotpy2's plotave.py: the bestgfit value of every S*.fit file of ``folder``."""
+    from .agents import require_folder
+    from .files import save_text
+
+    require_folder(folder)
+    data = []
+    for path in sorted(glob.glob(os.path.join(folder, "S*.fit"))):
+        with open(path, encoding="utf-8", errors="replace") as fh:
+            tokens = fh.read().split()
+        for key, value in zip(tokens, tokens[1:], strict=False):
+            if key == "bestgfit":
+                try:
+                    data.append(float(value))
+                except ValueError:
+                    raise InputError(f"{path}: bestgfit {value!r} is not a number") from None
+    if not data:
+        raise InputError(
+            f"{folder}: no data found (no S*.fit file with a value after its bestgfit key); "
+            "plotave.py averages the generalization performance of the runs there"
+        )
+    print("")
+    print(
+        f"Average Generalization: {np.average(data):.2f} +-{np.std(data):.2f} "
+        f"({len(data)} S*.fit files)"
+    )
+    name = os.path.basename(os.path.abspath(folder)) + ".st"
+    save_text(os.path.join(folder, name), "".join(f"{d:f}\n" for d in data))
+    return 0
+
+
+def _plotave_curve(args) -> int:
     files = _stat_files(args.file, args.folder)
     curves = [(s[:, 0], s[:, 2]) for s in (read_stat(f) for f in files)]
     grid, values = analysis.align(curves)
@@ -131,6 +171,65 @@ def _plotave(args) -> int:
         ax.fill_between(grid, mean - sd, mean + sd, alpha=0.25, label="± 1 sd")
 
     _plot(out, draw, "best post-evaluated fitness (bestgfit)")
+    return 0
+
+
+# ---------------------------------------------------------------------- plotmatrix.py
+def plotmatrix_main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(
+        prog="plotmatrix.py",
+        description="evorobotpy2's plotmatrix.py: a .npy matrix as a colour map (several "
+        "files: their average), e.g. coevolution's S*FitG*.npy fitness matrices; in a window "
+        "when there is a display, else (or with -o) a PNG/SVG file.",
+    )
+    p.add_argument("files", nargs="+", metavar="FILE", help=".npy matrices of one shape")
+    p.add_argument("-o", "--output", help="the figure (default: beside the first file)")
+    args = p.parse_args(argv)
+    return guarded("plotmatrix.py", lambda: _plotmatrix(args))
+
+
+def _plotmatrix(args) -> int:
+    from .files import load_npy
+
+    print("plotmatrix.py")
+    print("plot the data contained in a *.npy matrix file as a colormap")
+    matrices = []
+    for path in args.files:
+        if not os.path.isfile(path):
+            raise InputError(f"{path}: file not found")
+        try:
+            m = np.asarray(load_npy(path), dtype=np.float64)
+        except (ValueError, OSError, EOFError) as exc:
+            raise InputError(f"{path}: not a .npy matrix ({exc})") from exc
+        if m.ndim not in (1, 2):
+            raise InputError(f"{path}: a {m.ndim}-dimensional array, not a matrix")
+        if matrices and m.shape != matrices[0].shape:
+            raise InputError(
+                f"{path}: shape {m.shape}, but {args.files[0]} has {matrices[0].shape}: "
+                "the average needs matrices of one shape"
+            )
+        matrices.append(m)
+    matrix = np.mean(matrices, axis=0)
+    if matrix.ndim == 1:
+        matrix = matrix[None, :]
+    if len(matrices) > 1:
+        print(f"the average of {len(matrices)} files")
+    stem = os.path.splitext(args.files[0])[0]
+    default = stem + (f"_average{len(matrices)}" if len(matrices) > 1 else "") + ".png"
+    out = _figure_path(args.output, default)
+    if out is not None:
+        plt = analysis.pyplot()
+    else:
+        import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7.0, 3.5), layout="constrained")
+    image = ax.imshow(matrix, cmap="bwr")
+    fig.colorbar(image, ax=ax)
+    if out is None:
+        plt.show()
+    else:
+        analysis.save_figure(fig, out)
+        plt.close(fig)
+        print(f"wrote {out}")
     return 0
 
 

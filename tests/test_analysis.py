@@ -3,6 +3,7 @@ plotting commands, and the study's pipeline end to end at a tiny budget."""
 
 import csv
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -168,6 +169,40 @@ def test_plotstat_and_plotave_without_display(two_conditions, run_bin):
     assert fits.returncode == 0 and "bestgfit" in fits.stdout
     missing = run_bin("plotstat.py", "--folder", folder / "nothing")
     assert missing.returncode == 2
+
+
+def test_plotave_prints_and_writes_what_evorobotpy2s_does(run_bin, tmp_path):
+    """plotave.py with no arguments in a folder of S*.fit files: evorobotpy2's "Average
+    Generalization" line and its FOLDER.st, as its own plotave.py gave them (recorded in
+    tests/data/plotave); a folder without them is bad input (evorobotpy2 said "No data
+    found" and exited 0)."""
+    import shutil
+
+    recorded = Path(__file__).parent / "data" / "plotave"
+    folder = tmp_path / "xrun"
+    shutil.copytree(recorded / "xrun", folder)
+    proc = run_bin("plotave.py", cwd=folder)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == (recorded / "evorobotpy2_stdout.txt").read_text()
+    assert (folder / "xrun.st").read_text() == (recorded / "evorobotpy2_xrun.st").read_text()
+    empty = run_bin("plotave.py", cwd=tmp_path)
+    assert empty.returncode == 2 and "no data found" in empty.stderr
+    assert not (tmp_path / f"{tmp_path.name}.st").exists()
+
+
+def test_plotmatrix_draws_the_average_of_its_files(run_bin, tmp_path):
+    """plotmatrix.py FILE... (evorobotpy2's): one colour map of the files' average, written
+    beside the first file without a display; matrices of different shapes are bad input."""
+    np.save(tmp_path / "S1FitG1.npy", np.arange(12.0).reshape(3, 4))
+    np.save(tmp_path / "S2FitG1.npy", np.ones((3, 4)))
+    one = run_bin("plotmatrix.py", tmp_path / "S1FitG1.npy")
+    assert one.returncode == 0 and (tmp_path / "S1FitG1.png").exists(), one.stderr
+    two = run_bin("plotmatrix.py", tmp_path / "S1FitG1.npy", tmp_path / "S2FitG1.npy")
+    assert two.returncode == 0 and "the average of 2 files" in two.stdout
+    assert (tmp_path / "S1FitG1_average2.png").exists()
+    np.save(tmp_path / "other.npy", np.ones((2, 2)))
+    bad = run_bin("plotmatrix.py", tmp_path / "S1FitG1.npy", tmp_path / "other.npy")
+    assert bad.returncode == 2 and "shape (2, 2)" in bad.stderr and "Traceback" not in bad.stderr
 
 
 def test_output_prefixes_that_cannot_be_written_are_bad_input(two_conditions, run_bin, tmp_path):
