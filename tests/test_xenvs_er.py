@@ -215,3 +215,64 @@ def test_every_world_renders_a_frame_of_the_size_asked(name):
     assert frame.shape == (100, 200, 3) and frame.dtype == np.uint8
     assert len(np.unique(frame.reshape(-1, 3), axis=0)) > 3  # something is drawn
     env.close()
+
+
+def test_a_camera_wedge_is_drawn_where_its_sector_looks():
+    """A marXbot that sees the other 22.5° anticlockwise of its heading (the centre of
+    sector 0, bearings 0-45°): its yellow wedge is drawn around that bearing, not
+    opposite it."""
+    import math
+
+    from xenvs.er import world
+    from xenvs.er.draw import arena
+    from xenvs.er.pair import WORLD
+
+    env = gym.make("ErPredprey", render_mode="rgb_array", width=400, height=400)
+    env.reset(seed=1)
+    core = env.unwrapped.core
+    heading = math.radians(70.0)
+    bearing = heading + math.radians(22.5)
+    me = world.Robot(0, world.MARXBOT, 1200.0, 1000.0, heading)
+    other = world.Robot(
+        1, world.MARXBOT, 1200.0 + 700 * math.cos(bearing), 1000.0 + 700 * math.sin(bearing)
+    )
+    core.set_robots([me, other])
+    sectors, _, angle, _ = core.camera(0)
+    assert sectors[0] > 0.99 and sectors[1:].max() < 1e-6 and abs(math.degrees(angle) - 22.5) < 1e-6
+    frame = env.render().astype(int)
+    robots, objects = core.get_robots(), core.get_objects()
+    infrared = [core.infrared(r) for r in range(2)]
+    wall = world.table("marxbot-wall")
+    reach = wall.start + wall.ndistances * wall.step
+    plain = arena(WORLD, WORLD, robots, objects, infrared, reach, 400, 400, gradient=True)
+    scale = (400 - 20) / WORLD
+    cx, cy = 10 + me.x * scale, 400 - 10 - me.y * scale
+    ys, xs = np.nonzero(np.abs(frame - plain.astype(int)).sum(axis=2) > 30)
+    dx, dy = xs - cx, cy - ys  # world orientation: y up
+    near = np.hypot(dx, dy) < 3 * me.radius * scale + 2
+    assert near.sum() > 50  # the wedge is there
+    drawn = math.degrees(math.atan2(dy[near].mean(), dx[near].mean()) - heading) % 360
+    assert abs(drawn - 22.5) < 5.0, drawn  # sector 0's middle (it was drawn at 202.5°)
+    env.close()
+
+
+def test_the_video_label_leaves_the_infrared_rows_in_view():
+    """The step/reward label of a video does not cover any robot's row of infrared
+    squares in a 640x480 frame (it covered robot 0's)."""
+    from evorobotpy2 import video
+    from xenvs.er import world
+    from xenvs.er.draw import arena
+
+    robots = [
+        world.Robot(0, world.MARXBOT, 1500.0, 1500.0),
+        world.Robot(1, world.MARXBOT, 2000.0, 900.0),
+    ]
+
+    def frame(value):
+        return arena(3000.0, 3000.0, robots, [], [np.full(8, value)] * 2, 50.0, 640, 480)
+
+    squares = np.abs(frame(1.0).astype(int) - frame(0.0).astype(int)).sum(axis=2) > 0
+    assert squares.sum() > 2 * 8 * 100  # sixteen squares of 12x12 pixels, red against white
+    shown = frame(1.0)
+    label = np.abs(video.overlay(shown, "episode 2  step 1000  reward -123.4").astype(int) - shown)
+    assert label.sum() > 0 and not (squares & (label.sum(axis=2) > 0)).any()

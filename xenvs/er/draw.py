@@ -3,9 +3,9 @@ the environments' ``render()`` (``render_mode = "rgb_array"``) and so of ``video
 
 Robot worlds: the arena from above (the floor's gradient where the world has one), walls,
 cylinders, each robot as a disc in its colour with its heading, the reach of its infrared
-sensors (a faint ring), its eight sensors' activations (a row of squares in the top-left
-corner, from white, 0, to red, 1), and for the marXbots the camera sectors that see the
-other robot (yellow wedges). The double pole:
+sensors (a faint ring), its eight sensors' activations (a row of squares in the bottom-left
+corner, robot 0's on top, from white, 0, to red, 1), and for the marXbots the camera
+sectors that see the other robot (yellow wedges, each where its sector looks). The double pole:
 the track, the cart, the two poles.
 """
 
@@ -72,7 +72,9 @@ def arena(
         if camera_sectors is not None:
             for s, value in enumerate(camera_sectors[i]):
                 if value > 0:
-                    start = -math.degrees(ro.dir) - 45.0 * (s + 1) + 180.0
+                    # sector s holds bearings [45s, 45(s+1)) degrees anticlockwise from the
+                    # heading (world y up); Pillow's angles run clockwise (image y down)
+                    start = -math.degrees(ro.dir) - 45.0 * (s + 1)
                     big = 3 * r
                     draw.pieslice(
                         [cx - big, cy - big, cx + big, cy + big],
@@ -84,11 +86,12 @@ def arena(
         draw.ellipse([cx - r, cy - r, cx + r, cy + r], fill=color, outline=(0, 0, 0))
         hx, hy = px(ro.x + math.cos(ro.dir) * ro.radius, ro.y + math.sin(ro.dir) * ro.radius)
         draw.line([(cx, cy), (hx, hy)], fill=(255, 255, 255), width=2)
-    # each robot's eight infrared activations, a row of squares in the top-left corner
+    # each robot's eight infrared activations, a row of squares in the bottom-left corner
+    # (the top left is where videos put their step and reward label)
     side = 12
     for i, values in enumerate(sensors):
         color = colors[i % len(colors)]
-        y0 = 4 + i * (side + 4)
+        y0 = height - 4 - side - (len(sensors) - 1 - i) * (side + 4)
         draw.rectangle([4, y0, 4 + side, y0 + side], fill=color)
         for s, value in enumerate(np.clip(np.asarray(values, dtype=float), 0, 1)):
             x0 = 4 + (s + 1) * (side + 2)
