@@ -52,6 +52,7 @@ from .algorithms.openaies import centered_ranks
 from .errors import ConfigError, InputError
 from .evaluation import Batch, Evaluator, SerialEvaluator, Task
 from .files import save_npy, save_text
+from .formatting import format_duration
 from .policies import Policy, make_policy
 from .results import RunResult
 
@@ -323,20 +324,40 @@ class CoevolutionRun:
             # starts over (coevo2's first matrix included)
             self.save_checkpoint()
             if self.two:
+                P, steps = self.config.algo.popsize, self.config.policy.maxsteps
+                if self.progress is not None:
+                    self.progress(
+                        f"seed {self.seed}: the first matrix, {P} x {P} matches of up to "
+                        f"{steps} steps"
+                    )
+                began = time.perf_counter()
                 self._matrix()
+                if self.progress is not None:
+                    took = format_duration(time.perf_counter() - began)
+                    self.progress(f"seed {self.seed}: the first matrix took {took}")
             save_npy(self._file(f"S{self.seed}G0.npy"), self.pop)
             save_npy(self._file(f"S{self.seed}FitG0.npy"), self.fmatrix)
-        while self.generation < self.config.algo.ngenerations:
+        spent: list[float] = []  # this process's generations, in seconds
+        total = self.config.algo.ngenerations
+        while self.generation < total:
             if pause_at is not None and self.steps >= pause_at and self.generation > 0:
                 break
+            began = time.perf_counter()
             self.generation_step()
+            spent.append(time.perf_counter() - began)
             if self.progress is not None:
-                self.progress(self.line)
+                # evorobotpy2's line (kept as such in S{seed}.fit), then the time it took
+                # and an estimate of the time left from this process's generations
+                left = (total - self.generation) * float(np.mean(spent))
+                self.progress(
+                    f"{self.line} gen time {format_duration(spent[-1])} left "
+                    f"{format_duration(left)}"
+                )
             self.save()
             self.save_checkpoint()
         if self.generation >= self.config.algo.ngenerations:
             self.save(final=True)
-        g, total = self.generation, self.config.algo.ngenerations
+        g = self.generation
         return RunResult(
             self.seed,
             self.steps,

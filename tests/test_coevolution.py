@@ -209,3 +209,24 @@ def test_coevolution_tests_say_what_is_wrong(es, tmp_path):
         Tournament(load_config(str(tmp_path / "ErStaybehind.resolved.ini")), 1, str(tmp_path)).run(
             "x-1"
         )
+
+
+def test_a_coevolution_run_says_how_long_it_takes(es, tmp_path):
+    """Each generation's progress line gives its time and the time left (evorobotpy2's line
+    before them, kept as it is in S{seed}.fit); coevo2 says when its first matrix starts
+    and how long it took."""
+    import re
+
+    ini = INIS / "ErPredprey.ini"
+    proc = es("-f", ini, "-s", 1, "-o", tmp_path, *TINY_ARGS, "--set", "ngenerations=3")
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert "seed 1: the first matrix, 4 x 4 matches of up to 30 steps" in lines
+    assert any(re.fullmatch(r"seed 1: the first matrix took \d+m\d\ds", x) for x in lines)
+    timed = [x for x in lines if x.startswith("seed 1 gen ")]
+    assert len(timed) == 3
+    pattern = r"seed 1 gen (\d) popfit .* weights [\d.]+ gen time \d+m\d\ds left (\d+m\d\ds)"
+    assert all(re.fullmatch(pattern, x) for x in timed), timed
+    assert re.fullmatch(pattern, timed[-1]).group(2) == "0m00s"  # nothing left after the last
+    fit = (tmp_path / "S1.fit").read_text().strip()
+    assert fit == timed[-1].split(" gen time ")[0]  # evorobotpy2's line, as it was
