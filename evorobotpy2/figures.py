@@ -375,7 +375,7 @@ SMOKE = {
 # Single-core throughput (environment steps per second, post-evaluation included) measured
 # on the development machine (docs/results.md: bench/bench_costs.py), for the estimates of
 # `reproduce.py list`; an environment not listed is estimated from the algorithm's default.
-STEPS_PER_SECOND = {
+STEPS_PER_SECOND: dict[tuple, float] = {
     ("OpenAI-ES", "HopperBulletEnv"): 9170,
     ("OpenAI-ES", "Walker2DBulletEnv"): 5470,
     ("OpenAI-ES", "HumanoidBulletEnv"): 2540,
@@ -419,6 +419,15 @@ STEPS_PER_SECOND = {
     # Hopper, until runs of its own: reading 1's throughput times the ratio that
     # bench/bench_ppo_envs.py measured side by side (1.65; docs/performance.md).
     ("PPO", "Walker2DBulletEnv", 16): 706,
+    # PPO reading 3 (lin_2.5e-4): its control's seeds 1 and 2 (walker2d_v0_ppo_zoolr, 22
+    # December 2026, AMD EPYC, side by side on the two cores; their provenance files):
+    # 1,118 steps/s, faster than reading 2's, whose agents fell (a fallen robot's episode
+    # ends and PyBullet's resets are dear). Hopper until runs of its own: reading 2's.
+    ("PPO", "Walker2DBulletEnv", 16, "lin_2.5e-4"): 1118,
+    # The zoo's tuned PPO (3e-5, 20 epochs, gSDE): the locomotion pipeline's control's two
+    # runs (walker2d_v0_ppo_rlzoo, 21 December 2026, side by side): 624 steps/s.
+    ("PPO", "Walker2DBulletEnv", 16, "3e-5"): 624,
+    ("PPO", "HopperBulletEnv", 16, "3e-5"): 624,
     ("PPO", "HopperBulletEnv", 16): 1180,
     ("PPO", "SlimeVolley", 8): 590,
     ("PPO", "SlimeVolleySymmetric", 8): 590,
@@ -434,13 +443,17 @@ STEPS_PER_SECOND = {
 
 def steps_per_second(config: Config) -> float:
     """The measured throughput of ``config``'s algorithm on its environment: an entry for
-    its number of environments (RL's ``n_envs`` above 1: PPO reading 2), else for the
-    environment, else the algorithm's default."""
+    its number of environments and learning rate (PPO reading 3 and the zoo's tuned PPO,
+    whose runs differ from reading 2's), else for its number of environments (RL's
+    ``n_envs`` above 1: PPO reading 2), else for the environment, else the algorithm's
+    default."""
     env = config.exp.environment.split("-v")[0].split("/")[-1]
     algo = config.exp.algo
     n_envs = getattr(config.algo, "n_envs", 1)
+    rate = str(getattr(config.algo, "learning_rate", ""))
     return (
-        STEPS_PER_SECOND.get((algo, env, n_envs))
+        STEPS_PER_SECOND.get((algo, env, n_envs, rate))
+        or STEPS_PER_SECOND.get((algo, env, n_envs))
         or STEPS_PER_SECOND.get((algo, env))
         or STEPS_PER_SECOND[(algo, None)]
     )
