@@ -14,6 +14,7 @@ import os
 from typing import Any, Protocol
 
 from .errors import InputError
+from .files import RESOLVED
 from .rollout import Episode, StepHook
 
 
@@ -59,8 +60,6 @@ def ini_in_folder(folder: str, what: str | None = None) -> str:
     es.py --set run ran) when it has one, else its one ini (es.py leaves a copy of its ini
     beside the runs); ``what`` names what asked (an agent file) in the error when there is
     none, or several."""
-    from .checkpoint import RESOLVED
-
     require_folder(folder or ".")
     inis = sorted(glob.glob(os.path.join(folder, "*.ini")))
     resolved = [p for p in inis if p.endswith(RESOLVED)]

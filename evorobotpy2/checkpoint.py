@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from .errors import CheckpointError
-from .files import write_atomic
+from .files import RESOLVED, write_atomic
 from .results import STAT_COLUMNS
 
 FORMAT = 2
@@ -41,9 +41,6 @@ def settings(config: Any) -> dict[str, dict[str, Any]]:
     }
 
 
-# The resolved ini of a run whose settings differ from its ini file (es.py --set): kept in
-# the run folder under a name of its own, so that the user's file is never written.
-RESOLVED = ".resolved.ini"
 # Files that say a folder holds runs (an ini alone is not a run).
 RUN_FILES = ("statS*.npy", "S*.fit", "checkpointS*", "bestgS*", "S*G*.npy")
 

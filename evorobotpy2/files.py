@@ -22,6 +22,10 @@ import numpy as np
 
 from .formatting import format_duration
 
+# The resolved ini of a run whose settings differ from its ini file (es.py --set): kept in
+# the run folder under a name of its own, so that the user's file is never written.
+RESOLVED = ".resolved.ini"
+
 
 def file_mode() -> int:
     """The mode a new file gets from this process's umask (0644 under the usual 022)."""

@@ -127,8 +127,10 @@ def test_es_py_exits_2_on_bad_flags(write_ini, es):
     assert es("-f", path, "-n", "0").returncode == 2
     proc = es("-s", "1")
     assert proc.returncode == 2 and "-f INI is required to train" in proc.stderr
-    proc = es("-f", path, "-p")
-    assert proc.returncode == 2 and "-g" in proc.stderr
+    # -p without -g replays the initial policy (tests/test_user_files.py); a -g that names
+    # no file is bad input
+    proc = es("-f", path, "-p", "-g", "nothere.npy")
+    assert proc.returncode == 2 and "nothere.npy" in proc.stderr
 
 
 def test_an_output_folder_that_cannot_be_made_is_bad_input(write_ini, es, tmp_path):

@@ -204,7 +204,10 @@ def test_resume_refuses_a_changed_ini(write_ini, cartpole_ini, es, tmp_path):
     changed = write_ini(cartpole_ini(0.01).replace("nhiddens = 10", "nhiddens = 12"), "new.ini")
     proc = es("-f", changed, "-s", 1, "-o", runs, "--resume")
     assert proc.returncode == 2
-    assert "holds the runs of another configuration (test.ini" in proc.stderr
+    # the error names what differs, in the new ini and in the one the runs were trained with
+    assert "holds the runs of another configuration: test.ini there" in proc.stderr
+    assert "nhiddens: 12 in" in proc.stderr
+    assert "new.ini, 10 in test.ini)" in proc.stderr
     # The checkpoint itself says what differs.
     run = EvolutionRun(load_config(changed), seed=1, outdir=str(runs))
     with pytest.raises(CheckpointError, match=r"\[POLICY\] nhiddens: 10 in the checkpoint, 12"):
