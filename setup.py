@@ -13,6 +13,10 @@ def numpy_extension(name: str) -> Extension:
         [name.replace(".", "/") + ".pyx"],
         include_dirs=[np.get_include()],
         extra_compile_args=["-O3"],
+        # libm linked in: its functions bind to their current versions (exp@GLIBC_2.29 and
+        # the like), not to the oldest ones an unlinked reference gets (exp@GLIBC_2.2.5, a
+        # wrapper around the same function that sets errno: 9% of an ErDpole run)
+        libraries=["m"],
         define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")],
     )
 
@@ -21,6 +25,9 @@ extensions = [
     numpy_extension("evorobotpy2.net"),
     numpy_extension("xenvs._walker_math"),
     numpy_extension("xenvs.er._core"),
+    # evonet's networks stepping the compiled worlds without Python between them (it
+    # cimports both: net.pxd, xenvs/er/_core.pxd)
+    numpy_extension("evorobotpy2._fastrollout"),
 ]
 
 setup(
@@ -45,8 +52,8 @@ setup(
     # xenvs/er/samples: evorobotpy2's sampled sensor tables, data under its GPL-3.0 licence
     # (its LICENSE-evorobotpy2 and README beside them), which the Er environments read.
     package_data={
-        "evorobotpy2": ["*.pyx", "ini/*.ini", "ini/study/*.ini"],
-        "xenvs": ["*.pyx", "er/*.pyx", "er/samples/*"],
+        "evorobotpy2": ["*.pyx", "*.pxd", "ini/*.ini", "ini/study/*.ini"],
+        "xenvs": ["*.pyx", "er/*.pyx", "er/*.pxd", "er/samples/*"],
     },
     scripts=[
         "bin/es.py",

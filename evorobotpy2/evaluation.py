@@ -21,6 +21,7 @@ before its first task, and every task's first episode starts with a ``fresh`` re
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol
@@ -78,16 +79,22 @@ def run_task(
     if task.collect_normalization:
         policy.start_collecting()
     try:
-        # The first episode is fresh: it does not depend on the tasks run before here.
-        episodes = [
-            policy.episode(
-                task.seed if k == 0 else None, on_step, fresh=k == 0, evaluation=task.evaluation
-            )
-            for k in range(task.episodes)
-        ]
+        compiled = getattr(policy, "compiled_episodes", None)
+        batch = compiled(task.seed, task.episodes) if compiled and on_step is None else None
+        if batch is None:
+            # The first episode is fresh: it does not depend on the tasks run before here.
+            episodes = [
+                policy.episode(
+                    task.seed if k == 0 else None, on_step, fresh=k == 0, evaluation=task.evaluation
+                )
+                for k in range(task.episodes)
+            ]
     finally:
         if task.collect_normalization:
             sums = policy.stop_collecting()
+    if batch is not None:  # the same episodes, run compiled (a world without distances)
+        fitness, steps, finite = batch
+        return Result(fitness, steps, math.nan, finite, sums)
     return Result(
         fitness=float(np.mean([ep.reward for ep in episodes])),
         steps=sum(ep.steps for ep in episodes),

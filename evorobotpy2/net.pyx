@@ -50,7 +50,18 @@ def _check_choice(str name, value, choices):
     return int(value)
 
 
-cdef class Evonet:
+cdef class CompiledNet:
+    """What every network here offers compiled rollouts (``net.pxd``): one activation
+    from C buffers, the same arithmetic as :meth:`activate`."""
+
+    cdef int c_activate(self, const float *x, float *out) except -1:
+        raise NotImplementedError
+
+    cdef int c_reset(self) except -1:
+        return 0
+
+
+cdef class Evonet(CompiledNet):
     """A feedforward network with evonet's genotype layout.
 
     Evonet(ninputs, nhiddens, noutputs, *, nlayers=1, bias=0, afunction=2, out_type=2,
@@ -69,7 +80,6 @@ cdef class Evonet:
     cdef readonly int ninputs, nhiddens, noutputs, nlayers, bias, afunction, out_type
     cdef readonly int winit, clip, normalize, action_noise, nparams
     cdef readonly double wrange, action_noise_range
-    cdef readonly long nonfinite_inputs  # NaN or infinite input values met so far
     cdef int _nhidlayers, _nlayersw
     cdef double[::1] _params
     cdef double[::1] _act
@@ -80,6 +90,7 @@ cdef class Evonet:
     cdef double _count
     cdef bint _collect
     cdef object _rng
+    cdef object _rng_seed
     cdef double[::1] _noise
     cdef Py_ssize_t _noisepos
     cdef cnp.intp_t[::1] _layer_size
@@ -94,6 +105,7 @@ cdef class Evonet:
         self.ninputs = _check_int("ninputs", ninputs, 1)
         self.nhiddens = _check_int("nhiddens", nhiddens, 0)
         self.noutputs = _check_int("noutputs", noutputs, 1)
+        self.c_nin, self.c_nout = self.ninputs, self.noutputs
         self.nlayers = _check_int("nlayers", nlayers, 0)
         self.bias = _check_choice("bias", bias, {0, 1})
         self.afunction = _check_choice("afunction", afunction, set(AFUNCTIONS))
@@ -178,12 +190,16 @@ cdef class Evonet:
 
     # ------------------------------------------------------------------ noise
     def seed(self, seed):
-        """Reseed the generator of the action noise."""
-        self._rng = np.random.default_rng(seed)
+        """Reseed the generator of the action noise (made when the noise first needs it:
+        an episode without noise costs no generator)."""
+        self._rng = None
+        self._rng_seed = seed
         self._noisepos = _NOISE_BLOCK
 
     cdef inline double _gauss(self):
         if self._noisepos >= _NOISE_BLOCK:
+            if self._rng is None:
+                self._rng = np.random.default_rng(self._rng_seed)
             self._noise = self._rng.standard_normal(<int>_NOISE_BLOCK)
             self._noisepos = 0
         self._noisepos += 1
@@ -205,6 +221,10 @@ cdef class Evonet:
         cdef cnp.ndarray out = cnp.PyArray_EMPTY(1, &dims, cnp.NPY_FLOAT32, 0)
         self._forward(<const float *>cnp.PyArray_DATA(arr), <float *>cnp.PyArray_DATA(out))
         return out
+
+    cdef int c_activate(self, const float *x, float *out) except -1:
+        self._forward(x, out)
+        return 0
 
     cdef void _forward(self, const float *x, float *out):
         cdef double *act = &self._act[0]
@@ -425,7 +445,7 @@ cdef inline double _logistic(double x) noexcept nogil:
     return 1.0 / (1.0 + exp(-x))
 
 
-cdef class BlockNet:
+cdef class BlockNet(CompiledNet):
     """evonet's recurrent architectures, two hidden layers of different sizes and several
     networks at once, as evonet runs them (its block machine; the recordings of
     ``tests/data/net`` pin it down).
@@ -464,7 +484,6 @@ cdef class BlockNet:
     cdef readonly int nnetworks, heterogeneous, bias, afunction, out_type
     cdef readonly int winit, clip, normalize, action_noise, nparams
     cdef readonly double wrange, action_noise_range
-    cdef readonly long nonfinite_inputs
     cdef readonly int nneurons, chunk
     cdef int _nblocks, _nh
     cdef cnp.intp_t[:, ::1] _block
@@ -480,6 +499,7 @@ cdef class BlockNet:
     cdef double _count
     cdef bint _collect
     cdef object _rng
+    cdef object _rng_seed
     cdef double[::1] _noise
     cdef Py_ssize_t _noisepos
     cdef Py_ssize_t _logstd_start
@@ -495,6 +515,7 @@ cdef class BlockNet:
         self.nlayers = _check_int("nlayers", nlayers, 0)
         self.nhiddens2 = _check_int("nhiddens2", nhiddens2, 0)
         self.nnetworks = _check_int("nnetworks", nnetworks, 1)
+        self.c_nin, self.c_nout = self.nnetworks * self.ninputs, self.nnetworks * self.noutputs
         self.heterogeneous = _check_choice("heterogeneous", heterogeneous, {0, 1})
         self.bias = _check_choice("bias", bias, {0, 1})
         self.afunction = _check_choice("afunction", afunction, set(AFUNCTIONS))
@@ -606,15 +627,25 @@ cdef class BlockNet:
     # ------------------------------------------------------------------ state and noise
     def reset(self):
         """evonet's resetNet: every activation and LSTM cell back to 0."""
-        self._act[:, :] = 0.0
-        self._cell[:, :] = 0.0
+        self.c_reset()
+
+    cdef int c_reset(self) except -1:
+        cdef Py_ssize_t n, i
+        for n in range(self.nnetworks):
+            for i in range(self.nneurons):
+                self._act[n, i] = 0.0
+                self._cell[n, i] = 0.0
+        return 0
 
     def seed(self, seed):
-        self._rng = np.random.default_rng(seed)
+        self._rng = None  # made when the noise first needs it (as Evonet's)
+        self._rng_seed = seed
         self._noisepos = _NOISE_BLOCK
 
     cdef inline double _gauss(self):
         if self._noisepos >= _NOISE_BLOCK:
+            if self._rng is None:
+                self._rng = np.random.default_rng(self._rng_seed)
             self._noise = self._rng.standard_normal(<int>_NOISE_BLOCK)
             self._noisepos = 0
         self._noisepos += 1
@@ -635,6 +666,12 @@ cdef class BlockNet:
             self._step(n, x + n * self.ninputs, y + n * self.noutputs)
         return out
 
+    cdef int c_activate(self, const float *x, float *out) except -1:
+        cdef int n
+        for n in range(self.nnetworks):
+            self._step(n, x + n * self.ninputs, out + n * self.noutputs)
+        return 0
+
     cdef void _step(self, int n, const float *x, float *out):
         cdef double *act = &self._act[n, 0]
         cdef double *cell = &self._cell[n, 0]
@@ -644,7 +681,7 @@ cdef class BlockNet:
         cdef const double *a
         cdef Py_ssize_t i, j, t, g, b, kind, post, npost, pre, npre, nin = self.ninputs
         cdef Py_ssize_t h = self.ninputs + self._nh
-        cdef double v, s, prev
+        cdef double v, s, prev, s0_, s1_, s2_, s3_
         cdef double gate[4]
         cdef int nt
         # inputs: statistics from the raw values, then normalised and clipped (in single
@@ -680,21 +717,52 @@ cdef class BlockNet:
             npre = self._block[b, 4]
             if kind == _CONNECT:
                 a = act + pre
-                for t in range(npost):
+                # four receiving units at a time: four independent sums keep the FPU busy,
+                # each unit's sum still added in its own order (the same numbers)
+                t = 0
+                while t + 4 <= npost:
+                    s0_ = net[post + t]
+                    s1_ = net[post + t + 1]
+                    s2_ = net[post + t + 2]
+                    s3_ = net[post + t + 3]
+                    for i in range(npre):
+                        v = a[i]
+                        s0_ += v * p[i]
+                        s1_ += v * p[npre + i]
+                        s2_ += v * p[2 * npre + i]
+                        s3_ += v * p[3 * npre + i]
+                    p += 4 * npre
+                    net[post + t] = s0_
+                    net[post + t + 1] = s1_
+                    net[post + t + 2] = s2_
+                    net[post + t + 3] = s3_
+                    t += 4
+                while t < npost:
                     s = net[post + t]
                     for i in range(npre):
                         s += a[i] * p[i]
                     p += npre
                     net[post + t] = s
+                    t += 1
             elif kind == _LSTM:
                 a = act + pre
                 for t in range(npost):
-                    for g in range(4):
-                        s = 0.0
-                        for i in range(npre):
-                            s += a[i] * p[i]
-                        p += npre
-                        gate[g] = s
+                    # a unit's four gates summed side by side, each in its own order
+                    s0_ = 0.0
+                    s1_ = 0.0
+                    s2_ = 0.0
+                    s3_ = 0.0
+                    for i in range(npre):
+                        v = a[i]
+                        s0_ += v * p[i]
+                        s1_ += v * p[npre + i]
+                        s2_ += v * p[2 * npre + i]
+                        s3_ += v * p[3 * npre + i]
+                    p += 4 * npre
+                    gate[0] = s0_
+                    gate[1] = s1_
+                    gate[2] = s2_
+                    gate[3] = s3_
                     prev = cell[post + t]
                     cell[post + t] = (prev * _logistic(gate[0] + 1.0)
                                       + _activation(2, gate[3]) * _logistic(gate[1]))

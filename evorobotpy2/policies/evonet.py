@@ -14,6 +14,7 @@ sets the body of the next episode.
 
 from __future__ import annotations
 
+import math
 import os
 import typing
 from dataclasses import dataclass
@@ -141,6 +142,7 @@ class EvonetPolicy:
             except ValueError as exc:
                 raise ConfigError(str(exc), file=config.path, section="POLICY") from exc
         self.maxsteps = p.maxsteps
+        self.compiled = compiled_world(env, self.net, self.discrete)
         self.adapts_normalization = p.normalize == 1
         self.body = env.unwrapped if hasattr(env.unwrapped, "set_body") else None
         self.nbody = int(self.body.BODY_PARAMETERS) if self.body is not None else 0
@@ -220,6 +222,12 @@ class EvonetPolicy:
             net.seed(env_seed)
         if self.stateful:
             net.reset()  # evonet's resetNet at the start of every episode
+        if self.compiled is not None and on_step is None:
+            # the same episode without Python between network and world (nothing watches)
+            total, steps, finite = self.compiled(
+                self.env.unwrapped.core, net, self.maxsteps, env_seed
+            )
+            return Episode(float(total), int(steps), math.nan, bool(finite))
         activate, discrete = net.activate, self.discrete
         bad_before = net.nonfinite_inputs
 
@@ -230,6 +238,21 @@ class EvonetPolicy:
             return int(out.argmax()) if discrete else out
 
         return run_episode(self.env, act, self.maxsteps, env_seed, on_step, fresh, evaluation)
+
+    def compiled_episodes(self, env_seed: int, n: int) -> tuple[float, int, bool] | None:
+        """An evaluation's ``n`` episodes (the first reset with ``env_seed``) without Python
+        between network and world: (their mean reward, their steps, all finite), the
+        numbers ``n`` calls of :meth:`episode` give; None where the world is not compiled
+        (:func:`compiled_world`)."""
+        if self.compiled is None:
+            return None
+        from .._fastrollout import episodes
+
+        if env_seed is not None:
+            self.net.seed(env_seed)
+        return episodes(
+            self.env.unwrapped.core, self.net, self.maxsteps, env_seed, n, self.stateful
+        )
 
     # ------------------------------------------------------------ normalisation
     @property
@@ -313,6 +336,36 @@ class EvonetPolicy:
 
     def close(self) -> None:
         self.env.close()
+
+
+def compiled_world(env: Any, net: Any, discrete: bool) -> Any:
+    """The compiled episode (:func:`evorobotpy2._fastrollout.episode`) for ``net`` in ``env``
+    when it runs exactly the episode :func:`~evorobotpy2.rollout.run_episode` would: a
+    compiled world (:mod:`xenvs.er`'s double pole and ErDiscrim) whose gymnasium face
+    (:class:`xenvs.er.core_env.CoreEnv`, reset and step as they are, options ignored, no
+    info) sits under no wrapper but gymnasium's order check, with box actions that fit the
+    network; else None."""
+    from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker
+
+    try:
+        from xenvs.er.core_env import CoreEnv
+
+        from .. import _fastrollout
+    except ImportError:  # a build without the compiled rollout
+        return None
+    inner = env
+    while isinstance(inner, (OrderEnforcing, PassiveEnvChecker)):
+        inner = inner.env
+    kind = type(inner)
+    if discrete or not isinstance(inner, CoreEnv):
+        return None
+    if kind.reset is not CoreEnv.reset or kind.step is not CoreEnv.step:
+        return None
+    try:
+        fits = _fastrollout.fits(inner.core, net)
+    except TypeError:  # a core without compiled steps
+        return None
+    return _fastrollout.episode if fits else None
 
 
 def _per_robot(config: Any, ninputs: int, noutputs: int, discrete: bool) -> tuple[int, int]:

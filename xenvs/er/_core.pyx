@@ -10,6 +10,7 @@ order; a core's whole state is plain numbers and arrays, so a core pickles whole
 (``__reduce__``); observations are float32 copies, never views of the core's buffers.
 """
 
+cimport cython
 cimport numpy as cnp
 from libc.math cimport atan, atan2, cos, fabs, floor, log, sin, sqrt, M_PI
 from libc.stdint cimport uint32_t
@@ -22,6 +23,11 @@ cdef double PI2 = 2.0 * M_PI
 
 
 # ---------------------------------------------------------------------- GSL's taus2
+# 2**-32: GSL divides by 2**32; multiplying by its exact inverse gives the same doubles
+cdef double TWO_M32 = 2.3283064365386963e-10
+
+
+@cython.final
 cdef class Taus2:
     """One ``taus2`` stream (see :mod:`xenvs.er.taus2`)."""
 
@@ -60,12 +66,12 @@ cdef class Taus2:
         return self.next()
 
     cpdef double uniform(self):
-        return self.next() / 4294967296.0
+        return self.next() * TWO_M32
 
     cdef inline double uniform_pos(self) noexcept:
         cdef double x = 0.0
         while x == 0.0:
-            x = self.next() / 4294967296.0
+            x = self.next() * TWO_M32
         return x
 
     cpdef unsigned long uniform_int(self, unsigned long n):
@@ -79,7 +85,7 @@ cdef class Taus2:
                 return k
 
     cpdef double flat(self, double a, double b):
-        cdef double u = self.next() / 4294967296.0
+        cdef double u = self.next() * TWO_M32
         return a * (1.0 - u) + b * u
 
     cpdef double gaussian(self, double sigma):
@@ -122,6 +128,18 @@ cdef inline cnp.ndarray _actions(object action, int n):
 
 cdef inline const float *_data(cnp.ndarray arr) noexcept:
     return <const float *>cnp.PyArray_DATA(arr)
+
+
+cdef class CompiledCore:
+    """A core whose ``reset`` and ``step`` run from C buffers too (``_core.pxd``), so that a
+    compiled rollout steps it and a network without Python between them; ``reset`` and
+    ``step`` are these, on fresh arrays. ``nobs = 0``: a core without them."""
+
+    cdef int c_reset(self, object seed, float *obs) except -1:
+        raise NotImplementedError
+
+    cdef int c_step(self, const float *action, float *obs, double *reward) except -1:
+        raise NotImplementedError
 
 
 # ---------------------------------------------------------------------- the double pole
@@ -178,7 +196,7 @@ cdef inline void _rk4(double f, double *y, double *dydx) noexcept nogil:
         y[i] = y[i] + h6 * (dydx[i] + dyt[i] + 2.0 * dym[i])
 
 
-cdef class DpoleCore:
+cdef class DpoleCore(CompiledCore):
     """The double pole's state and step (:mod:`xenvs.er.dpole`)."""
 
     cdef public Taus2 rng
@@ -186,6 +204,7 @@ cdef class DpoleCore:
 
     def __init__(self):
         self.rng = Taus2(0)
+        self.nobs, self.nact = 3, 1
 
     @property
     def state(self):
@@ -197,25 +216,22 @@ cdef class DpoleCore:
         for i in range(6):
             self.st[i] = values[i]
 
-    cdef cnp.ndarray _obs(self):
-        cdef cnp.ndarray out = _vector(3)
-        cdef float *o = <float *>cnp.PyArray_DATA(out)
+    cdef void _obs_into(self, float *o) noexcept:
         o[0] = <float>(self.st[0] / 4.8)
         o[1] = <float>(self.st[2] / 0.52)
         o[2] = <float>(self.st[4] / 0.52)
-        return out
 
-    def reset(self, seed=None):
+    cdef int c_reset(self, object seed, float *obs) except -1:
         if seed is not None:
             self.rng.set(seed)
         cdef int i
         for i in range(6):
             self.st[i] = self.rng.flat(-STATE_RANGES[i], STATE_RANGES[i])
-        return self._obs()
+        self._obs_into(obs)
+        return 0
 
-    def step(self, action):
-        cdef cnp.ndarray a = _actions(action, 1)
-        cdef double f = _data(a)[0]
+    cdef int c_step(self, const float *action, float *obs, double *reward) except -1:
+        cdef double f = action[0]
         cdef double dydx[6]
         cdef int k
         for k in range(2):
@@ -224,7 +240,21 @@ cdef class DpoleCore:
             _rk4(f, self.st, dydx)
         cdef bint out = (fabs(self.st[0]) > TRACK_EDGE or fabs(self.st[2]) > THIRTY_SIX_DEGREES
                          or fabs(self.st[4]) > THIRTY_SIX_DEGREES)
-        return self._obs(), (0.0 if out else 1.0), out
+        self._obs_into(obs)
+        reward[0] = 0.0 if out else 1.0
+        return 1 if out else 0
+
+    def reset(self, seed=None):
+        cdef cnp.ndarray out = _vector(3)
+        self.c_reset(seed, <float *>cnp.PyArray_DATA(out))
+        return out
+
+    def step(self, action):
+        cdef cnp.ndarray a = _actions(action, 1)
+        cdef cnp.ndarray obs = _vector(3)
+        cdef double reward
+        cdef int out = self.c_step(_data(a), <float *>cnp.PyArray_DATA(obs), &reward)
+        return obs, reward, bool(out)
 
     def __reduce__(self):
         return (_dpole_from, (self.rng, self.state))
@@ -468,7 +498,7 @@ cdef void ground(const Robot *ro, double worldx, double worldy, double *out) noe
     out[4] = mean
 
 
-cdef class WorldCore:
+cdef class WorldCore(CompiledCore):
     """A robot world's state: its objects, robots, tables and generator; the environments'
     cores below add their sensors and rewards."""
 
@@ -568,20 +598,19 @@ cdef class DiscrimCore(WorldCore):
 
     def __init__(self, double worldx, double worldy, list objects, list robots, Tables tables):
         WorldCore.__init__(self, worldx, worldy, objects, robots, tables)
+        self.nobs, self.nact = 8, 2
 
-    cdef cnp.ndarray _obs(self):
+    cdef int _obs_into(self, float *o) except -1:
         infrared(&self.robots[0], self.objs, self.nobj, self.robots, 0, self.tables, self.sensors)
-        cdef cnp.ndarray out = _vector(8)
-        cdef float *o = <float *>cnp.PyArray_DATA(out)
         cdef int s
         for s in range(8):
             o[s] = <float>(<double>self.sensors[s] + self.rng.gaussian(0.03))
-        return out
+        return 0
 
     def last_sensors(self):
         return np.array([self.sensors[s] for s in range(8)], dtype=np.float32)
 
-    def reset(self, seed=None):
+    cdef int c_reset(self, object seed, float *obs) except -1:
         if seed is not None:
             self.rng.set(seed)
         cdef Robot *ro = &self.robots[0]
@@ -590,21 +619,32 @@ cdef class DiscrimCore(WorldCore):
         ro.dir = self.rng.flat(0.0, PI2)
         ro.x = self.worldx * 0.5 + self.rng.flat(-50, 50)
         ro.y = self.worldy * 0.8 + self.rng.flat(-50, 50)
-        return self._obs()
+        return self._obs_into(obs)
 
-    def step(self, action):
-        cdef cnp.ndarray a = _actions(action, 2)
-        cdef const float *p = _data(a)
+    cdef int c_step(self, const float *action, float *obs, double *reward) except -1:
         cdef Robot *ro = &self.robots[0]
-        cdef bint done = move(ro, p[0], p[1], self.objs, self.nobj, self.robots, 0) != 0
-        obs = self._obs()
-        cdef double reward = 0.0, dx, dy
+        cdef bint done = move(ro, action[0], action[1], self.objs, self.nobj, self.robots, 0) != 0
+        self._obs_into(obs)
+        cdef double dx, dy
+        reward[0] = 0.0
         if not done:
             dx = self.objs[0].x - ro.x
             dy = self.objs[0].y - ro.y
             if sqrt(dx * dx + dy * dy) < ro.radius + self.objs[0].r + 60:
-                reward = 1.0
-        return obs, reward, done
+                reward[0] = 1.0
+        return 1 if done else 0
+
+    def reset(self, seed=None):
+        cdef cnp.ndarray out = _vector(8)
+        self.c_reset(seed, <float *>cnp.PyArray_DATA(out))
+        return out
+
+    def step(self, action):
+        cdef cnp.ndarray a = _actions(action, 2)
+        cdef cnp.ndarray obs = _vector(8)
+        cdef double reward
+        cdef int done = self.c_step(_data(a), <float *>cnp.PyArray_DATA(obs), &reward)
+        return obs, reward, bool(done)
 
 
 cdef class PairCore(WorldCore):
