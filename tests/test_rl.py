@@ -584,6 +584,43 @@ def test_a_reading_2_run_gives_the_same_files_twice_and_with_a_process_per_envir
             assert policy_parameters(tmp_path / name / f) == policy_parameters(first / f)
 
 
+@pytest.mark.slow
+def test_a_reading_3_run_gives_the_same_files_twice_at_the_zoos_learning_rate(es, tmp_path):
+    """Walker2D with PPO reading 3 (reading 2 at rl-baselines-zoo's learning rate,
+    lin_2.5e-4): a short run (two rollouts of 16 x 512 steps) on the schedule of the full
+    2-million-step run writes the same files twice, and its optimiser steps at that
+    schedule's rate (2.5e-4 less the part of the schedule already run), not at reading 2's
+    lin_0.004."""
+    import torch
+
+    config = load_config(
+        str(Path(ES).parent.parent / "ini" / "study" / "walker2d_v0_ppo_zoolr.ini"),
+        {
+            "maxmsteps": "0.016384",
+            "schedule_msteps": "2",
+            "evaleach": "8000",
+            "pepisodes": "1",
+            "maxsteps": "200",
+        },
+    )
+    assert (config.algo.n_envs, config.algo.learning_rate) == (16, "lin_2.5e-4")
+    ini = tmp_path / "walker2d_v0_ppo_zoolr.ini"
+    ini.write_text(config.ini_text())
+    for name in ("first", "again"):
+        proc = es("-f", ini, "-o", tmp_path / name)
+        assert proc.returncode == 0, proc.stderr
+    first, again = tmp_path / "first", tmp_path / "again"
+    for f in ("statS1.npy", "S1.fit"):
+        assert (again / f).read_bytes() == (first / f).read_bytes(), f
+    for f in ("bestgS1.zip", "bestS1.zip"):
+        assert policy_parameters(again / f) == policy_parameters(first / f)
+    with zipfile.ZipFile(first / "bestS1.zip") as z:
+        optimizer = torch.load(z.open("policy.optimizer.pth"), weights_only=False)
+    (rate,) = {group["lr"] for group in optimizer["param_groups"]}
+    # the last update's rate: at most 8,192 of the schedule's 2,000,000 steps were behind it
+    assert 2.5e-4 * (1 - 16384 / 2e6) <= rate <= 2.5e-4
+
+
 def test_kept_episodes_are_not_restored_into_environments_in_subprocesses(write_ini, tmp_path):
     """A Slime Volley checkpoint taken with its environments in the process (``-w 1``)
     keeps them; resumed with ``-w n_envs`` (subprocesses) they cannot go back, and the run
