@@ -4,6 +4,7 @@ ids included: imported here so that they resolve) and ``[EXP] env_kwargs``."""
 from __future__ import annotations
 
 import difflib
+import functools
 import importlib
 import importlib.util
 import os
@@ -15,27 +16,33 @@ import numpy as np
 
 from .errors import ConfigError
 
-_xenvs_loaded = False
 
-
-def load_project_envs() -> None:
-    """Register the project's environments (``xenvs``) and, when ale-py is installed, the
-    Atari games (``ALE/...``) with gymnasium, once."""
-    global _xenvs_loaded
-    if _xenvs_loaded:
-        return
+@functools.cache
+def _load_xenvs() -> None:
     try:
         importlib.import_module("xenvs")
     except ModuleNotFoundError as exc:
         if exc.name != "xenvs":
             raise
+
+
+@functools.cache
+def _load_atari() -> None:
     try:
         import ale_py
     except ImportError:
-        pass  # the atari extra is not installed: ALE ids stay unknown (see make_env)
-    else:
-        gym.register_envs(ale_py)
-    _xenvs_loaded = True
+        return  # the atari extra is not installed: ALE ids stay unknown (see make_env)
+    gym.register_envs(ale_py)
+
+
+def load_project_envs(env_id: str | None = None) -> None:
+    """Register the project's environments (``xenvs``) with gymnasium and, when ale-py is
+    installed, the Atari games (``ALE/...``, ``PongNoFrameskip-v4``), each once; the games
+    are left out when ``env_id`` is registered without them (importing ale-py is a fifth
+    of a short run's start-up)."""
+    _load_xenvs()
+    if env_id is None or env_id not in gym.registry:
+        _load_atari()
 
 
 def has_display() -> bool:
@@ -71,7 +78,7 @@ def make_env(
 ) -> gym.Env:
     """``gymnasium.make(env_id, **kwargs)``, with errors that name the ini key that asked
     for it (``environment``, or ``env_kwargs`` for the keyword arguments)."""
-    load_project_envs()
+    load_project_envs(env_id)
     where = {"file": ini, "section": "EXP", "key": "environment", "value": env_id}
     env_id = SUCCESSORS.get(env_id, env_id)
     kwargs = dict(kwargs or {})
@@ -102,6 +109,7 @@ def make_env(
                 "pip install -e '.[atari]'",
                 **where,
             ) from exc
+        load_project_envs()  # every id, the games' too, for the close ones
         ids = list(gym.registry)
         close = difflib.get_close_matches(env_id, ids, n=3)
         hint = f"; close registered ids: {', '.join(close)}" if close else ""
@@ -159,7 +167,7 @@ def entry_point(env_id: str) -> Any:
     """The class (or function) gymnasium makes ``env_id`` with."""
     from gymnasium.envs.registration import load_env_creator
 
-    load_project_envs()
+    load_project_envs(env_id)
     spec = gym.spec(env_id)
     return spec.entry_point if callable(spec.entry_point) else load_env_creator(spec.entry_point)
 

@@ -391,8 +391,13 @@ def _as_vector(str what, g, Py_ssize_t n):
         raise TypeError(f"{what} must be a numeric array, got {type(g).__name__}") from exc
     if arr.ndim != 1 or arr.shape[0] != n:
         raise ValueError(f"{what} must have shape ({n},), got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{what} holds non-finite values")
+    cdef const double[::1] v = arr
+    cdef Py_ssize_t i
+    cdef double x
+    for i in range(n):  # a loop, not np.isfinite: a genotype is set once an evaluation
+        x = v[i]
+        if x - x != 0.0:
+            raise ValueError(f"{what} holds non-finite values")
     return arr
 
 
@@ -492,6 +497,7 @@ cdef class BlockNet(CompiledNet):
     cdef double[:, ::1] _act
     cdef double[:, ::1] _cell
     cdef double[::1] _netin
+    cdef double[:, ::1] _gates  # an LSTM block's four gate sums per unit
     cdef double[::1] _mean
     cdef double[::1] _std
     cdef double[::1] _sum
@@ -565,6 +571,7 @@ cdef class BlockNet(CompiledNet):
         self._act = np.zeros((self.nnetworks, self.nneurons), dtype=np.float64)
         self._cell = np.zeros((self.nnetworks, self.nneurons), dtype=np.float64)
         self._netin = np.zeros(self.nneurons, dtype=np.float64)
+        self._gates = np.zeros((max(self.nneurons, 1), 4), dtype=np.float64)
         self._mean = np.zeros(self.ninputs, dtype=np.float64)
         self._std = np.ones(self.ninputs, dtype=np.float64)
         self._sum = np.zeros(self.ninputs, dtype=np.float64)
@@ -679,10 +686,10 @@ cdef class BlockNet(CompiledNet):
         cdef const double *p0 = &self._params[0] + (n * self.chunk if self.heterogeneous else 0)
         cdef const double *p = p0
         cdef const double *a
+        cdef double *gs
         cdef Py_ssize_t i, j, t, g, b, kind, post, npost, pre, npre, nin = self.ninputs
         cdef Py_ssize_t h = self.ninputs + self._nh
         cdef double v, s, prev, s0_, s1_, s2_, s3_
-        cdef double gate[4]
         cdef int nt
         # inputs: statistics from the raw values, then normalised and clipped (in single
         # precision, as evonet holds them)
@@ -746,8 +753,11 @@ cdef class BlockNet(CompiledNet):
                     t += 1
             elif kind == _LSTM:
                 a = act + pre
+                gs = &self._gates[0, 0]
+                # first every unit's four gate sums (each in its own order), then every
+                # unit's activation: the units' exp calls and divisions, independent of
+                # one another, overlap in the processor (the same numbers)
                 for t in range(npost):
-                    # a unit's four gates summed side by side, each in its own order
                     s0_ = 0.0
                     s1_ = 0.0
                     s2_ = 0.0
@@ -759,14 +769,15 @@ cdef class BlockNet(CompiledNet):
                         s2_ += v * p[2 * npre + i]
                         s3_ += v * p[3 * npre + i]
                     p += 4 * npre
-                    gate[0] = s0_
-                    gate[1] = s1_
-                    gate[2] = s2_
-                    gate[3] = s3_
+                    gs[4 * t] = s0_
+                    gs[4 * t + 1] = s1_
+                    gs[4 * t + 2] = s2_
+                    gs[4 * t + 3] = s3_
+                for t in range(npost):
                     prev = cell[post + t]
-                    cell[post + t] = (prev * _logistic(gate[0] + 1.0)
-                                      + _activation(2, gate[3]) * _logistic(gate[1]))
-                    net[post + t] = _activation(2, cell[post + t]) * _logistic(gate[2])
+                    cell[post + t] = (prev * _logistic(gs[4 * t] + 1.0)
+                                      + _activation(2, gs[4 * t + 3]) * _logistic(gs[4 * t + 1]))
+                    net[post + t] = _activation(2, cell[post + t]) * _logistic(gs[4 * t + 2])
             else:
                 for t in range(post, post + npost):
                     nt = self._ntype[t]

@@ -143,17 +143,33 @@ cdef class CompiledCore:
 
 
 # ---------------------------------------------------------------------- the double pole
-cdef double MASSPOLE_1 = 0.1
-cdef double LENGTH_1 = 0.5
-cdef double MASSPOLE_2 = 0.05
-cdef double LENGTH_2 = 0.25
-cdef double MUP = 0.000002
-cdef double GRAVITY = -9.8
-cdef double MASSCART = 1.0
-cdef double FORCE_MAG = 10.0
-cdef double TAU = 0.01
-cdef double THIRTY_SIX_DEGREES = 0.628329
-cdef double TRACK_EDGE = 2.4
+# Constants the C compiler sees as such (a module's cdef double is a variable it reloads):
+# it folds their products, exactly as the step computed them at run time.
+cdef extern from *:
+    """
+    #define DP_MASSPOLE_1 0.1
+    #define DP_LENGTH_1 0.5
+    #define DP_MASSPOLE_2 0.05
+    #define DP_LENGTH_2 0.25
+    #define DP_MUP 0.000002
+    #define DP_GRAVITY (-9.8)
+    #define DP_MASSCART 1.0
+    #define DP_FORCE_MAG 10.0
+    #define DP_TAU 0.01
+    #define DP_THIRTY_SIX_DEGREES 0.628329
+    #define DP_TRACK_EDGE 2.4
+    """
+    const double MASSPOLE_1 "DP_MASSPOLE_1"
+    const double LENGTH_1 "DP_LENGTH_1"
+    const double MASSPOLE_2 "DP_MASSPOLE_2"
+    const double LENGTH_2 "DP_LENGTH_2"
+    const double MUP "DP_MUP"
+    const double GRAVITY "DP_GRAVITY"
+    const double MASSCART "DP_MASSCART"
+    const double FORCE_MAG "DP_FORCE_MAG"
+    const double TAU "DP_TAU"
+    const double THIRTY_SIX_DEGREES "DP_THIRTY_SIX_DEGREES"
+    const double TRACK_EDGE "DP_TRACK_EDGE"
 
 cdef double[6] STATE_RANGES = [1.944, 1.215, 0.10472, 0.135088, 0.10472, 0.135088]
 
