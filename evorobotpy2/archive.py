@@ -460,16 +460,27 @@ def verify(
     sample: int | None = None,
     echo: Callable[[str], None] = print,
     seed: int = 0,
+    only: Sequence[str] | None = None,
 ) -> list[Problem]:
     """Replay the archived agents with the archived settings and compare their
     post-evaluation rows with the archived ones, to the last digit; check that every
     replication is whole (its files, its budget spent, its rows). ``sample``: that many
-    replications, drawn with a generator seeded by ``seed``. Returns the problems."""
+    replications, drawn with a generator seeded by ``seed``; ``only``: these condition
+    folders alone. Returns the problems."""
     from .analysis import read_csv
 
     archive = Archive(root)
-    replications = [(c, s) for c in conditions(root) for s in archive.seeds(c)]
-    if not replications and not any(archive.unfinished_seeds(c) for c in conditions(root)):
+    names = conditions(root)
+    if only:
+        unknown = [name for name in only if name not in names]
+        if unknown:
+            raise InputError(
+                f"--conditions {' '.join(unknown)}: no such condition folder in {root} "
+                f"(it has {len(names)}: {', '.join(names[:6])}{', ...' if len(names) > 6 else ''})"
+            )
+        names = [name for name in names if name in set(only)]
+    replications = [(c, s) for c in names for s in archive.seeds(c)]
+    if not replications and not any(archive.unfinished_seeds(c) for c in names):
         raise InputError(f"{root}: no archived replications (statS*.npy) in any condition folder")
     chosen = replications
     if sample is not None:
@@ -507,7 +518,7 @@ def verify(
             f"verified {n}/{len(chosen)}: {condition} seed {s}: "
             + (f"{len(found)} problem(s)" if found else "reproduces")
         )
-    return problems + _verify_unfinished(archive, echo)
+    return problems + _verify_unfinished(archive, echo, names)
 
 
 def _verify_milestones(folder: str, condition: str, ini: str, seed: int, suffix: str) -> list[str]:
@@ -526,13 +537,15 @@ def _verify_milestones(folder: str, condition: str, ini: str, seed: int, suffix:
     return found
 
 
-def _verify_unfinished(archive: Archive, echo: Callable[[str], None]) -> list[Problem]:
-    """The rows kept beside unfinished replications' best agents, replayed (every one: a
-    page reports them)."""
+def _verify_unfinished(
+    archive: Archive, echo: Callable[[str], None], names: Sequence[str]
+) -> list[Problem]:
+    """The rows kept beside unfinished replications' best agents, replayed (every one of
+    the conditions ``names``: a page reports them)."""
     from .analysis import read_csv
 
     problems = []
-    for condition in conditions(archive.root):
+    for condition in names:
         ini = archive.ini(condition)
         for s in archive.unfinished_seeds(condition):
             here, agent = archive.unfinished(condition, s), archive.unfinished_agent(condition, s)

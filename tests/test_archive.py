@@ -187,6 +187,16 @@ def test_the_audit_replays_every_agent_and_finds_a_changed_digit(archived, run_b
     assert one.stdout.count("verified ") == 1
     empty = _report(run_bin, "--verify", tmp_path / "nothere")
     assert empty.returncode == 2 and "no such folder" in empty.stderr
+    # --conditions: those folders alone (the changed one left out here, so no mismatch)
+    (copy / "other").mkdir()
+    for p in (root / "cartpole").iterdir():
+        (copy / "other" / p.name).write_bytes(p.read_bytes())
+    only = _report(run_bin, "--verify", copy, "--conditions", "other")
+    assert only.returncode == 0, only.stdout + only.stderr
+    assert "verified 2/2: other seed 2: reproduces" in only.stdout
+    assert "cartpole" not in only.stdout
+    unknown = _report(run_bin, "--verify", copy, "--conditions", "other", "nothere")
+    assert unknown.returncode == 2 and "--conditions nothere: no such condition" in unknown.stderr
 
 
 def _report(run_bin, *args):

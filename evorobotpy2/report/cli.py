@@ -53,6 +53,12 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
     p.add_argument(
         "--sample", type=int, metavar="K", help="with --verify: K replications drawn at random"
     )
+    p.add_argument(
+        "--conditions",
+        nargs="+",
+        metavar="NAME",
+        help="with --verify: only these condition folders of the archive (all by default)",
+    )
     args = p.parse_args(argv)
     from ..cli import guarded
 
@@ -72,13 +78,20 @@ def _main(args: argparse.Namespace, prog: str) -> int:
 
         if not os.path.isdir(args.verify):
             raise InputError(f"--verify {args.verify}: no such folder (the archive: docs/runs)")
-        problems = verify(args.verify, args.sample, echo=lambda line: print(line, flush=True))
+        problems = verify(
+            args.verify,
+            args.sample,
+            echo=lambda line: print(line, flush=True),
+            only=args.conditions,
+        )
         for problem in problems:
             print(f"MISMATCH {problem}", flush=True)
         print(f"{len(problems)} mismatch(es)")
         return 1 if problems else 0
     if args.sample is not None:
         raise InputError("--sample applies to --verify")
+    if args.conditions:
+        raise InputError("--conditions applies to --verify")
     if not args.pages:
         raise InputError("give the page (docs/results.md), or --verify ARCHIVE")
     for page in args.pages:
