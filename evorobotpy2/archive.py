@@ -461,14 +461,16 @@ def verify(
     echo: Callable[[str], None] = print,
     seed: int = 0,
     only: Sequence[str] | None = None,
+    workers: int = 1,
 ) -> list[Problem]:
     """Replay the archived agents with the archived settings and compare their
     post-evaluation rows with the archived ones, to the last digit; check that every
     replication is whole (its files, its budget spent, its rows). ``sample``: that many
     replications, drawn with a generator seeded by ``seed``; ``only``: these condition
-    folders alone. Returns the problems."""
-    from .analysis import read_csv
-
+    folders alone; ``workers``: replications replayed side by side, one process each.
+    Returns the problems."""
+    if workers < 1:
+        raise InputError(f"-w {workers}: at least one worker")
     archive = Archive(root)
     names = conditions(root)
     if only:
@@ -488,37 +490,67 @@ def verify(
             raise InputError(f"--sample {sample}: at least one replication")
         chosen = sorted(random.Random(seed).sample(replications, min(sample, len(replications))))
     problems: list[Problem] = []
-    for n, (condition, s) in enumerate(chosen, start=1):
-        folder = archive.folder(condition)
-        ini = archive.ini(condition)
-        config = load_config(ini)
-        found = _whole(archive, config, condition, s)
-        for kind, pattern, prefix in (
-            ("best", POSTEVAL, "bestgS"),
-            ("initial", POSTEVAL_INIT, "initS"),
+    jobs = [(root, condition, s) for condition, s in chosen]
+    with contextlib.ExitStack() as stack:
+        if workers > 1 and len(jobs) > 1:
+            import concurrent.futures
+            import multiprocessing
+
+            pool = stack.enter_context(
+                concurrent.futures.ProcessPoolExecutor(
+                    min(workers, len(jobs)), mp_context=multiprocessing.get_context("spawn")
+                )
+            )
+            results = pool.map(_verify_one, jobs)
+        else:
+            results = map(_verify_one, jobs)
+        # in the replications' order whatever the workers' (the same lines as one worker's)
+        for n, ((condition, s), (found, notes)) in enumerate(
+            zip(chosen, results, strict=True), start=1
         ):
-            for csv_path in sorted(glob.glob(os.path.join(folder, pattern.format("*")))):
-                rows = [r for r in read_csv(csv_path) if int(r["seed"]) == s]
-                agent = os.path.join(folder, f"{prefix}{s}{config.algorithm.agent_suffix}")
-                name = os.path.basename(csv_path)
-                if not rows:
-                    if kind == "best":
-                        found.append(f"no rows in {name}")
-                    continue
-                if not os.path.exists(agent):
-                    echo(
-                        f"{folder} seed {s}: {name} not replayed ({os.path.basename(agent)} "
-                        f"is not archived: over {MAX_AGENT_BYTES // 2**20} MB)"
-                    )
-                    continue
-                found += _compare(rows, evaluate(condition, ini, agent, len(rows)), name)
-        found += _verify_milestones(folder, condition, ini, s, config.algorithm.agent_suffix)
-        problems += [Problem(folder, s, what) for what in found]
-        echo(
-            f"verified {n}/{len(chosen)}: {condition} seed {s}: "
-            + (f"{len(found)} problem(s)" if found else "reproduces")
-        )
+            for line in notes:
+                echo(line)
+            problems += [Problem(archive.folder(condition), s, what) for what in found]
+            echo(
+                f"verified {n}/{len(chosen)}: {condition} seed {s}: "
+                + (f"{len(found)} problem(s)" if found else "reproduces")
+            )
     return problems + _verify_unfinished(archive, echo, names)
+
+
+def _verify_one(job: tuple[str, str, int]) -> tuple[list[str], list[str]]:
+    """One archived replication replayed: (its problems, the lines that say what was not
+    replayed); a process of its own may run it."""
+    from .analysis import read_csv
+
+    root, condition, s = job
+    archive = Archive(root)
+    folder = archive.folder(condition)
+    ini = archive.ini(condition)
+    config = load_config(ini)
+    found = _whole(archive, config, condition, s)
+    notes = []
+    for kind, pattern, prefix in (
+        ("best", POSTEVAL, "bestgS"),
+        ("initial", POSTEVAL_INIT, "initS"),
+    ):
+        for csv_path in sorted(glob.glob(os.path.join(folder, pattern.format("*")))):
+            rows = [r for r in read_csv(csv_path) if int(r["seed"]) == s]
+            agent = os.path.join(folder, f"{prefix}{s}{config.algorithm.agent_suffix}")
+            name = os.path.basename(csv_path)
+            if not rows:
+                if kind == "best":
+                    found.append(f"no rows in {name}")
+                continue
+            if not os.path.exists(agent):
+                notes.append(
+                    f"{folder} seed {s}: {name} not replayed ({os.path.basename(agent)} "
+                    f"is not archived: over {MAX_AGENT_BYTES // 2**20} MB)"
+                )
+                continue
+            found += _compare(rows, evaluate(condition, ini, agent, len(rows)), name)
+    found += _verify_milestones(folder, condition, ini, s, config.algorithm.agent_suffix)
+    return found, notes
 
 
 def _verify_milestones(folder: str, condition: str, ini: str, seed: int, suffix: str) -> list[str]:

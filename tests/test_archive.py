@@ -183,6 +183,13 @@ def test_the_audit_replays_every_agent_and_finds_a_changed_digit(archived, run_b
     )
     assert "seed 1: S1.fit missing" in bad.stdout
     assert "2 mismatch(es)" in bad.stdout
+    # two workers: the same lines, in the same order
+    two = _report(run_bin, "--verify", copy, "-w", 2)
+
+    def said(proc):
+        return [line for line in proc.stdout.splitlines() if not line.startswith("pybullet")]
+
+    assert two.returncode == 1 and said(two) == said(bad)
     one = _report(run_bin, "--verify", copy, "--sample", 1)
     assert one.stdout.count("verified ") == 1
     empty = _report(run_bin, "--verify", tmp_path / "nothere")

@@ -54,6 +54,14 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
         "--sample", type=int, metavar="K", help="with --verify: K replications drawn at random"
     )
     p.add_argument(
+        "-w",
+        "--workers",
+        type=int,
+        default=1,
+        metavar="N",
+        help="with --verify: N replications replayed side by side, a process each (1)",
+    )
+    p.add_argument(
         "--conditions",
         nargs="+",
         metavar="NAME",
@@ -83,6 +91,7 @@ def _main(args: argparse.Namespace, prog: str) -> int:
             args.sample,
             echo=lambda line: print(line, flush=True),
             only=args.conditions,
+            workers=args.workers,
         )
         for problem in problems:
             print(f"MISMATCH {problem}", flush=True)
@@ -92,6 +101,8 @@ def _main(args: argparse.Namespace, prog: str) -> int:
         raise InputError("--sample applies to --verify")
     if args.conditions:
         raise InputError("--conditions applies to --verify")
+    if args.workers != 1:
+        raise InputError("-w applies to --verify")
     if not args.pages:
         raise InputError("give the page (docs/results.md), or --verify ARCHIVE")
     for page in args.pages:
