@@ -3,8 +3,8 @@
 in one run: wall-clock seconds and CPU seconds (the study's section 2 argues about compute,
 not only samples).
 
-Each algorithm trains HopperBulletEnv-v5 from its study ini (OpenAI-ES, PPO under both
-readings of its rollout, TD3, SAC),
+Each algorithm trains HopperBulletEnv-v5 from its study ini (OpenAI-ES, PPO under its
+three readings (docs/reproduce.md), TD3, SAC),
 for a short budget (TD3 and SAC learning from step 1,000 so that the measured steps
 include their updates), and the cost is scaled to a million steps. PPO and SAC run twice,
 before and after the speedups that keep their numbers (``[ALGO] speedups = 0`` and ``1``:
@@ -38,6 +38,8 @@ RUNS = {
     "PPO": ("hopper_v5_ppo.ini", 0.03, {"evaleach": "1000000", "speedups": "1"}),
     # PPO reading 2 (docs/reproduce.md): the same settings in the zoo's 16 environments.
     "PPO-zoo": ("hopper_v5_ppo_zoo.ini", 0.03, {"evaleach": "1000000", "speedups": "1"}),
+    # PPO reading 3: reading 2 at the zoo's learning rate (the same computation per step).
+    "PPO-zoolr": ("hopper_v5_ppo_zoolr.ini", 0.03, {"evaleach": "1000000", "speedups": "1"}),
     "TD3": ("hopper_v5_td3.ini", 0.03, OFF_POLICY),
     "SAC before": ("hopper_v5_sac.ini", 0.02, {**OFF_POLICY, "speedups": "0"}),
     "SAC": ("hopper_v5_sac.ini", 0.02, {**OFF_POLICY, "speedups": "1"}),

@@ -397,7 +397,8 @@ def more_steps(ppo: str = "PPO-1") -> Measure:
 
 
 # bench_costs.py's rows are named by algorithm; its PPO is reading 1's setting.
-COST_ROWS = {PPO_LABELS[1]: "PPO"}
+# bench/bench_costs.py's row of each PPO reading (its names there predate the labels)
+COST_ROWS = {PPO_LABELS[1]: "PPO", PPO_LABELS[2]: "PPO-zoo", PPO_LABELS[3]: "PPO-zoolr"}
 
 
 def cost(csv: str, cheaper: str, dearer: Sequence[str]) -> Measure:

@@ -410,9 +410,12 @@ def costs(data: str) -> str:
         return "(not measured)"
     seconds = {r["algorithm"]: float(r["seconds_per_million_steps"]) for r in rows}
     base = seconds["OpenAI-ES"]
+    label = {row: page for page, row in measures.COST_ROWS.items()}
     out = [
         [
-            r["algorithm"],
+            f"{r['algorithm']} ({label[r['algorithm']]})"
+            if r["algorithm"] in label
+            else r["algorithm"],
             f"{float(r['seconds_per_million_steps']):.0f}",
             f"{float(r['cpu_seconds_per_million_steps']):.0f}",
             f"{float(r['seconds_per_million_steps']) / base:.1f}x",
