@@ -8,6 +8,7 @@ import math
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -287,6 +288,23 @@ def test_the_scoring_description_counts_replications_and_games_not_lost_5_0(tmp_
     )
     ppo = scoring.rows(str(tmp_path))[-1]
     assert ppo["top"] == (-4.84, 1) and "3,000,000 of 10,000,000 steps" in ppo["reading"]
+
+
+def test_figure_5_draws_the_ppo_reading_the_slime_rows_read():
+    """From the archive: PPO-2 (the Slime rows' reading) first, each replication of each
+    game, then PPO-1 beside; under reading 1, PPO-1 alone."""
+    from evorobotpy2.report import draw
+
+    root = Path(__file__).parent.parent / "docs" / "runs"
+
+    def find(name):
+        return str(root / name) if (root / name).is_dir() else None
+
+    (first, standard_and_symmetric), (second, _) = draw.ppo_curves(find, 2)
+    assert (first, second) == (2, 1)
+    counts = [len(curves) for curves, _ in standard_and_symmetric]
+    assert counts[0] >= 4 and counts[1] >= 3  # the archive's PPO-2 replications
+    assert [k for k, _ in draw.ppo_curves(find, 1)] == [1]
 
 
 def test_a_half_trained_archive_still_makes_a_page(tmp_path):

@@ -18,7 +18,7 @@ from ..analysis import CSV_FIELDS, LEARNING_FIELDS, learning_rows, read_csv, wri
 from ..config import load_config
 from ..errors import InputError
 from ..results import STAT_COLUMNS
-from . import derived, draw
+from . import controls, derived, draw
 from .datasets import DATASETS, Dataset
 
 
@@ -77,7 +77,8 @@ def collect(
     written.append(_training(roots, data))
     written += derived.collect(find, data, echo)
     if figures is not None:
-        written += draw.protocol2_figure5(find, figures)
+        # PPO drawn under the reading the Slime rows read (the control's data is written)
+        written += draw.protocol2_figure5(find, figures, controls.chosen(data, "slime"))
     return written
 
 

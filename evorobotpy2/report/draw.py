@@ -152,7 +152,12 @@ def _finished(folder: str | None) -> str | None:
 
 
 # Figure 5's PPO control: the package's game, which is protocol 2's game-lives reading.
-CONTROL_FOLDER, CONTROL_READING = "slimevolley_ppo", "game_lives"
+CONTROL_READING = "game_lives"  # the package's game: PPO's training reward, in its units
+# Each PPO reading's Slime Volley folders: (standard game, symmetrical game).
+PPO_FOLDERS = {
+    1: ("slimevolley_ppo", "slimevolley_symmetric_ppo"),
+    2: ("slimevolley_ppo_zoo", "slimevolley_symmetric_ppo_zoo"),
+}
 GAME_NAMES = {
     "standard game, standard": "standard game",
     "symmetrical, standard": "symmetrical game",
@@ -186,13 +191,21 @@ def control_curves(folder: str | None) -> tuple[list[tuple[np.ndarray, np.ndarra
     return curves, f"training: {min(1.0, min(reached) / budget):.0%}"
 
 
-def protocol2_figure5(find: Callable[[str], str | None], out: str) -> list[str]:
+def ppo_curves(find: Callable[[str], str | None], reading: int) -> list[tuple[int, list]]:
+    """Figure 5's PPO: [(reading, [control_curves of the standard game, of the
+    symmetrical game])], the rows' reading first, then PPO-1 when that is another."""
+    shown = [reading] + ([1] if reading != 1 else [])
+    return [(k, [control_curves(find(folder)) for folder in PPO_FOLDERS[k]]) for k in shown]
+
+
+def protocol2_figure5(find: Callable[[str], str | None], out: str, reading: int = 1) -> list[str]:
     """Figure 5 as the study draws it, for OpenAI-ES under protocol 2: standard OpenAI-ES's
     population mean during training (the training reward's units), one panel per game
     (columns) and reading (rows), mean over replications with its 90% bootstrap interval;
-    in the standard game's game-lives panel (the package's game, the same units) the PPO
-    control's training-episode mean beside it. Nothing is drawn until one reading has both
-    games."""
+    in the game-lives panels (the package's game, PPO's training reward: the same units)
+    the training-episode means of PPO reading ``reading`` (the one the rows read), each
+    replication, and PPO-1's beside in grey when that is another reading. Nothing is drawn
+    until one reading has both games."""
     readings = [(r, s) for r, s, _ in READINGS if r != "game_time"]
     games = list(PROTOCOL2_LABELS[:2])  # standard OpenAI-ES on each game
     # A condition folder of the archive exists from its first kept checkpoint: a panel
@@ -204,14 +217,14 @@ def protocol2_figure5(find: Callable[[str], str | None], out: str) -> list[str]:
     }
     if not any(all(panels[(r, g)] for g, _ in games) for r, _ in readings):
         return []
-    control, control_state = control_curves(find(CONTROL_FOLDER))
+    ppo = ppo_curves(find, reading)
     plt = pyplot()
     fig, axes = plt.subplots(len(readings), len(games), figsize=(10, 3.6 * len(readings)))
-    for i, (reading, _) in enumerate(readings):
+    for i, (reading_name, _) in enumerate(readings):
         for j, (label, _) in enumerate(games):
             ax = axes[i][j]
-            folder = panels[(reading, label)]
-            title = f"{GAME_NAMES[label]}, trained under {reading.replace('_', '-')}"
+            folder = panels[(reading_name, label)]
+            title = f"{GAME_NAMES[label]}, trained under {reading_name.replace('_', '-')}"
             ax.set_title(title, fontsize="small")
             ax.grid(alpha=0.3)
             if folder is None:
@@ -222,17 +235,21 @@ def protocol2_figure5(find: Callable[[str], str | None], out: str) -> list[str]:
             mean, low, high = bootstrap_mean_ci(values, CONFIDENCE)
             line = ax.plot(grid, mean, label=f"standard OpenAI-ES (n={len(curves)})")[0]
             ax.fill_between(grid, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
-            if control and reading == CONTROL_READING and j == 0:
+            for k, panels_of in ppo if reading_name == CONTROL_READING else ():
+                control, control_state = panels_of[j]
+                if not control:
+                    continue
                 state = f", {control_state}" if control_state else ""
-                name = f"PPO, its training games (n={len(control)}{state})"
-                for k, (steps, values) in enumerate(control):
-                    ax.plot(steps, values, color="tab:orange", label=None if k else name)
+                name = f"PPO-{k}, its training games (n={len(control)}{state})"
+                style = {"color": "tab:orange"} if k == reading else {"color": "0.6", "ls": "--"}
+                for m, (steps, values) in enumerate(control):
+                    ax.plot(steps, values, label=None if m else name, **style)
             ax.set_xlabel("environment steps")
             ax.set_ylabel("mean fitness (training units)")
             ax.legend(fontsize="x-small", loc="lower right" if i else "upper right")
     fig.suptitle(
         "Protocol 2, figure 5: OpenAI-ES, mean over replications, shaded: 90% bootstrap CI "
-        "of the mean; PPO: its replication",
+        "of the mean; PPO: each replication",
         fontsize="small",
     )
     fig.tight_layout()

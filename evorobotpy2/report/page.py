@@ -87,8 +87,9 @@ BLOCKS: dict[str, Callable[[str], str]] = {
     "protocol2_figure5": _picture(
         draw.PROTOCOL2_FIGURE5,
         "protocol 2, figure 5: standard OpenAI-ES's population mean during training, per game "
-        "and reading (mean over replications, shaded: 90% bootstrap interval), and the PPO "
-        "control's training games on the standard game (the package's game: game-lives)",
+        "and reading (mean over replications, shaded: 90% bootstrap interval), and in the "
+        "game-lives panels (the package's game) the training games of the PPO reading the "
+        "Slime rows read, each replication, PPO-1's beside in grey",
     ),
 }
 
