@@ -561,12 +561,16 @@ def test_an_installed_wheel_finds_its_inis_from_an_empty_folder(root, tmp_path):
         env=clean,
     )
     try:
-        first = [train.stdout.readline() for _ in range(2)]
+        # evorobotpy2's start-up lines (the policy, the network), the algorithm's, the first
+        # generation's
+        first = [train.stdout.readline() for _ in range(4)]
     finally:
         train.kill()
         train.wait()
-    assert first[0].startswith("OpenAI-ES: seed 1 environment HopperBulletEnv-v5"), first
-    assert first[1].startswith("Seed 1 (") and " gen 1 " in first[1], first
+    assert first[0].startswith("Policy: episodes 1 postevaluation episodes 3"), first
+    assert first[1].startswith("Network 15->50->3 feedforward"), first
+    assert first[2].startswith("OpenAI-ES: seed 1 environment HopperBulletEnv-v5"), first
+    assert first[3].startswith("Seed 1 (") and " gen 1 " in first[3], first
 
 
 def test_a_readings_reproduction_prints_the_pages_two_sided_tests_first(run_bin, root, tmp_path):
