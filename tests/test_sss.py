@@ -73,7 +73,10 @@ def test_sss_writes_openai_ess_files_the_same_at_any_w_and_across_a_resume(write
     for name, extra in runs.items():
         proc = es("-f", ini, "-s", 2, "-o", tmp_path / name, *extra)
         assert proc.returncode == 0, proc.stderr
-        assert proc.stdout.startswith("SSS: seed 2")
+        # after evorobotpy2's start-up lines (the policy, the network), the algorithm's
+        lines = proc.stdout.splitlines()
+        assert lines[0].startswith("Policy: ") and lines[1].startswith("Network ")
+        assert lines[2].startswith("SSS: seed 2")
     paused = tmp_path / "paused"
     assert es("-f", ini, "-s", 2, "-o", paused, "--pause-at", "0.01").returncode == 0
     assert es("-f", ini, "-s", 2, "-o", paused, "--resume").returncode == 0
