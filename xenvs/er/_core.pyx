@@ -141,6 +141,18 @@ cdef class CompiledCore:
     cdef int c_step(self, const float *action, float *obs, double *reward) except -1:
         raise NotImplementedError
 
+    def reset(self, seed=None):
+        cdef cnp.ndarray out = _vector(self.nobs)
+        self.c_reset(seed, <float *>cnp.PyArray_DATA(out))
+        return out
+
+    def step(self, action):
+        cdef cnp.ndarray a = _actions(action, self.nact)
+        cdef cnp.ndarray obs = _vector(self.nobs)
+        cdef double reward
+        cdef int done = self.c_step(_data(a), <float *>cnp.PyArray_DATA(obs), &reward)
+        return obs, reward, bool(done)
+
 
 # ---------------------------------------------------------------------- the double pole
 # Constants the C compiler sees as such (a module's cdef double is a variable it reloads):
@@ -259,18 +271,6 @@ cdef class DpoleCore(CompiledCore):
         self._obs_into(obs)
         reward[0] = 0.0 if out else 1.0
         return 1 if out else 0
-
-    def reset(self, seed=None):
-        cdef cnp.ndarray out = _vector(3)
-        self.c_reset(seed, <float *>cnp.PyArray_DATA(out))
-        return out
-
-    def step(self, action):
-        cdef cnp.ndarray a = _actions(action, 1)
-        cdef cnp.ndarray obs = _vector(3)
-        cdef double reward
-        cdef int out = self.c_step(_data(a), <float *>cnp.PyArray_DATA(obs), &reward)
-        return obs, reward, bool(out)
 
     def __reduce__(self):
         return (_dpole_from, (self.rng, self.state))
@@ -649,18 +649,6 @@ cdef class DiscrimCore(WorldCore):
             if sqrt(dx * dx + dy * dy) < ro.radius + self.objs[0].r + 60:
                 reward[0] = 1.0
         return 1 if done else 0
-
-    def reset(self, seed=None):
-        cdef cnp.ndarray out = _vector(8)
-        self.c_reset(seed, <float *>cnp.PyArray_DATA(out))
-        return out
-
-    def step(self, action):
-        cdef cnp.ndarray a = _actions(action, 2)
-        cdef cnp.ndarray obs = _vector(8)
-        cdef double reward
-        cdef int done = self.c_step(_data(a), <float *>cnp.PyArray_DATA(obs), &reward)
-        return obs, reward, bool(done)
 
 
 cdef class PairCore(WorldCore):
