@@ -361,11 +361,15 @@ def test_bipedal_second_walking_reading_is_shown_beside_the_first_not_instead(tm
         if r.claim.claim == "Every algorithm walks without the incentive, BipedalWalkerHardcore"
     ]
     assert row.measurement.text == "moves: 5 of 5 (OpenAI-ES v5)"
-    # The plain answer looks at the walking: a tenth of the course and lasting (the 40-unit
-    # agent's episode ends early: it fell); at n = 5 no test decides.
-    assert row.answer.word == "inconclusive"
-    assert row.answer.reason.startswith("1 of 5 travel 8.4 units")
-    assert row.answer.reason.endswith("n = 5: no test can reach p < 0.05")
+    from evorobotpy2.report import answers
+
+    # The primary answer is the first rules' (B1's moving, A1's test): at n = 5 no test
+    # decides. The amended rules' answer looks at the walking (B4: a tenth of the course;
+    # B5: and lasting: the 40-unit agent's episode ends early, it fell) at every n.
+    assert row.answer == answers.Answer("inconclusive", "n = 5: no test can reach p < 0.05")
+    assert row.rules == ("U1", "B1", "S1", "H1", "A1")
+    assert row.amended is not None and row.amended.word == "no"
+    assert row.amended.reason.startswith("1 of 5 travel 8.4 units")
     assert row.measurement.effect.startswith("5 of 5 = 100%")
     assert row.measurement.beside.startswith(
         "walks by the second reading (≥ 8.4 units, a tenth of the course): 2 of 5 (OpenAI-ES v5)"
@@ -973,13 +977,23 @@ def test_a_walking_claim_is_answered_by_agents_that_travel_and_last(tmp_path):
         + [("PPO", s, [(0.03, 5)] * 5) for s in (1, 2, 3)],
     )
     enough = Measurement("x", "share", True, "binomial", "7", 0.5, smallest_p=0.016)
-    got = answers.behaviour("d.csv", "ES", "walks", verb="walk and last")(
-        str(tmp_path), enough, "no (direction only)", 0.5
-    )
-    assert got == answers.Answer("no", "3 of 7 walk and last (median 1.60 m); 4 lunge and fall")
+    for standard in (answers.B2, answers.B5):
+        got = answers.behaviour("d.csv", "ES", "walks", verb="walk and last", standard=standard)(
+            str(tmp_path), enough, "no (direction only)", 0.5
+        )
+        assert got == answers.Answer(
+            "no", "3 of 7 walk and last (median 1.60 m); 4 lunge and fall"
+        )
     few = Measurement("x", "share", True, "binomial", "3", 0.25, smallest_p=0.25)
-    falls = answers.behaviour("d.csv", "PPO", "falls", verb="fall")(str(tmp_path), few, "", None)
+    b2 = answers.behaviour("d.csv", "PPO", "falls", verb="fall", standard=answers.B2)
+    falls = b2(str(tmp_path), few, "", None)
     assert falls.word == "inconclusive" and falls.reason.startswith("3 of 3 fall")
+    # B5: the same majority rule at every n, for OpenAI-ES and PPO alike; and a lunge that
+    # ends early is a fall
+    b5 = answers.behaviour("d.csv", "PPO", "falls", verb="fall")(str(tmp_path), few, "", None)
+    assert b5 == answers.Answer("yes", "3 of 3 fall (median 0.03 m)")
+    lunges = answers.behaviour("d.csv", "ES", "falls", verb="fall")(str(tmp_path), enough, "", None)
+    assert lunges.reason.startswith("4 of 7 fall") and lunges.word == "yes"
     nothing = answers.neither_walks("d.csv", ("ES", "PPO"), 1000, 20.0, " m")
     assert nothing(str(tmp_path), enough, "", None).word == "not testable here"
     assert answers.neither_walks("d.csv", ("ES", "PPO"), 1000, 1.0, " m")(
@@ -1004,14 +1018,19 @@ def test_a_standing_claim_counts_as_the_behaviour_table_does(tmp_path):
     )
     table = measures.count(str(tmp_path), "d.csv", "ES", "stands", 1000)
     enough = Measurement("x", "difference", True, "Fisher", "6 vs 6", 0.5, smallest_p=0.002)
-    got = answers.behaviour("d.csv", "ES", "stands", verb="stand still")(
-        str(tmp_path), enough, "no (direction only)", 0.5
-    )
+    b2 = answers.behaviour("d.csv", "ES", "stands", verb="stand still", standard=answers.B2)
+    got = b2(str(tmp_path), enough, "no (direction only)", 0.5)
     assert table == (1, 6)
     assert got == answers.Answer(
         "no",
         "1 of 6 stand still (median 0.44 m); 1 walk, 1 lunge and fall, "
         "3 fall (2 of them in fewer than half of their episodes)",
+    )
+    # B5, one share of episodes for standing and walking: the agents that stand in 4 of 5
+    # episodes stand; the one that falls in 3 of 5 does not
+    b5 = answers.behaviour("d.csv", "ES", "stands", verb="stand still")
+    assert b5(str(tmp_path), enough, "", 0.5) == answers.Answer(
+        "no", "3 of 6 stand still (median 0.44 m); 1 walk, 1 lunge and fall, 1 fall"
     )
     # With a longer walk (BipedalWalkerHardcore's 8.4 units), the 6 m walker is counted
     # as travelling less, not hidden and not called a walker.

@@ -24,6 +24,7 @@ The rules (the page states them above the table):
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -147,6 +148,73 @@ def count_text(agents_: Sequence[Agent], unit: str, walks_at: float = STILL_METR
     return ", ".join(parts)
 
 
+@dataclass(frozen=True)
+class Standard:
+    """What "lasts" means and how counts answer (the analysis plan's B2 and B5)."""
+
+    name: str
+    stand_share: float  # the share of its episodes a standing agent lasts (1: every one)
+    falls_moving: bool  # an agent that moves but does not last falls (a lunge is a fall)
+    every_n: bool  # the majority answers at every n (else inconclusive where no test can)
+
+    def lasts(self, a: Agent, share: float) -> bool:
+        return a.lasting >= share * a.episodes
+
+    def walks(self, a: Agent, at: float) -> bool:
+        return a.walks(at)
+
+    def stands(self, a: Agent, at: float) -> bool:
+        return a.distance < at and self.lasts(a, self.stand_share)
+
+    def falls(self, a: Agent, at: float) -> bool:
+        if self.falls_moving:
+            return not self.lasts(a, 0.5)
+        return a.distance < at and not self.lasts(a, self.stand_share)
+
+
+# A2 as first stated (4dd6557) with 6e58b44's standing: walking lasts half of the
+# episodes, standing every one; no majority where no test can reach p < 0.05.
+B2 = Standard("B2", 1.0, False, False)
+# B5 (22 December): one share for both, a lunge that ends early is a fall, every n alike.
+B5 = Standard("B5", 0.5, True, True)
+
+
+@dataclass(frozen=True)
+class Behaviour:
+    """A claim that most of ``condition``'s replications ``claim`` (walks, falls, stands):
+    answered by the counts, under ``standard``."""
+
+    csv: str
+    condition: str
+    claim: str
+    full: int = 1000
+    walks_at: float = STILL_METRES
+    unit: str = " m"
+    verb: str = ""
+    standard: Standard = B5
+
+    def __call__(self, data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
+        found = agents(data, self.csv, self.condition, self.full)
+        if not found:
+            return generic(data, m, verdict, adjusted)
+        at, std = self.walks_at, self.standard
+        test = {"walks": std.walks, "falls": std.falls, "stands": std.stands}[self.claim]
+        k = sum(test(a, at) for a in found)
+        median = number(float(np.median([a.distance for a in found])))
+        others = [a for a in found if not test(a, at)]
+        rest = count_text(others, self.unit, at) if self.claim in ("walks", "stands") else ""
+        if self.claim == "stands" and std.stand_share == 1.0:
+            seldom = sum(a.falls_seldom(at) for a in others)
+            if seldom:
+                rest += f" ({seldom} of them in fewer than half of their episodes)"
+        reason = f"{k} of {len(found)} {self.verb or self.claim} (median {median}{self.unit})" + (
+            f"; {rest}" if rest else ""
+        )
+        if underpowered(m) and not std.every_n:
+            return Answer("inconclusive", f"{reason}; n = {len(found)}: no test can reach p < 0.05")
+        return Answer("yes" if 2 * k > len(found) else "no", reason)
+
+
 def behaviour(
     csv: str,
     condition: str,
@@ -155,52 +223,79 @@ def behaviour(
     walks_at: float = STILL_METRES,
     unit: str = " m",
     verb: str = "",
+    standard: Standard = B5,
 ) -> Answering:
-    """A claim that most of ``condition``'s replications ``claim`` (walks, falls, stands):
-    answered by the counts."""
+    return Behaviour(csv, condition, claim, full, walks_at, unit, verb, standard)
 
-    def answer(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
-        found = agents(data, csv, condition, full)
-        if not found:
-            return generic(data, m, verdict, adjusted)
-        test = {"walks": Agent.walks, "falls": Agent.falls, "stands": Agent.stands}[claim]
-        k = sum(test(a, walks_at) for a in found)
-        median = number(float(np.median([a.distance for a in found])))
-        what = verb or claim
-        others = [a for a in found if not test(a, walks_at)]
-        rest = count_text(others, unit, walks_at) if claim in ("walks", "stands") else ""
-        seldom = sum(a.falls_seldom(walks_at) for a in others) if claim == "stands" else 0
-        if seldom:
-            rest += f" ({seldom} of them in fewer than half of their episodes)"
-        reason = f"{k} of {len(found)} {what} (median {median}{unit})" + (
-            f"; {rest}" if rest else ""
-        )
-        if underpowered(m):
-            return Answer("inconclusive", f"{reason}; n = {len(found)}: no test can reach p < 0.05")
-        return Answer("yes" if 2 * k > len(found) else "no", reason)
 
+def restandard(answer: Answering, standard: Standard) -> Answering:
+    """``answer`` under another behaviour standard (the plan's way back from B5)."""
+    if isinstance(answer, Behaviour):
+        return dataclasses.replace(answer, standard=standard)
+    if isinstance(answer, ByReading):
+        return ByReading(answer.family, lambda label: restandard(answer.make(label), standard))
     return answer
+
+
+def walks_at(answer: Answering, at: float) -> Answering:
+    """``answer`` with walking at ``at`` (the plan's way back from B4)."""
+    if isinstance(answer, Behaviour):
+        verb = "travel 1 unit or more and last" if answer.claim == "walks" else answer.verb
+        return dataclasses.replace(answer, walks_at=at, verb=verb)
+    if isinstance(answer, NeitherWalks | Synthesis):
+        return dataclasses.replace(answer, walks_at=at)
+    return answer
+
+
+def test_words(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
+    """V1's words (2dd35a7): yes when the study's way with p < 0.05, a claim of no
+    difference yes when p ≥ 0.05, no otherwise (``adjusted`` when given, else raw)."""
+    if verdict in ("not run", "training"):
+        return generic(data, m, verdict, adjusted)
+    if m.kind in ("cost", "synthesis"):
+        return generic(data, m, verdict, adjusted)
+    p = adjusted if adjusted is not None else m.adjusted if m.adjusted is not None else m.p
+    if p is None:
+        return Answer("no", "no test possible")
+    if m.kind == "same":
+        return (
+            Answer("yes", f"p = {p_value(m.p or p)} ≥ 0.05")
+            if (m.p or p) >= 0.05
+            else Answer("no", f"they differ, p = {p_value(m.p or p)}")
+        )
+    if p < 0.05 and m.direction:
+        return Answer("yes", f"p = {p_value(p)}")
+    return Answer("no", f"direction only, p = {p_value(p)}" if m.direction else f"p = {p_value(p)}")
+
+
+@dataclass(frozen=True)
+class NeitherWalks:
+    """A comparison of how far agents travel, where neither condition's agents walk: not
+    testable here (the difference, if any, is between shuffles)."""
+
+    csv: str
+    conditions: tuple[str, ...]
+    full: int
+    walks_at: float
+    unit: str
+    pair: str = ""
+
+    def __call__(self, data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
+        found = {c: agents(data, self.csv, c, self.full) for c in self.conditions}
+        if not all(found.values()):
+            return generic(data, m, verdict, adjusted)
+        if any(a.walks(self.walks_at) for agents_ in found.values() for a in agents_):
+            return generic(data, m, verdict, adjusted)
+        farthest = max(a.distance for agents_ in found.values() for a in agents_)
+        reason = f"no agent walks in either (farthest {number(farthest)}{self.unit})"
+        same = same_agents_text(data, self.pair) if self.pair else ""
+        return Answer("not testable here", reason + (f"; {same}" if same else ""))
 
 
 def neither_walks(
     csv: str, conditions: Sequence[str], full: int, walks_at: float, unit: str, pair: str = ""
 ) -> Answering:
-    """A comparison of how far agents travel, where neither condition's agents walk: not
-    testable here (the difference, if any, is between shuffles)."""
-
-    def answer(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
-        found = {c: agents(data, csv, c, full) for c in conditions}
-        if not all(found.values()):
-            return generic(data, m, verdict, adjusted)
-        walking = {c: sum(a.walks(walks_at) for a in found[c]) for c in conditions}
-        if any(walking.values()):
-            return generic(data, m, verdict, adjusted)
-        farthest = max(a.distance for agents_ in found.values() for a in agents_)
-        reason = f"no agent walks in either (farthest {number(farthest)}{unit})"
-        same = same_agents_text(data, pair) if pair else ""
-        return Answer("not testable here", reason + (f"; {same}" if same else ""))
-
-    return answer
+    return NeitherWalks(csv, tuple(conditions), full, walks_at, unit, pair)
 
 
 def fixed(word: str, reason: str) -> Answering:
@@ -219,17 +314,24 @@ def same_agents_text(data: str, pair: str) -> str:
     return f"one agent in both on {same} of {len(rows)} seeds" if same else ""
 
 
-def by_ppo_reading(family: str, make: Callable[[str], Answering]) -> Answering:
+@dataclass(frozen=True)
+class ByReading:
     """``make(label)``'s answer under ``family``'s chosen PPO reading, which it names."""
-    from . import controls
-    from .measures import PPO_LABELS
 
-    def answer(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
-        reading = controls.chosen(data, family)
-        got = make(PPO_LABELS[reading])(data, m, verdict, adjusted)
+    family: str
+    make: Callable[[str], Answering]
+
+    def __call__(self, data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
+        from . import controls
+        from .measures import PPO_LABELS
+
+        reading = controls.chosen(data, self.family)
+        got = self.make(PPO_LABELS[reading])(data, m, verdict, adjusted)
         return Answer(got.word, f"reading {reading}: {got.reason}" if got.reason else "")
 
-    return answer
+
+def by_ppo_reading(family: str, make: Callable[[str], Answering]) -> Answering:
+    return ByReading(family, make)
 
 
 def _slime_share(data: str, m: Measurement, when: str) -> Answer:
@@ -296,43 +398,52 @@ def cost(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Ans
     return Answer("yes" if m.direction else "no", f"{ratios} OpenAI-ES's time per step")
 
 
-def incentive_synthesis(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
+@dataclass(frozen=True)
+class Synthesis:
     """ "The incentive helps exactly where an algorithm cannot walk without it", read on the
     cells whose test can decide: a cell is testable when its rank-sum test can reach
-    p < 0.05 at its n and some agent of the cell walks (else there is nothing to compare)."""
-    from .. import stats
-    from . import measures
-    from .datasets import DATASETS
+    p < 0.05 at its n and some agent of the cell walks (else there is nothing to compare).
+    ``walks_at``: walking's distance on every problem (None: each dataset's own)."""
 
-    agree, halves, untestable = [], set(), []
-    for algo, problem, name, without, with_, full in measures._ppo_cells(data):
-        csv = f"{name}_posteval.csv"
-        a, b = agents(data, csv, without, full), agents(data, csv, with_, full)
-        if not a or not b:
-            continue
-        walks_at = DATASETS[name].walks_at or STILL_METRES
-        test = stats.rank_sum([x.distance for x in b], [x.distance for x in a])
-        walking = any(x.walks(walks_at) for x in a + b)
-        if test.smallest_p >= 0.05 or not walking:
-            untestable.append(f"{algo} {problem}")
-            continue
-        walks_without = 2 * sum(x.walks(walks_at) for x in a) > len(a)
-        helps = measures.leaning(test) > 0
-        halves.add(walks_without)
-        agree.append((f"{algo} {problem}", helps != walks_without))
-    if not agree:
-        return Answer("not testable here", "no cell's test can decide")
-    held = sum(ok for _, ok in agree)
-    names = ", ".join(n for n, _ in agree)
-    reason = (
-        f"{held} of {len(agree)} testable cells agree ({names}); {len(untestable)} not testable"
-    )
-    if held < len(agree):
-        return Answer("no", reason)
-    if halves == {True, False}:
-        return Answer("yes", reason)
-    half = "where agents walk without it" if True in halves else "where they cannot"
-    return Answer("partly", f"{reason}; only cells {half}")
+    walks_at: float | None = None
+
+    def __call__(self, data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
+        from .. import stats
+        from . import measures
+        from .datasets import DATASETS
+
+        agree, halves, untestable = [], set(), []
+        for algo, problem, name, without, with_, full in measures._ppo_cells(data):
+            csv = f"{name}_posteval.csv"
+            a, b = agents(data, csv, without, full), agents(data, csv, with_, full)
+            if not a or not b:
+                continue
+            walks_at = self.walks_at or DATASETS[name].walks_at or STILL_METRES
+            test = stats.rank_sum([x.distance for x in b], [x.distance for x in a])
+            walking = any(x.walks(walks_at) for x in a + b)
+            if test.smallest_p >= 0.05 or not walking:
+                untestable.append(f"{algo} {problem}")
+                continue
+            walks_without = 2 * sum(x.walks(walks_at) for x in a) > len(a)
+            helps = measures.leaning(test) > 0
+            halves.add(walks_without)
+            agree.append((f"{algo} {problem}", helps != walks_without))
+        if not agree:
+            return Answer("not testable here", "no cell's test can decide")
+        held = sum(ok for _, ok in agree)
+        names = ", ".join(n for n, _ in agree)
+        reason = (
+            f"{held} of {len(agree)} testable cells agree ({names}); {len(untestable)} not testable"
+        )
+        if held < len(agree):
+            return Answer("no", reason)
+        if halves == {True, False}:
+            return Answer("yes", reason)
+        half = "where agents walk without it" if True in halves else "where they cannot"
+        return Answer("partly", f"{reason}; only cells {half}")
+
+
+incentive_synthesis = Synthesis()
 
 
 def variation_thesis(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
@@ -366,17 +477,25 @@ def variation_thesis(data: str, m: Measurement, verdict: str, adjusted: float | 
     return Answer("no", "OpenAI-ES reaches −4 on the standard game too")
 
 
-def head_to_head(csv: str, es: str, ppo_of: Callable[[str], str]) -> Answering:
+@dataclass(frozen=True)
+class HeadToHead:
     """ "OpenAI-ES walks without the incentive where PPO cannot": the distance test, and
     what the agents do: a significant difference is a yes only where most OpenAI-ES
     agents walk (travel and last) and most PPO agents do not."""
-    from . import controls
-    from .measures import PPO_LABELS
 
-    def answer(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
-        reading = controls.chosen(data, "locomotion")
+    csv: str
+    es: str
+    ppo_of: Callable[[str], str]
+    family: str = "locomotion"  # the PPO reading's choice
+
+    def __call__(self, data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
+        from . import controls
+        from .measures import PPO_LABELS
+
+        reading = controls.chosen(data, self.family)
         got = generic(data, m, verdict, adjusted)
-        a, b = agents(data, csv, es, 1000), agents(data, csv, ppo_of(PPO_LABELS[reading]), 1000)
+        a = agents(data, self.csv, self.es, 1000)
+        b = agents(data, self.csv, self.ppo_of(PPO_LABELS[reading]), 1000)
         if got.word != "yes" or not a or not b:
             return Answer(got.word, f"reading {reading}: {got.reason}" if got.reason else "")
         k, j = sum(x.walks() for x in a), sum(x.walks() for x in b)
@@ -385,4 +504,6 @@ def head_to_head(csv: str, es: str, ppo_of: Callable[[str], str]) -> Answering:
             return Answer("yes", f"{got.reason}; {who}")
         return Answer("partly", f"farther ({got.reason}), but {who}")
 
-    return answer
+
+def head_to_head(csv: str, es: str, ppo_of: Callable[[str], str]) -> Answering:
+    return HeadToHead(csv, es, ppo_of)

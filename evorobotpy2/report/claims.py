@@ -11,6 +11,8 @@ corrected where they are computed (:mod:`evorobotpy2.report.protocol2`).
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 import os
 from collections.abc import Mapping, Sequence
@@ -19,6 +21,7 @@ from typing import Protocol
 
 from ..analysis import read_csv
 from ..stats import holm
+from . import plan
 from .answers import WORDS, Answer
 from .inventory import CLAIMS, Claim
 from .verdicts import Measurement, p_value, verdict
@@ -28,11 +31,13 @@ HEADER = [
     "figure",
     "the study reports",
     "reproduced here?",
+    "under the amended rules",
     "measured here",
     "test (n)",
     "p: raw / Holm",
     "effect [95% interval]",
     "test verdict",
+    "rules",
 ]
 NOTES_ANCHOR = "claims-note-{}"
 
@@ -43,14 +48,42 @@ class Row:
     measurement: Measurement
     adjusted: float | None
     verdict: str
-    answer: Answer
+    answer: Answer  # the primary answer (report/plan.py's principle)
+    rules: tuple[str, ...] = ()  # the rules it comes from
+    amended: Answer | None = None  # the answer under the amended rules, where they differ
+    amended_rules: tuple[str, ...] = ()
 
 
-def evaluate(data: str, claims: Sequence[Claim] = CLAIMS) -> list[Row]:
-    """Every claim measured from ``data``, with Holm's adjustment within each family."""
-    got = [c.measure(data) if c.measure else Measurement("", "difference", None) for c in claims]
+def _measured(data: str, claims: Sequence[Claim]) -> list[Measurement]:
+    """Each claim's measurement; the study's claims are measured once per state of
+    ``data`` (its files' names, sizes and times), however many answers are asked of them."""
+    if claims is CLAIMS:
+        return list(_measured_claims(os.path.abspath(data), _fingerprint(data)))
+    return [c.measure(data) if c.measure else Measurement("", "difference", None) for c in claims]
+
+
+def _fingerprint(data: str) -> tuple[tuple[str, int, int], ...]:
+    found = []
+    for name in sorted(os.listdir(data)):
+        s = os.stat(os.path.join(data, name))
+        found.append((name, s.st_mtime_ns, s.st_size))
+    return tuple(found)
+
+
+@functools.lru_cache(maxsize=4)
+def _measured_claims(data: str, fingerprint: tuple) -> tuple[Measurement, ...]:
+    return tuple(
+        c.measure(data) if c.measure else Measurement("", "difference", None) for c in CLAIMS
+    )
+
+
+def _answered(data: str, claims: Sequence[Claim], got: Sequence[Measurement]) -> list[Row]:
+    """Each claim's verdict and answer from its measurement, with Holm's adjustment within
+    each family (none in a family named "uncorrected", the first rule's)."""
     adjusted: list[float | None] = [g.adjusted for g in got]
     for family in dict.fromkeys(c.family for c in claims):
+        if family == "uncorrected":
+            continue
         index = [
             i
             for i, (c, g) in enumerate(zip(claims, got, strict=True))
@@ -66,8 +99,37 @@ def evaluate(data: str, claims: Sequence[Claim] = CLAIMS) -> list[Row]:
         answer = c.answer(data, g, says, a)
         if answer.word == "not run" and not answer.reason:
             answer = Answer("not run", "training here" if says == "training" else _not_run(c))
-        rows.append(Row(c, g, a, says, answer))
+        rows.append(Row(c, g, a, says, answer, c.rules))
     return rows
+
+
+def evaluate(data: str, claims: Sequence[Claim] = CLAIMS) -> list[Row]:
+    """Every claim measured from ``data``, answered by the primary rules (the plan's
+    principle), with the amended rules' answer beside where the rules differ."""
+    got = _measured(data, claims)
+    first = _answered(data, [plan.to_primary(c) for c in claims], got)
+    now = _answered(data, claims, got)
+    return [
+        dataclasses.replace(f, claim=c, amended=n.answer, amended_rules=c.rules)
+        if f.rules != c.rules
+        else dataclasses.replace(f, claim=c)
+        for c, f, n in zip(claims, first, now, strict=True)
+    ]
+
+
+def earlier(data: str, key: str, claims: Sequence[Claim] = CLAIMS) -> list[tuple[Row, Row]]:
+    """For amendment ``key``: each row that uses it, answered with it taken back and with
+    it (the amendments made on top of it taken back in both), (earlier, amended), where
+    their answers' words differ."""
+    got = _measured(data, claims)
+    alone = [plan.upto(c, key) for c in claims]
+    back = _answered(data, [plan.reverted(c, key) if key in c.rules else c for c in alone], got)
+    now = _answered(data, alone, got)
+    return [
+        (b, n)
+        for c, b, n in zip(alone, back, now, strict=True)
+        if key in c.rules and b.answer.word != n.answer.word
+    ]
 
 
 def _not_run(claim: Claim) -> str:
@@ -156,17 +218,31 @@ def table(data: str, hours: Hours) -> str:
                 row.claim.figure,
                 row.claim.reported,
                 answer.text,
+                _amended(row),
                 measured,
                 f"{g.test} ({g.n})" if g.test and g.n else g.test,
                 p,
                 g.effect,
                 holds,
+                " ".join(rule_link(k) for k in row.rules),
             ]
         )
     listed = "\n".join(
         f'{k}. <a id="{NOTES_ANCHOR.format(k)}"></a>{note}' for k, note in enumerate(notes, 1)
     )
     return markdown(HEADER, out) + "\n\nNotes to the table:\n\n" + listed
+
+
+def rule_link(key: str) -> str:
+    return f"[{key}](#{plan.anchor(key)})"
+
+
+def _amended(row: Row) -> str:
+    """The amended rules' answer, naming the amendments that differ from the primary."""
+    if row.amended is None:
+        return ""
+    changed = [k for k in row.amended_rules if k not in row.rules]
+    return f"{row.amended.text} ({', '.join(rule_link(k) for k in changed)})"
 
 
 def _held(n: str) -> int:

@@ -39,6 +39,19 @@ class Claim:
     budget: str
     note: str = ""  # said when it is not run, after its cost
     answer: a.Answering = a.generic  # the plain answer (report/answers.py)
+    rules: tuple[str, ...] = ()  # the analysis plan's rules it uses (report/plan.py)
+
+
+# The plan's rules (report/plan.py) each kind of row uses.
+TEST = ("U1", "S1", "H1", "A1")
+ROBUST = TEST + ("M1",)
+BEHAVIOUR = ("U1", "B1", "S1", "H1", "A1", "A2", "B5")
+PPO_BEHAVIOUR = BEHAVIOUR + ("C1",)
+PPO_TEST = TEST + ("C1",)
+BIPEDAL = ("U1", "B1", "B4", "S1", "H1", "A1", "A2", "B5")
+HEAD_TO_HEAD = ("U1", "S1", "H2", "A1", "A2", "C1")
+SLIME_PPO = ("U1", "S1", "H3", "A1", "C1", "C2")
+PROTOCOL2 = ("U1", "P2", "A1")
 
 
 def _c(figure: str, *names: str) -> tuple[tuple[str, str], ...]:
@@ -55,6 +68,7 @@ CLAIMS: list[Claim] = [
         None,
         _c("figure1", "breakout_es", "breakout_ppo", "centipede_es", "centipede_ppo"),
         TEN_M,
+        rules=TEST,
     ),
     Claim(
         "1",
@@ -64,6 +78,7 @@ CLAIMS: list[Claim] = [
         None,
         _c("figure1", "centipede_es", "centipede_ppo"),
         TEN_M,
+        rules=TEST,
     ),
     Claim(
         "1",
@@ -73,6 +88,7 @@ CLAIMS: list[Claim] = [
         None,
         _c("figure1", "breakout_es", "breakout_ppo"),
         TEN_M,
+        rules=TEST,
     ),
     # ------------------------------------------------------------------ figure 2
     Claim(
@@ -83,6 +99,7 @@ CLAIMS: list[Claim] = [
         m.rank_sum(F2_H, "gaussian 0.01", "deterministic", "fitness"),
         _c("figure2", "hopper_v5", "hopper_noise1"),
         TWO_M,
+        rules=TEST,
     ),
     Claim(
         "2",
@@ -92,6 +109,7 @@ CLAIMS: list[Claim] = [
         None,
         _c("figure2", "humanoid_noise0", "humanoid_noise1"),
         TEN_M,
+        rules=TEST,
     ),
     Claim(
         "2",
@@ -101,6 +119,7 @@ CLAIMS: list[Claim] = [
         m.rank_sum(F2_W, "gaussian 0.01", "deterministic", "fitness", kind="same"),
         _c("figure2", "walker2d_v5", "walker2d_noise1"),
         TWO_M,
+        rules=TEST,
     ),
     Claim(
         "2",
@@ -110,6 +129,7 @@ CLAIMS: list[Claim] = [
         m.rank_sum(F2_H, "deterministic", "diagonal gaussian", "fitness"),
         _c("figure2", "hopper_v5", "hopper_noise2"),
         TWO_M,
+        rules=TEST,
     ),
     Claim(
         "2",
@@ -119,6 +139,7 @@ CLAIMS: list[Claim] = [
         m.rank_sum(F2_W, "deterministic", "diagonal gaussian", "fitness"),
         _c("figure2", "walker2d_v5", "walker2d_noise2"),
         TWO_M,
+        rules=TEST,
     ),
     Claim(
         "2",
@@ -128,6 +149,7 @@ CLAIMS: list[Claim] = [
         None,
         _c("figure2", "humanoid_noise0", "humanoid_noise2"),
         TEN_M,
+        rules=TEST,
     ),
     Claim(
         "2",
@@ -137,6 +159,7 @@ CLAIMS: list[Claim] = [
         m.robust("hopper"),
         _c("figure2", "hopper_noise1"),
         TWO_M + ", archived agents",
+        rules=ROBUST,
     ),
     Claim(
         "2",
@@ -146,6 +169,7 @@ CLAIMS: list[Claim] = [
         m.robust("walker2d"),
         _c("figure2", "walker2d_noise1"),
         TWO_M + ", archived agents",
+        rules=ROBUST,
     ),
     # ------------------------------------------------------------------ figures 3-4
     Claim(
@@ -157,6 +181,7 @@ CLAIMS: list[Claim] = [
         _c("figure3", "hopper_v5"),
         TWO_M,
         answer=a.behaviour(P34_H, "OpenAI-ES v5", "walks", verb="hop and last"),
+        rules=BEHAVIOUR,
     ),
     Claim(
         "3-4",
@@ -168,6 +193,7 @@ CLAIMS: list[Claim] = [
         ),
         _c("figure4", "hopper_v0"),
         TWO_M,
+        rules=TEST,
     ),
     Claim(
         "3",
@@ -178,6 +204,7 @@ CLAIMS: list[Claim] = [
         _c("figure3", "walker2d_v5"),
         TWO_M,
         answer=a.behaviour(P34_W, "OpenAI-ES v5", "walks", verb="walk and last"),
+        rules=BEHAVIOUR,
     ),
     Claim(
         "3-4",
@@ -190,6 +217,7 @@ CLAIMS: list[Claim] = [
         ),
         _c("figure4", "walker2d_v0"),
         TWO_M,
+        rules=TEST,
     ),
     Claim(
         "4",
@@ -200,6 +228,7 @@ CLAIMS: list[Claim] = [
         _c("figure4", "hopper_v0"),
         TWO_M,
         answer=a.behaviour(P34_H, "OpenAI-ES v0", "stands", verb="stand still"),
+        rules=BEHAVIOUR,
     ),
     Claim(
         "4",
@@ -210,6 +239,7 @@ CLAIMS: list[Claim] = [
         _c("figure4", "walker2d_v0"),
         TWO_M,
         answer=a.behaviour(P34_W, "OpenAI-ES v0", "stands", verb="stand still"),
+        rules=BEHAVIOUR,
     ),
     Claim(
         "3",
@@ -222,6 +252,7 @@ CLAIMS: list[Claim] = [
         answer=a.by_ppo_reading(
             "locomotion", lambda ppo: a.behaviour(P34_H, f"{ppo} v5", "falls", verb="fall")
         ),
+        rules=PPO_BEHAVIOUR,
     ),
     Claim(
         "3-4",
@@ -235,6 +266,7 @@ CLAIMS: list[Claim] = [
         _c("figure3", "hopper_v5_ppo") + _c("figure4", "hopper_v0_ppo"),
         TWO_M,
         answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
+        rules=PPO_TEST,
     ),
     Claim(
         "3",
@@ -247,6 +279,7 @@ CLAIMS: list[Claim] = [
         answer=a.by_ppo_reading(
             "locomotion", lambda ppo: a.behaviour(P34_W, f"{ppo} v5", "falls", verb="fall")
         ),
+        rules=PPO_BEHAVIOUR,
     ),
     Claim(
         "3-4",
@@ -260,6 +293,7 @@ CLAIMS: list[Claim] = [
         _c("figure3", "walker2d_v5_ppo") + _c("figure4", "walker2d_v0_ppo"),
         TWO_M,
         answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
+        rules=PPO_TEST,
     ),
     Claim(
         "3-4",
@@ -270,6 +304,7 @@ CLAIMS: list[Claim] = [
         _c("figure3", "hopper_v5_td3", "walker2d_v5_td3")
         + _c("figure4", "hopper_v0_td3", "walker2d_v0_td3"),
         TWO_M,
+        rules=TEST,
     ),
     Claim(
         "3-4",
@@ -281,6 +316,7 @@ CLAIMS: list[Claim] = [
         _c("figure3", "hopper_v5_sac", "walker2d_v5_sac")
         + _c("figure4", "hopper_v0_sac", "walker2d_v0_sac"),
         TWO_M,
+        rules=TEST,
     ),
     Claim(
         "3",
@@ -309,6 +345,7 @@ CLAIMS: list[Claim] = [
             " units",
             verb=f"travel {BIPEDAL_WALKS:.1f} units (a tenth of the course) and last",
         ),
+        rules=BIPEDAL,
     ),
     Claim(
         "3",
@@ -318,6 +355,7 @@ CLAIMS: list[Claim] = [
         None,
         _c("figure3", "bipedal_hardcore_v5_ppo"),
         TEN_M,
+        rules=TEST,
     ),
     Claim(
         "3",
@@ -327,6 +365,7 @@ CLAIMS: list[Claim] = [
         None,
         _c("figure3", "bipedal_hardcore_v5_td3"),
         TEN_M,
+        rules=TEST,
     ),
     Claim(
         "3",
@@ -336,6 +375,7 @@ CLAIMS: list[Claim] = [
         None,
         _c("figure3", "bipedal_hardcore_v5_sac"),
         TEN_M,
+        rules=TEST,
     ),
     Claim(
         "3-4",
@@ -356,6 +396,7 @@ CLAIMS: list[Claim] = [
             " units",
             "OpenAI-ES BipedalWalkerHardcore",
         ),
+        rules=("U1", "S1", "H1", "A1", "B4", "X1"),
     ),
     Claim(
         "3-4",
@@ -366,6 +407,7 @@ CLAIMS: list[Claim] = [
         (),
         "the cells above",
         answer=a.incentive_synthesis,
+        rules=("Y1", "B4"),
     ),
     Claim(
         "3",
@@ -379,6 +421,7 @@ CLAIMS: list[Claim] = [
         _c("figure3", "hopper_v5", "hopper_v5_ppo"),
         TWO_M,
         answer=a.head_to_head(P34_H, "OpenAI-ES v5", lambda ppo: f"{ppo} v5"),
+        rules=HEAD_TO_HEAD,
     ),
     Claim(
         "3",
@@ -392,6 +435,7 @@ CLAIMS: list[Claim] = [
         _c("figure3", "walker2d_v5", "walker2d_v5_ppo"),
         TWO_M,
         answer=a.head_to_head(P34_W, "OpenAI-ES v5", lambda ppo: f"{ppo} v5"),
+        rules=HEAD_TO_HEAD,
     ),
     # ------------------------------------------------------------------ figures 5-6
     Claim(
@@ -403,6 +447,7 @@ CLAIMS: list[Claim] = [
         _c("ppo-zoo-slime", "slimevolley_ppo_zoo"),  # the chosen reading's, as below
         TEN_M + ", seed 1",
         answer=a.ppo_slime,
+        rules=SLIME_PPO,
     ),
     Claim(
         "5",
@@ -415,6 +460,7 @@ CLAIMS: list[Claim] = [
         _c("ppo-zoo-slime", "slimevolley_symmetric_ppo_zoo"),
         TEN_M,
         answer=a.ppo_slime_effective,
+        rules=SLIME_PPO,
     ),
     Claim(
         "5",
@@ -425,6 +471,7 @@ CLAIMS: list[Claim] = [
         _c("protocol2-survival-lives", "slimevolley_symmetric_standard_es_survival"),
         TEN_M,
         answer=a.slime_plays("survival_lives", "symmetrical, standard"),
+        rules=PROTOCOL2 + ("A3",),
     ),
     Claim(
         "5",
@@ -434,6 +481,7 @@ CLAIMS: list[Claim] = [
         protocol2.claim("F5", also=("L1",)),
         _c("protocol2-survival-lives", "slimevolley_standard_es_survival"),
         TEN_M,
+        rules=PROTOCOL2,
     ),
     Claim(
         "6",
@@ -443,6 +491,7 @@ CLAIMS: list[Claim] = [
         protocol2.claim("F6", also=("L3",)),
         _c("protocol2-survival-lives", "slimevolley_symmetric_supersymmetric_es_survival"),
         TEN_M,
+        rules=PROTOCOL2,
     ),
     Claim(
         "6 (section)",
@@ -454,6 +503,7 @@ CLAIMS: list[Claim] = [
         (),
         "the Slime Volley rows",
         answer=a.variation_thesis,
+        rules=("Y1", "P2", "C1", "C2"),
     ),
     # ------------------------------------------------------------------ costs (section 2)
     Claim(
@@ -467,6 +517,7 @@ CLAIMS: list[Claim] = [
         (),
         "bench_costs",
         answer=a.cost,
+        rules=("K1", "C1"),
     ),
     Claim(
         "2 (section)",
@@ -478,6 +529,7 @@ CLAIMS: list[Claim] = [
         "",
         note="needs many more cores than this 2-core machine; docs/parallel.md has a model "
         "of the speed-up from real episode lengths, not a measurement",
+        rules=("K1",),
     ),
     Claim(
         "2 (section)",
@@ -488,6 +540,7 @@ CLAIMS: list[Claim] = [
         _c("figure4", "hopper_v0", "hopper_v0_ppo"),
         TWO_M + ", archived curves",
         answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
+        rules=PPO_TEST + ("M1",),
     ),
     Claim(
         "3 (section)",
@@ -501,5 +554,6 @@ CLAIMS: list[Claim] = [
         answer=a.fixed(
             "not testable here", "a claim about the literature; the study runs no test of it"
         ),
+        rules=("X1",),
     ),
 ]

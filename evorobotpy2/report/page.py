@@ -11,7 +11,7 @@ import re
 from collections.abc import Callable, Mapping, Sequence
 
 from ..errors import InputError
-from . import claims, draw, scoring, tables
+from . import claims, draw, planpage, scoring, tables
 from .datasets import DATASETS
 
 STUDY_FIGURES = ("figure1", "figure2", "figure3", "figure4", "figure5", "figure6")
@@ -75,6 +75,7 @@ BLOCKS: dict[str, Callable[[str], str]] = {
     "counts": claims.counts,
     "summary": claims.summary,
     "claims": lambda d: claims.table(d, hours),
+    "plan": planpage.section,
     "costs": tables.costs,
     "cpu_hours": cpu_hours,
     "readings": tables.readings,

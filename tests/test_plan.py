@@ -1,0 +1,101 @@
+"""The analysis plan (evorobotpy2/report/plan.py): every claim names its rules, every
+amendment has its way back and shows its earlier answers, the primary answer follows the
+stated principle, and each rule's commit is in the history with its date."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import shutil
+import subprocess
+
+import pytest
+
+from evorobotpy2.report import claims, plan, planpage
+from evorobotpy2.report.inventory import CLAIMS
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DATA = os.path.join(ROOT, "docs", "data")
+
+
+def test_every_claim_names_rules_of_the_plan():
+    for c in CLAIMS:
+        assert c.rules, f"{c.claim}: no rule named"
+        unknown = [k for k in c.rules if k not in plan.RULES]
+        assert not unknown, f"{c.claim}: {unknown} not in the plan"
+    used = {k for c in CLAIMS for k in c.rules}
+    # a rule no row uses is either amended away everywhere (V1) or a new row's (N1)
+    idle = {k for k in plan.RULES if k not in used}
+    assert idle <= {"V1", "N1"} | {r.amends for r in plan.RULES.values()}
+
+
+def test_every_amendment_has_a_way_back_to_a_rule_of_the_plan():
+    for r in plan.RULES.values():
+        if r.amends:
+            assert r.amends in plan.RULES and r.revert is not None and r.why
+    with pytest.raises(ValueError, match="no way back"):
+        plan.Rule("Z9", "answer", "x", "abc", "2026-12-22", "y", False, amends="A1")
+
+
+def test_the_primary_rules_keep_every_overriding_amendment_and_no_other():
+    for c in CLAIMS:
+        first = plan.to_primary(c)
+        for k in first.rules:
+            r = plan.RULES[k]
+            assert not r.amends or r.overrides, f"{c.claim}: {k} should be taken back"
+        # an overriding amendment the row uses stays
+        for k in c.rules:
+            if plan.RULES[k].overrides:
+                assert k in first.rules
+
+
+def test_taking_back_h2_puts_the_head_to_heads_into_figures_3_4s_family():
+    (h2h,) = [
+        c for c in CLAIMS if c.claim.startswith("Without the incentive") and "Hopper" in c.claim
+    ]
+    assert h2h.family == "head-to-head"
+    assert plan.to_primary(h2h).family == "figures 3-4"
+    assert plan.reverted(h2h, "H2").rules.count("H1") == 1
+
+
+@pytest.mark.skipif(not os.path.isdir(DATA), reason="needs docs/data")
+def test_rows_with_amended_rules_show_both_answers_and_the_plan_their_changes():
+    rows = claims.evaluate(DATA)
+    amended = [r for r in rows if r.rules != r.claim.rules]
+    assert amended, "some rows use an amendment that is not primary"
+    for r in amended:
+        assert r.amended is not None, r.claim.claim
+    table = claims.table(DATA, lambda conditions, held=0, done=None: 0.0)
+    for r in amended:
+        assert r.amended is not None and r.amended.text in table
+    section = planpage.section(DATA)
+    for r in plan.RULES.values():
+        assert f'<a id="{plan.anchor(r.key)}"></a>**{r.key}**' in section
+        if r.amends:
+            entry = section.split(f"**{r.key}**")[1].split("\n")[0]
+            assert "Answers it changed" in entry or "It changes no answer" in entry
+    # the Walker2D stand-still row: the first rules' answer, the amended one beside
+    (walker,) = [r for r in rows if r.claim.claim.endswith("stand still, Walker2D")]
+    assert walker.answer.word == "inconclusive" and walker.amended is not None
+
+
+@pytest.mark.skipif(
+    shutil.which("git") is None or not os.path.isdir(os.path.join(ROOT, ".git")),
+    reason="needs git and the project's history",
+)
+def test_every_rule_was_fixed_by_a_commit_of_the_history_on_its_date():
+    for r in plan.RULES.values():
+        got = subprocess.run(
+            ["git", "show", "-s", "--format=%ad", "--date=short", r.commit],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+        )
+        assert got.returncode == 0, f"{r.key}: commit {r.commit} not in the history"
+        assert got.stdout.strip() == r.date, f"{r.key}: {r.commit} is of {got.stdout.strip()}"
+
+
+def test_a_rule_named_by_no_claim_cannot_enter_a_claim():
+    c = dataclasses.replace(CLAIMS[3], rules=("Q7",))
+    with pytest.raises(KeyError):
+        plan.to_primary(c)
