@@ -218,7 +218,7 @@ RULES: dict[str, Rule] = {
             "One standard for every locomotor row: an agent lasts when at least half of its "
             "episodes reach the time limit; it walks when it moves and lasts, stands when it "
             "does not move and lasts, falls when it does not last; majority at every n.",
-            "PLAN",
+            "7b4c799",
             "2026-12-22",
             "every locomotor run of figures 3-4",
             False,
@@ -322,7 +322,7 @@ RULES: dict[str, Rule] = {
             "A row added after its figure's family was fixed is corrected in a family of "
             "its own, so that no earlier row's answer moves (the Slime head-to-heads; "
             "figure 4's mirror).",
-            "PLAN",
+            "7b4c799",
             "2026-12-22",
             "the runs the new rows read (all of them older)",
             False,
