@@ -15,6 +15,7 @@ import json
 import os
 import platform
 import subprocess
+import sys
 from importlib import metadata
 from typing import Any
 
@@ -75,9 +76,21 @@ def machine() -> dict[str, Any]:
     }
 
 
+# The module each distribution is imported as, where the names differ.
+MODULES = {"ale-py": "ale_py", "box2d": "Box2D", "stable-baselines3": "stable_baselines3"}
+
+
 def packages() -> dict[str, str]:
+    """Each package's version as this process runs it: the loaded module's own
+    ``__version__`` when it is imported (a reinstall during a long run changes the files on
+    disk, not the code in memory), else the installed distribution's."""
     found = {}
     for name in PACKAGES:
+        loaded = sys.modules.get(MODULES.get(name, name))
+        version = getattr(loaded, "__version__", None)
+        if isinstance(version, str):
+            found[name] = version
+            continue
         try:
             found[name] = metadata.version(name)
         except metadata.PackageNotFoundError:

@@ -718,3 +718,20 @@ def test_sigterm_stops_a_reproductions_replications_and_keeps_their_checkpoints(
     archive = ar.Archive(str(root))
     assert archive.unfinished_seeds("cartpole") == [1, 2]
     assert archive.seeds("cartpole") == []
+
+
+def test_provenance_records_the_version_the_process_loaded(monkeypatch):
+    """A package reinstalled while a run trains changes the files on disk, not the code the
+    process runs: the record takes the loaded module's version (two replications of PPO
+    reading 3 were once recorded with the version installed at their end)."""
+    import types
+
+    from evorobotpy2 import provenance
+
+    installed = provenance.packages()["numpy"]
+    loaded = types.ModuleType("numpy")
+    loaded.__version__ = installed + ".loaded"
+    monkeypatch.setitem(sys.modules, "numpy", loaded)
+    assert provenance.packages()["numpy"] == installed + ".loaded"
+    monkeypatch.delitem(sys.modules, "numpy")
+    assert provenance.packages()["numpy"] == installed

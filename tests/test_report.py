@@ -981,9 +981,7 @@ def test_a_walking_claim_is_answered_by_agents_that_travel_and_last(tmp_path):
         got = answers.behaviour("d.csv", "ES", "walks", verb="walk and last", standard=standard)(
             str(tmp_path), enough, "no (direction only)", 0.5
         )
-        assert got == answers.Answer(
-            "no", "3 of 7 walk and last (median 1.60 m); 4 lunge and fall"
-        )
+        assert got == answers.Answer("no", "3 of 7 walk and last (median 1.60 m); 4 lunge and fall")
     few = Measurement("x", "share", True, "binomial", "3", 0.25, smallest_p=0.25)
     b2 = answers.behaviour("d.csv", "PPO", "falls", verb="fall", standard=answers.B2)
     falls = b2(str(tmp_path), few, "", None)
