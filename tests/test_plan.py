@@ -9,6 +9,7 @@ import os
 import shutil
 import subprocess
 
+import numpy as np
 import pytest
 
 from evorobotpy2.report import claims, plan, planpage
@@ -99,3 +100,45 @@ def test_a_rule_named_by_no_claim_cannot_enter_a_claim():
     c = dataclasses.replace(CLAIMS[3], rules=("Q7",))
     with pytest.raises(KeyError):
         plan.to_primary(c)
+
+
+def _games(path, scores):
+    from evorobotpy2.analysis import CSV_FIELDS, write_csv
+
+    rows = [
+        {"condition": c, "seed": s, "episode": k, "fitness": x, "steps": 600, "distance": "nan"}
+        for (c, s), xs in scores.items()
+        for k, x in enumerate(xs)
+    ]
+    write_csv(str(path), rows, CSV_FIELDS)
+
+
+def test_the_added_slime_head_to_head_and_the_thesis_read_the_same_test(tmp_path):
+    """PPO's finished agents against OpenAI-ES's best agents, one value per replication
+    (the mean score of its games), rank-sum, Holm in the added family; section 6's thesis
+    (Y2) answers from that row."""
+    from scipy.stats import mannwhitneyu
+
+    from evorobotpy2.report import headtohead
+
+    ppo = {("PPO-1, standard game", s): [x, x + 1] for s, x in ((1, -2.0), (2, -1.0), (3, -3.0))}
+    _games(tmp_path / "slime_ppo_standard_posteval.csv", ppo)
+    es = {("standard game, standard", s): [-5.0, -4.0 - s / 20] for s in range(1, 11)}
+    for name in ("posteval", "initial"):
+        _games(tmp_path / f"protocol2_survival_lives_{name}.csv", es)
+    got = {r.claim.claim: r for r in claims.evaluate(str(tmp_path))}
+    row = got["PPO outscores OpenAI-ES on the standard Slime Volley"]
+    means = [-1.5, -0.5, -2.5], [float(np.mean(v)) for v in es.values()]
+    # protocol 2's (iii) is the score: fitness less 0.01 per step under survival-lives
+    scores = [m - 6.0 for m in means[1]]
+    assert row.measurement.p == pytest.approx(mannwhitneyu(means[0], scores).pvalue)
+    assert row.measurement.n == "3 vs 10" and row.measurement.direction
+    # the only member of the family with data: Holm leaves its p
+    assert row.adjusted == pytest.approx(row.measurement.p)
+    thesis = got[
+        "PPO tolerates environmental variation better than OpenAI-ES (PPO learns the standard "
+        "game, OpenAI-ES does not)"
+    ]
+    assert thesis.rules[0] == "Y2"
+    assert thesis.answer.word == ("yes" if row.adjusted < 0.05 else "inconclusive")
+    assert headtohead.family(str(tmp_path))["slime standard"][1] == pytest.approx(row.adjusted)

@@ -879,12 +879,16 @@ def test_the_standard_slime_row_counts_every_judged_replication_not_only_the_con
     """The control decides the reading; the claim is answered by the agents at 3·10⁶
     steps of every replication judged so far: inconclusive at n = 3 (no test can reach
     p < 0.05) though the control passes, yes or no by the majority from n = 6, and the
-    section-6 thesis follows that answer."""
+    section-6 thesis under its first rule (Y1, the plan's way back from Y2) follows that
+    answer."""
     from evorobotpy2.analysis import write_csv
-    from evorobotpy2.report import controls
+    from evorobotpy2.report import controls, plan
+    from evorobotpy2.report.inventory import CLAIMS
+
+    first = [plan.reverted(c, "Y2") if "Y2" in c.rules else c for c in CLAIMS]
 
     def rows():
-        got = {r.claim.claim: r for r in claims.evaluate(str(tmp_path))}
+        got = {r.claim.claim: r for r in claims.evaluate(str(tmp_path), first)}
         return got["PPO quickly learns the standard Slime Volley"], got[
             "PPO tolerates environmental variation better than OpenAI-ES (PPO learns the "
             "standard game, OpenAI-ES does not)"

@@ -24,7 +24,7 @@ from ..stats import holm
 from . import plan
 from .answers import WORDS, Answer
 from .inventory import CLAIMS, Claim
-from .verdicts import Measurement, p_value, verdict
+from .verdicts import NOT_RUN, Measurement, p_value, verdict
 
 HEADER = [
     "claim",
@@ -103,11 +103,23 @@ def _answered(data: str, claims: Sequence[Claim], got: Sequence[Measurement]) ->
     return rows
 
 
+def _remeasured(
+    data: str, claims: Sequence[Claim], changed: Sequence[Claim], got: Sequence[Measurement]
+) -> list[Measurement]:
+    """``got`` for ``changed``, measuring again only the claims whose rule changed how they
+    are measured (an amendment's way back may restore an earlier measure)."""
+    return [
+        g if t.measure is c.measure else t.measure(data) if t.measure else NOT_RUN
+        for c, t, g in zip(claims, changed, got, strict=True)
+    ]
+
+
 def evaluate(data: str, claims: Sequence[Claim] = CLAIMS) -> list[Row]:
     """Every claim measured from ``data``, answered by the primary rules (the plan's
     principle), with the amended rules' answer beside where the rules differ."""
     got = _measured(data, claims)
-    first = _answered(data, [plan.to_primary(c) for c in claims], got)
+    primary = [plan.to_primary(c) for c in claims]
+    first = _answered(data, primary, _remeasured(data, claims, primary, got))
     now = _answered(data, claims, got)
     return [
         dataclasses.replace(f, claim=c, amended=n.answer, amended_rules=c.rules)
@@ -123,11 +135,12 @@ def earlier(data: str, key: str, claims: Sequence[Claim] = CLAIMS) -> list[tuple
     their answers' words differ."""
     got = _measured(data, claims)
     alone = [plan.upto(c, key) for c in claims]
-    back = _answered(data, [plan.reverted(c, key) if key in c.rules else c for c in alone], got)
-    now = _answered(data, alone, got)
+    back = [plan.reverted(c, key) if key in c.rules else c for c in alone]
+    now = _answered(data, alone, _remeasured(data, claims, alone, got))
+    back_rows = _answered(data, back, _remeasured(data, claims, back, got))
     return [
         (b, n)
-        for c, b, n in zip(alone, back, now, strict=True)
+        for c, b, n in zip(alone, back_rows, now, strict=True)
         if key in c.rules and b.answer.word != n.answer.word
     ]
 
@@ -273,6 +286,7 @@ GROUPS = (
     ("figure 2", "action noise (figure 2)"),
     ("figures 3-4", "the upright incentive (figures 3-4)"),
     ("head-to-head", "OpenAI-ES against PPO without the incentive (section 5)"),
+    ("head-to-head, added", "OpenAI-ES against PPO, head to head (rows added by the plan)"),
     ("protocol 2", "environmental variation, Slime Volley (figures 5-6)"),
     ("costs", "computation and samples (section 2)"),
     ("literature", "from the literature (section 3)"),

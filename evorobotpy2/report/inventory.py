@@ -15,6 +15,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from . import answers as a
+from . import headtohead as h
 from . import measures as m
 from . import protocol2
 from .verdicts import BIPEDAL_WALKS, Measurement
@@ -52,6 +53,7 @@ BIPEDAL = ("U1", "B1", "B4", "S1", "H1", "A1", "A2", "B5")
 HEAD_TO_HEAD = ("U1", "S1", "H2", "A1", "A2", "C1")
 SLIME_PPO = ("U1", "S1", "H3", "A1", "C1", "C2")
 PROTOCOL2 = ("U1", "P2", "A1")
+ADDED = ("U1", "S1", "N1", "A1", "C1")  # the head-to-heads added with the plan (N1)
 
 
 def _c(figure: str, *names: str) -> tuple[tuple[str, str], ...]:
@@ -170,6 +172,20 @@ CLAIMS: list[Claim] = [
         _c("figure2", "walker2d_noise1"),
         TWO_M + ", archived agents",
         rules=ROBUST,
+    ),
+    Claim(
+        "2",
+        "figure 2",
+        "Unlike PPO, OpenAI-ES cannot tolerate large action perturbations",
+        "unlike the PPO, it is unable to tolerate large perturbations",
+        None,
+        (),
+        "",
+        note="PPO always acts with its own diagonal gaussian noise here, as in the study; no "
+        "PPO condition varies it, so there is no PPO side to compare (OpenAI-ES's side is the "
+        "diagonal-gaussian rows above)",
+        answer=a.fixed("not testable here", "no PPO condition varies its action noise"),
+        rules=("X1",),
     ),
     # ------------------------------------------------------------------ figures 3-4
     Claim(
@@ -437,6 +453,28 @@ CLAIMS: list[Claim] = [
         answer=a.head_to_head(P34_W, "OpenAI-ES v5", lambda ppo: f"{ppo} v5"),
         rules=HEAD_TO_HEAD,
     ),
+    Claim(
+        "4",
+        "head-to-head, added",
+        "With the incentive, PPO travels farther than OpenAI-ES, Hopper",
+        "figure 4: with the incentive PPO's agents walk, OpenAI-ES's stay still",
+        h.row("mirror Hopper"),
+        _c("figure4", "hopper_v0", "hopper_v0_ppo"),
+        TWO_M,
+        answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
+        rules=ADDED,
+    ),
+    Claim(
+        "4",
+        "head-to-head, added",
+        "With the incentive, PPO travels farther than OpenAI-ES, Walker2D",
+        "figure 4: with the incentive PPO's agents walk, OpenAI-ES's stay still",
+        h.row("mirror Walker2D"),
+        _c("figure4", "walker2d_v0", "walker2d_v0_ppo"),
+        TWO_M,
+        answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
+        rules=ADDED,
+    ),
     # ------------------------------------------------------------------ figures 5-6
     Claim(
         "5",
@@ -461,6 +499,30 @@ CLAIMS: list[Claim] = [
         TEN_M,
         answer=a.ppo_slime_effective,
         rules=SLIME_PPO,
+    ),
+    Claim(
+        "5",
+        "head-to-head, added",
+        "PPO outscores OpenAI-ES on the standard Slime Volley",
+        "PPO develops effective agents while ES fails (figure 5, top)",
+        h.row("slime standard"),
+        _c("ppo-zoo-slime", "slimevolley_ppo_zoo")
+        + _c("protocol2-survival-lives", "slimevolley_standard_es_survival"),
+        TEN_M,
+        answer=a.by_ppo_reading("slime", lambda _: a.generic),
+        rules=ADDED + ("P2",),
+    ),
+    Claim(
+        "5",
+        "head-to-head, added",
+        "PPO outscores OpenAI-ES on the symmetrical Slime Volley",
+        "figure 5, bottom: both learn; PPO's curve above ES's",
+        h.row("slime symmetrical"),
+        _c("ppo-zoo-slime", "slimevolley_symmetric_ppo_zoo")
+        + _c("protocol2-survival-lives", "slimevolley_symmetric_standard_es_survival"),
+        TEN_M,
+        answer=a.by_ppo_reading("slime", lambda _: a.generic),
+        rules=ADDED + ("P2",),
     ),
     Claim(
         "5",
@@ -499,11 +561,25 @@ CLAIMS: list[Claim] = [
         "PPO tolerates environmental variation better than OpenAI-ES (PPO learns the "
         "standard game, OpenAI-ES does not)",
         "the PPO tolerates environmental variations better than the OpenAI-ES",
-        protocol2.variation_thesis(),
+        h.thesis,
         (),
         "the Slime Volley rows",
-        answer=a.variation_thesis,
-        rules=("Y1", "P2", "C1", "C2"),
+        answer=h.thesis_answer,
+        rules=("Y2", "U1", "S1", "N1", "C1", "P2"),
+    ),
+    Claim(
+        "6 (section)",
+        "protocol 2",
+        "PPO's advantage filters the environment's variation out of the reward",
+        "the utilization of the advantage permits to filter out ... the effect of the "
+        "environmental conditions",
+        None,
+        (),
+        "",
+        note="the study argues the mechanism and runs no test of it; a test would train PPO "
+        "on the standard game with and without its critic's baseline",
+        answer=a.fixed("not testable here", "the study argues it and runs no test of it"),
+        rules=("X1",),
     ),
     # ------------------------------------------------------------------ costs (section 2)
     Claim(
@@ -541,6 +617,17 @@ CLAIMS: list[Claim] = [
         TWO_M + ", archived curves",
         answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
         rules=PPO_TEST + ("M1",),
+    ),
+    Claim(
+        "2 (section)",
+        "head-to-head, added",
+        "Neither algorithm is generally superior (each is ahead in some head-to-head)",
+        "the comparisons do not indicate a general superiority of one algorithm over the other",
+        h.no_general_superiority,
+        (),
+        "the head-to-head rows",
+        answer=h.superiority_answer,
+        rules=("Y1", "U1", "S1", "N1", "C1"),
     ),
     Claim(
         "3 (section)",

@@ -97,6 +97,14 @@ def _one_unit(c: Claim) -> object:
     return answers.walks_at(c.answer, answers.STILL_METRES)
 
 
+def _old_thesis(c: Claim) -> Claim:
+    from . import answers, protocol2
+
+    return dataclasses.replace(
+        c, measure=protocol2.variation_thesis(), answer=answers.variation_thesis
+    )
+
+
 FIGS_2_4 = "figures 2-4's OpenAI-ES runs at n = 10 (in the repository from 16 December)"
 PPO_LOCO = (
     "PPO's locomotor runs: PPO-1 from 16 December, PPO-2 from 20 December, PPO-3 from 22 December"
@@ -305,6 +313,21 @@ RULES: dict[str, Rule] = {
             "2026-12-20",
             "the rows it summarises",
             False,
+        ),
+        Rule(
+            "Y2",
+            "answer",
+            "Section 6's thesis is answered by the standard-game head-to-head (N1's family): "
+            "yes when PPO's agents outscore OpenAI-ES's after Holm.",
+            "PLAN",
+            "2026-12-22",
+            "PPO-2's and protocol 2's Slime runs (17-21 December)",
+            False,
+            amends="Y1",
+            why="a test of PPO alone against ½ compares nothing with OpenAI-ES",
+            overrides="the study's claim compares the two algorithms, and the first rule "
+            "answered it from PPO's agents alone",
+            revert=_old_thesis,
         ),
         Rule(
             "K1",
