@@ -319,7 +319,7 @@ RULES: dict[str, Rule] = {
             "answer",
             "Section 6's thesis is answered by the standard-game head-to-head (N1's family): "
             "yes when PPO's agents outscore OpenAI-ES's after Holm.",
-            "PLAN",
+            "214d0bf",
             "2026-12-22",
             "PPO-2's and protocol 2's Slime runs (17-21 December)",
             False,
