@@ -142,3 +142,32 @@ def test_the_added_slime_head_to_head_and_the_thesis_read_the_same_test(tmp_path
     assert thesis.rules[0] == "Y2"
     assert thesis.answer.word == ("yes" if row.adjusted < 0.05 else "inconclusive")
     assert headtohead.family(str(tmp_path))["slime standard"][1] == pytest.approx(row.adjusted)
+
+
+def test_sample_efficiency_reads_hopper_v0_first_and_v5_amended(tmp_path):
+    """M3 (first: Hopper v0) gives the primary answer, M4 (Hopper v5, where both walk) the
+    amended one; each reads only its own version's rows."""
+    from evorobotpy2.analysis import write_csv
+    from evorobotpy2.report import derived
+
+    rows = []
+    for version, es_steps in (("v0", 1_900_000), ("v5", 300_000)):
+        for seed in range(1, 11):
+            steps = es_steps + 1000 * seed
+            rows.append(
+                {"condition": f"OpenAI-ES {version}", "seed": seed, "level": 1000.0,
+                 "steps": steps, "reached": 1, "budget": 2_000_000, "post_steps_max": 0}
+            )  # fmt: skip
+        for seed in range(1, 4):
+            rows.append(
+                {"condition": f"PPO-1 {version}", "seed": seed, "level": 1000.0,
+                 "steps": 1_000_000 + seed, "reached": 1, "budget": 2_000_000,
+                 "post_steps_max": 0}
+            )  # fmt: skip
+    write_csv(str(tmp_path / derived.STEPS_TO_LEVEL), rows, derived.STEPS_FIELDS)
+    (row,) = [r for r in claims.evaluate(str(tmp_path)) if "environment steps" in r.claim.claim]
+    assert "M3" in row.rules and "M4" in row.amended_rules
+    assert "(Hopper v0)" in row.measurement.text and row.measurement.direction
+    assert row.amended is not None
+    # on v5 OpenAI-ES reaches the level first, significantly: the amended answer is no
+    assert row.amended.word == "no" and row.answer.word != "no"

@@ -79,6 +79,11 @@ LEVEL_CONDITIONS = (
     ("PPO-2 v0", "hopper_v0_ppo_zoo"),
     ("PPO-3 v0", "hopper_v0_ppo_zoolr"),
     ("tuned PPO v0", "hopper_v0_ppo_rlzoo"),
+    # Hopper v5, where both algorithms have walking replications (the plan's M4)
+    ("OpenAI-ES v5", "hopper_v5"),
+    ("PPO-1 v5", "hopper_v5_ppo"),
+    ("PPO-2 v5", "hopper_v5_ppo_zoo"),
+    ("PPO-3 v5", "hopper_v5_ppo_zoolr"),
 )
 
 SAME_AGENTS = "same_agents.csv"

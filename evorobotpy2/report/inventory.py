@@ -610,13 +610,13 @@ CLAIMS: list[Claim] = [
     Claim(
         "2 (section)",
         "costs",
-        "OpenAI-ES needs more environment steps (Hopper v0)",
+        "OpenAI-ES needs more environment steps",
         "ES is less sample efficient",
-        m.by_ppo_reading("locomotion", m.more_steps),
-        _c("figure4", "hopper_v0", "hopper_v0_ppo"),
+        m.by_ppo_reading("locomotion", lambda ppo: m.more_steps(ppo, "v5")),
+        _c("figure3", "hopper_v5", "hopper_v5_ppo"),
         TWO_M + ", archived curves",
         answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
-        rules=PPO_TEST + ("M1",),
+        rules=PPO_TEST + ("M4",),
     ),
     Claim(
         "2 (section)",

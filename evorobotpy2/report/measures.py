@@ -337,19 +337,19 @@ def _censored_median(rows: Sequence[dict], steps: Callable[[dict], float]) -> st
     return f"{float(np.mean(middle)):,.0f}"
 
 
-def more_steps(ppo: str = "PPO-1") -> Measure:
+def more_steps(ppo: str = "PPO-1", version: str = "v0") -> Measure:
     """OpenAI-ES needs more environment steps than PPO (the datasets' label ``ppo``) to
-    reach :data:`derived.LEVEL` on Hopper v0: rank-sum on the steps, a replication that
-    never reaches it ranked above every one that does (censored at the budget); effect:
-    P(superiority), and the Hodges-Lehmann shift as a lower bound (a censored value is
-    at least the budget). Training steps against training steps: OpenAI-ES's counter
-    holds its post-evaluations, so its steps less the most they can be
-    (``post_steps_max``), beside."""
+    reach :data:`derived.LEVEL` on Hopper ``version`` (v0: the plan's M3; v5: M4): rank-sum
+    on the steps, a replication that never reaches it ranked above every one that does
+    (censored at the budget); effect: P(superiority), and the Hodges-Lehmann shift as a
+    lower bound (a censored value is at least the budget). Training steps against training
+    steps: OpenAI-ES's counter holds its post-evaluations, so its steps less the most they
+    can be (``post_steps_max``), beside."""
 
     def measure(data: str) -> Measurement:
         rows = read_csv(os.path.join(data, derived.STEPS_TO_LEVEL))
-        es = [r for r in rows if r["condition"] == "OpenAI-ES v0"]
-        ppo_rows = [r for r in rows if r["condition"] == f"{ppo} v0"]
+        es = [r for r in rows if r["condition"] == f"OpenAI-ES {version}"]
+        ppo_rows = [r for r in rows if r["condition"] == f"{ppo} {version}"]
         if not es or not ppo_rows:
             return Measurement("", "difference", None)
 
@@ -368,8 +368,9 @@ def more_steps(ppo: str = "PPO-1") -> Measure:
         fair = stats.rank_sum(ranked(es, training), ranked(ppo_rows, training))
         reached = lambda rs: sum(int(r["reached"]) for r in rs)  # noqa: E731
         text = (
-            f"steps to a best return of {derived.LEVEL:.0f}: OpenAI-ES reached it in "
-            f"{reached(es)} of {len(es)} (median {_censored_median(es, counted)}), {ppo} in "
+            f"steps to a best return of {derived.LEVEL:.0f} (Hopper {version}): OpenAI-ES "
+            f"reached it in {reached(es)} of {len(es)} (median "
+            f"{_censored_median(es, counted)}), {ppo} in "
             f"{reached(ppo_rows)} of {len(ppo_rows)} (median "
             f"{_censored_median(ppo_rows, counted)})"
         )

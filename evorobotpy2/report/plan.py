@@ -97,6 +97,16 @@ def _one_unit(c: Claim) -> object:
     return answers.walks_at(c.answer, answers.STILL_METRES)
 
 
+def _steps_v0(c: Claim) -> Claim:
+    from . import measures
+
+    return dataclasses.replace(
+        c,
+        measure=measures.by_ppo_reading("locomotion", lambda ppo: measures.more_steps(ppo)),
+        conditions=(("figure4", "hopper_v0"), ("figure4", "hopper_v0_ppo")),
+    )
+
+
 def _old_thesis(c: Claim) -> Claim:
     from . import answers, protocol2
 
@@ -296,12 +306,34 @@ RULES: dict[str, Rule] = {
             "M1",
             "measure",
             "Robustness to 0.01 action noise: each archived agent's fitness with and without "
-            "the noise, paired by seed; steps to a best return of 1,000 on Hopper v0 from "
-            "the archived curves (runs that never reach it at the budget).",
+            "the noise, paired by seed.",
             "fbfb97b",
             "2026-12-17",
-            FIGS_2_4 + " (the measures defined before they were computed)",
+            FIGS_2_4 + " (the measure defined before it was computed)",
             False,
+        ),
+        Rule(
+            "M3",
+            "measure",
+            "Sample efficiency: steps to a best return of 1,000 on Hopper v0, from the "
+            "archived curves (runs that never reach it counted at the budget).",
+            "fbfb97b",
+            "2026-12-17",
+            FIGS_2_4 + " (the measure defined before it was computed)",
+            False,
+        ),
+        Rule(
+            "M4",
+            "measure",
+            "Sample efficiency on Hopper v5, where both algorithms have walking replications: "
+            "steps to the same best return of 1,000.",
+            "PLAN",
+            "2026-12-22",
+            "every Hopper v5 run (OpenAI-ES from 16 December, PPO-3 from 22 December)",
+            False,
+            amends="M3",
+            why="on Hopper v0 OpenAI-ES stands and PPO walks: the steps to 1,000 tracked that",
+            revert=_steps_v0,
         ),
         Rule(
             "Y1",
