@@ -327,7 +327,7 @@ RULES: dict[str, Rule] = {
             "measure",
             "Sample efficiency on Hopper v5, where both algorithms have walking replications: "
             "steps to the same best return of 1,000.",
-            "PLAN",
+            "59cdbb0",
             "2026-12-22",
             "every Hopper v5 run (OpenAI-ES from 16 December, PPO-3 from 22 December)",
             False,
