@@ -55,6 +55,7 @@ class RankSum:
     interval: Interval  # of the shift
     superiority: float  # P(a > b) + ½ P(a = b)
     smallest_p: float
+    exact_pvalue: float | None = None  # from the exact U distribution; None with ties
 
     def confidence_interval(self) -> Interval:
         return self.interval
@@ -163,7 +164,18 @@ def rank_sum(a: Sequence[float], b: Sequence[float], level: float = LEVEL) -> Ra
         interval,
         float(test.statistic) / (m * n),
         smallest_rank_sum_p(m, n),
+        _exact_rank_sum_p(a, b),
     )
+
+
+def _exact_rank_sum_p(a: np.ndarray, b: np.ndarray) -> float | None:
+    """The two-sided p of the exact U distribution, which holds only without ties (None
+    then: the exact distribution of tied ranks is another)."""
+    from scipy.stats import mannwhitneyu
+
+    if len(np.unique(np.concatenate([a, b]))) < len(a) + len(b):
+        return None
+    return float(mannwhitneyu(a, b, alternative="two-sided", method="exact").pvalue)
 
 
 def smallest_rank_sum_p(m: int, n: int) -> float:

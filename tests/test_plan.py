@@ -171,3 +171,25 @@ def test_sample_efficiency_reads_hopper_v0_first_and_v5_amended(tmp_path):
     assert row.amended is not None
     # on v5 OpenAI-ES reaches the level first, significantly: the amended answer is no
     assert row.amended.word == "no" and row.answer.word != "no"
+
+
+def test_s2_reads_the_exact_rank_sum_p_where_no_value_is_tied():
+    from scipy.stats import mannwhitneyu
+
+    from evorobotpy2 import stats
+    from evorobotpy2.report.verdicts import Measurement
+
+    a, b = [float(x) for x in range(10, 20)], [x + 0.5 for x in range(0, 10)]
+    t = stats.rank_sum(a, b)
+    assert t.exact_pvalue == pytest.approx(mannwhitneyu(a, b, method="exact").pvalue)
+    assert t.exact_pvalue < t.pvalue  # the approximation's p is the larger here
+    assert stats.rank_sum([1.0, 2.0, 2.0], [2.0, 3.0, 4.0]).exact_pvalue is None  # ties
+    g = Measurement(
+        "x", "difference", True, "rank-sum", "10 vs 10", t.pvalue, p_exact=t.exact_pvalue
+    )
+    first = dataclasses.replace(CLAIMS[3], rules=("S1",))
+    amended = dataclasses.replace(CLAIMS[3], rules=("S1", "S2"))
+    assert claims._variant(first, g).p == t.pvalue
+    assert claims._variant(first, g).test == "rank-sum, normal approx."
+    assert claims._variant(amended, g).p == t.exact_pvalue
+    assert claims._variant(amended, g).test == "rank-sum, exact"

@@ -228,9 +228,37 @@ def behaviour(
     return Behaviour(csv, condition, claim, full, walks_at, unit, verb, standard)
 
 
+@dataclass(frozen=True)
+class Benefits:
+    """An algorithm benefits from the incentive, answered by what its agents do: yes when
+    most walk with it and most do not without it; no when most do not walk with it (there
+    is no benefit to see) or most walk without it (there was nothing to gain)."""
+
+    csv: str
+    with_: str
+    without: str
+    standard: Standard = B5
+
+    def __call__(self, data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
+        a, b = agents(data, self.csv, self.with_, 1000), agents(data, self.csv, self.without, 1000)
+        if not a or not b:
+            return generic(data, m, verdict, adjusted)
+        k, j = sum(x.walks() for x in a), sum(x.walks() for x in b)
+        reason = f"{k} of {len(a)} walk with it, {j} of {len(b)} without"
+        if underpowered(m) and not self.standard.every_n:
+            return Answer("inconclusive", f"{reason}; no test can reach p < 0.05 at these n")
+        if 2 * k > len(a) and 2 * j <= len(b):
+            return Answer("yes", reason)
+        return Answer("no", reason)
+
+
+def benefits(csv: str, with_: str, without: str) -> Answering:
+    return Benefits(csv, with_, without)
+
+
 def restandard(answer: Answering, standard: Standard) -> Answering:
     """``answer`` under another behaviour standard (the plan's way back from B5)."""
-    if isinstance(answer, Behaviour):
+    if isinstance(answer, Behaviour | Benefits):
         return dataclasses.replace(answer, standard=standard)
     if isinstance(answer, ByReading):
         return ByReading(answer.family, lambda label: restandard(answer.make(label), standard))

@@ -80,6 +80,7 @@ def _measured_claims(data: str, fingerprint: tuple) -> tuple[Measurement, ...]:
 def _answered(data: str, claims: Sequence[Claim], got: Sequence[Measurement]) -> list[Row]:
     """Each claim's verdict and answer from its measurement, with Holm's adjustment within
     each family (none in a family named "uncorrected", the first rule's)."""
+    got = [_variant(c, g) for c, g in zip(claims, got, strict=True)]
     adjusted: list[float | None] = [g.adjusted for g in got]
     for family in dict.fromkeys(c.family for c in claims):
         if family == "uncorrected":
@@ -101,6 +102,16 @@ def _answered(data: str, claims: Sequence[Claim], got: Sequence[Measurement]) ->
             answer = Answer("not run", "training here" if says == "training" else _not_run(c))
         rows.append(Row(c, g, a, says, answer, c.rules))
     return rows
+
+
+def _variant(c: Claim, g: Measurement) -> Measurement:
+    """``g`` with the rank-sum p of the row's rules: the exact one under S2 where no value
+    is tied, else (S1) the normal approximation's."""
+    if g.test != "rank-sum":
+        return g
+    if "S2" in c.rules and g.p_exact is not None:
+        return dataclasses.replace(g, p=g.p_exact, test="rank-sum, exact")
+    return dataclasses.replace(g, test="rank-sum, normal approx.")
 
 
 def _remeasured(

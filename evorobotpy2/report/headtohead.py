@@ -57,6 +57,12 @@ class Compared:
         return stats.rank_sum(self.ppo, self.es)
 
 
+def p_of(t: stats.RankSum) -> float:
+    """The added rows' p (the plan's S3): exact where no value is tied, else the normal
+    approximation's."""
+    return t.exact_pvalue if t.exact_pvalue is not None else t.pvalue
+
+
 def _mirror(data: str, robot: str, reading: int) -> Compared | None:
     ppo = f"{PPO_LABELS[reading]} v0"
     groups = _groups(data, P34[robot], "distance")
@@ -91,7 +97,7 @@ def _slime(data: str, game: str, reading: int) -> Compared | None:
         t = stats.rank_sum(ppo, other)
         beside = (
             f"against game-lives' OpenAI-ES ({es_label}): {rank_sum_text(t)}, "
-            f"p = {p_value(t.pvalue)} (not in the family)"
+            f"p = {p_value(p_of(t))} (not in the family)"
         )
     if game == "symmetrical":
         beside += "; PPO's agents scored over 50 symmetrical games, OpenAI-ES's over 50 standard"
@@ -106,7 +112,7 @@ def family(data: str) -> dict[str, tuple[Compared, float]]:
         _slime(data, game, slime) for game in GAMES
     ]
     held = [c for c in found if c is not None]
-    adjusted = stats.holm([c.test.pvalue for c in held])
+    adjusted = stats.holm([p_of(c.test) for c in held])
     return {c.name: (c, a) for c, a in zip(held, adjusted, strict=True)}
 
 
@@ -128,9 +134,9 @@ def row(name: str) -> Callable[[str], Measurement]:
             text,
             "difference",
             leaning(t) > 0,
-            "rank-sum",
+            "rank-sum, exact" if t.exact_pvalue is not None else "rank-sum, normal approx.",
             f"{len(c.ppo)} vs {len(c.es)}",
-            t.pvalue,
+            p_of(t),
             adjusted,
             rank_sum_text(t, c.unit),
             t.smallest_p,
@@ -156,7 +162,7 @@ def thesis(data: str) -> Measurement:
     c, adjusted = got
     text = (
         f"the standard-game head-to-head: PPO ahead of OpenAI-ES, {rank_sum_text(c.test)}, "
-        f"p = {p_value(c.test.pvalue)} (Holm {p_value(adjusted)})"
+        f"p = {p_value(p_of(c.test))} (Holm {p_value(adjusted)})"
     )
     return Measurement(text, "synthesis", _ahead(c, adjusted) == "PPO", "synthesis", "1 row")
 
@@ -174,7 +180,7 @@ def _sides(data: str) -> tuple[int, dict[str, list[str]]]:
             found[f"without {robot}"] = Compared(
                 f"without {robot}", groups[ppo], groups["OpenAI-ES v5"], ppo, "OpenAI-ES v5", " m"
             )
-    adjusted = stats.holm([c.test.pvalue for c in found.values()])
+    adjusted = stats.holm([p_of(c.test) for c in found.values()])
     ahead = {n: _ahead(c, a) for (n, c), a in zip(found.items(), adjusted, strict=True)}
     return len(found), {w: [n for n, a in ahead.items() if a == w] for w in ("OpenAI-ES", "PPO")}
 

@@ -50,10 +50,10 @@ BEHAVIOUR = ("U1", "B1", "S1", "H1", "A1", "A2", "B5")
 PPO_BEHAVIOUR = BEHAVIOUR + ("C1",)
 PPO_TEST = TEST + ("C1",)
 BIPEDAL = ("U1", "B1", "B4", "S1", "H1", "A1", "A2", "B5")
-HEAD_TO_HEAD = ("U1", "S1", "H2", "A1", "A2", "C1")
+HEAD_TO_HEAD = ("U1", "S1", "S2", "H2", "A1", "A2", "C1")
 SLIME_PPO = ("U1", "S1", "H3", "A1", "C1", "C2")
 PROTOCOL2 = ("U1", "P2", "A1")
-ADDED = ("U1", "S1", "N1", "A1", "C1")  # the head-to-heads added with the plan (N1)
+ADDED = ("U1", "S3", "N1", "A1", "C1")  # the head-to-heads added with the plan (N1)
 
 
 def _c(figure: str, *names: str) -> tuple[tuple[str, str], ...]:
@@ -101,7 +101,7 @@ CLAIMS: list[Claim] = [
         m.rank_sum(F2_H, "gaussian 0.01", "deterministic", "fitness"),
         _c("figure2", "hopper_v5", "hopper_noise1"),
         TWO_M,
-        rules=TEST,
+        rules=TEST + ("S2",),
     ),
     Claim(
         "2",
@@ -121,7 +121,7 @@ CLAIMS: list[Claim] = [
         m.rank_sum(F2_W, "gaussian 0.01", "deterministic", "fitness", kind="same"),
         _c("figure2", "walker2d_v5", "walker2d_noise1"),
         TWO_M,
-        rules=TEST,
+        rules=TEST + ("S2",),
     ),
     Claim(
         "2",
@@ -131,7 +131,7 @@ CLAIMS: list[Claim] = [
         m.rank_sum(F2_H, "deterministic", "diagonal gaussian", "fitness"),
         _c("figure2", "hopper_v5", "hopper_noise2"),
         TWO_M,
-        rules=TEST,
+        rules=TEST + ("S2",),
     ),
     Claim(
         "2",
@@ -141,7 +141,7 @@ CLAIMS: list[Claim] = [
         m.rank_sum(F2_W, "deterministic", "diagonal gaussian", "fitness"),
         _c("figure2", "walker2d_v5", "walker2d_noise2"),
         TWO_M,
-        rules=TEST,
+        rules=TEST + ("S2",),
     ),
     Claim(
         "2",
@@ -209,7 +209,7 @@ CLAIMS: list[Claim] = [
         ),
         _c("figure4", "hopper_v0"),
         TWO_M,
-        rules=TEST,
+        rules=TEST + ("S2",),
     ),
     Claim(
         "3",
@@ -233,7 +233,7 @@ CLAIMS: list[Claim] = [
         ),
         _c("figure4", "walker2d_v0"),
         TWO_M,
-        rules=TEST,
+        rules=TEST + ("S2",),
     ),
     Claim(
         "4",
@@ -281,8 +281,10 @@ CLAIMS: list[Claim] = [
         ),
         _c("figure3", "hopper_v5_ppo") + _c("figure4", "hopper_v0_ppo"),
         TWO_M,
-        answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
-        rules=PPO_TEST,
+        answer=a.by_ppo_reading(
+            "locomotion", lambda ppo: a.benefits(P34_H, f"{ppo} v0", f"{ppo} v5")
+        ),
+        rules=PPO_TEST + ("S2", "A2", "B5"),
     ),
     Claim(
         "3",
@@ -308,8 +310,10 @@ CLAIMS: list[Claim] = [
         ),
         _c("figure3", "walker2d_v5_ppo") + _c("figure4", "walker2d_v0_ppo"),
         TWO_M,
-        answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
-        rules=PPO_TEST,
+        answer=a.by_ppo_reading(
+            "locomotion", lambda ppo: a.benefits(P34_W, f"{ppo} v0", f"{ppo} v5")
+        ),
+        rules=PPO_TEST + ("S2", "A2", "B5"),
     ),
     Claim(
         "3-4",
@@ -412,7 +416,7 @@ CLAIMS: list[Claim] = [
             " units",
             "OpenAI-ES BipedalWalkerHardcore",
         ),
-        rules=("U1", "S1", "H1", "A1", "B4", "X1"),
+        rules=("U1", "S1", "S2", "H1", "A1", "B4", "X1"),
     ),
     Claim(
         "3-4",
@@ -616,7 +620,7 @@ CLAIMS: list[Claim] = [
         _c("figure3", "hopper_v5", "hopper_v5_ppo"),
         TWO_M + ", archived curves",
         answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
-        rules=PPO_TEST + ("M4",),
+        rules=PPO_TEST + ("S2", "M4"),
     ),
     Claim(
         "2 (section)",

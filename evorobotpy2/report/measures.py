@@ -121,6 +121,7 @@ def rank_sum(
             test.pvalue,
             effect=rank_sum_text(test, unit),
             smallest_p=test.smallest_p,
+            p_exact=test.exact_pvalue,
         )
 
     return measure
@@ -392,6 +393,7 @@ def more_steps(ppo: str = "PPO-1", version: str = "v0") -> Measure:
             "runs that never reach it counted at the budget)",
             smallest_p=test.smallest_p,
             beside=beside,
+            p_exact=test.exact_pvalue,
         )
 
     return measure

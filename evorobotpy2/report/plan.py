@@ -57,6 +57,11 @@ class Rule:
             raise ValueError(f"rule {self.key} amends {self.amends} but has no way back")
 
 
+def _same(c: Claim) -> Claim:
+    """A rule read from the row's rules alone (S2: the p's variant); nothing else changes."""
+    return c
+
+
 def _family(name: str) -> Callable[[Claim], Claim]:
     def revert(c: Claim) -> Claim:
         return dataclasses.replace(c, family=name)
@@ -153,6 +158,29 @@ RULES: dict[str, Rule] = {
             "fbfb97b",
             "2026-12-17",
             FIGS_2_4 + "; before protocol 2's, Bipedal's, PPO-2's and PPO-3's",
+            False,
+        ),
+        Rule(
+            "S2",
+            "test",
+            "A rank-sum row's p is the exact one (the exact U distribution) where no value "
+            "is tied; the normal approximation's where some are.",
+            "PLAN",
+            "2026-12-22",
+            "every rank-sum row's data (all of it older)",
+            False,
+            amends="S1",
+            why="at 10 against 10 the exact p is the right one; the approximation's is larger",
+            revert=_same,
+        ),
+        Rule(
+            "S3",
+            "test",
+            "The rows the plan adds (N1) take the exact rank-sum p where no value is tied "
+            "(as S2), from the start.",
+            "PLAN",
+            "2026-12-22",
+            "the runs the added rows read (all of them older)",
             False,
         ),
         Rule(

@@ -59,6 +59,7 @@ class Measurement:
     effect: str = ""  # the effect size and its 95% interval, formatted
     smallest_p: float | None = None  # the smallest p the test can give at these n
     beside: str = ""  # other readings or secondary measures shown in the same row
+    p_exact: float | None = None  # a rank-sum's exact p, where no value is tied
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
