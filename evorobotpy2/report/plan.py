@@ -165,7 +165,7 @@ RULES: dict[str, Rule] = {
             "test",
             "A rank-sum row's p is the exact one (the exact U distribution) where no value "
             "is tied; the normal approximation's where some are.",
-            "PLAN",
+            "003a8d4",
             "2026-12-22",
             "every rank-sum row's data (all of it older)",
             False,
@@ -178,7 +178,7 @@ RULES: dict[str, Rule] = {
             "test",
             "The rows the plan adds (N1) take the exact rank-sum p where no value is tied "
             "(as S2), from the start.",
-            "PLAN",
+            "003a8d4",
             "2026-12-22",
             "the runs the added rows read (all of them older)",
             False,
