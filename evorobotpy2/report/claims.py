@@ -294,7 +294,7 @@ def counts(data: str) -> str:
 
 GROUPS = (
     ("figure 1", "minimal solutions (figure 1, Atari)"),
-    ("figure 2", "action noise (figure 2)"),
+    (("figure 2", "figure 2, no difference"), "action noise (figure 2)"),
     ("figures 3-4", "the upright incentive (figures 3-4)"),
     ("head-to-head", "OpenAI-ES against PPO without the incentive (section 5)"),
     ("head-to-head, added", "OpenAI-ES against PPO, head to head (rows added by the plan)"),
@@ -310,7 +310,8 @@ def summary(data: str) -> str:
     rows = evaluate(data)
     out = []
     for family, title in GROUPS:
-        mine = [r for r in rows if r.claim.family == family]
+        families = (family,) if isinstance(family, str) else family
+        mine = [r for r in rows if r.claim.family in families]
         if not mine:
             continue
         parts = []
@@ -324,7 +325,8 @@ def summary(data: str) -> str:
         }
         tail = ", ".join(f"{k} {w}" for w, k in rest.items() if k)
         out.append(f"- **{title}**: " + ". ".join(parts + ([tail] if tail else [])) + ".")
-    others = [r for r in rows if r.claim.family not in {f for f, _ in GROUPS}]
+    grouped = {x for f, _ in GROUPS for x in ((f,) if isinstance(f, str) else f)}
+    others = [r for r in rows if r.claim.family not in grouped]
     if others:
         words = ", ".join(f"{r.claim.claim}: {r.answer.word}" for r in others)
         out.append(f"- **other claims**: {words}.")

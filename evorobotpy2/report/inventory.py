@@ -11,6 +11,7 @@ BipedalWalkerHardcore, the row measures the one run here and says so.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -115,7 +116,7 @@ CLAIMS: list[Claim] = [
     ),
     Claim(
         "2",
-        "figure 2",
+        "figure 2, no difference",
         "Small action noise does as well as a deterministic policy, Walker2D",
         "equally good, p > 0.05",
         m.rank_sum(F2_W, "gaussian 0.01", "deterministic", "fitness", kind="same"),
@@ -155,7 +156,7 @@ CLAIMS: list[Claim] = [
     ),
     Claim(
         "2",
-        "figure 2",
+        "figure 2, no difference",
         "Agents trained with 0.01 noise are robust to it, Hopper",
         "solutions robust to this perturbation",
         m.robust("hopper"),
@@ -165,7 +166,7 @@ CLAIMS: list[Claim] = [
     ),
     Claim(
         "2",
-        "figure 2",
+        "figure 2, no difference",
         "Agents trained with 0.01 noise are robust to it, Walker2D",
         "solutions robust to this perturbation",
         m.robust("walker2d"),
@@ -647,4 +648,18 @@ CLAIMS: list[Claim] = [
         ),
         rules=("X1",),
     ),
+]
+
+# Amendments that moved rows out of a Holm family change every member's adjusted p: each
+# member names them, so that its answer under the family first fixed is shown too.
+FAMILY_RULES = {
+    "figure 2": ("H4",),
+    "figure 2, no difference": ("H4",),
+    "figures 3-4": ("H2",),
+}
+CLAIMS = [
+    dataclasses.replace(
+        c, rules=c.rules + tuple(k for k in FAMILY_RULES.get(c.family, ()) if k not in c.rules)
+    )
+    for c in CLAIMS
 ]

@@ -57,6 +57,14 @@ class Rule:
             raise ValueError(f"rule {self.key} amends {self.amends} but has no way back")
 
 
+def _family_of_figure_2(c: Claim) -> Claim:
+    return dataclasses.replace(c, family="figure 2") if c.family.startswith("figure 2") else c
+
+
+def _head_to_heads_back(c: Claim) -> Claim:
+    return dataclasses.replace(c, family="figures 3-4") if c.family == "head-to-head" else c
+
+
 def _same(c: Claim) -> Claim:
     """A rule read from the row's rules alone (S2: the p's variant); nothing else changes."""
     return c
@@ -283,7 +291,7 @@ RULES: dict[str, Rule] = {
             False,
             amends="H1",
             why="rows added after figures 3-4's family was fixed, kept out of it",
-            revert=_family("figures 3-4"),
+            revert=_head_to_heads_back,
         ),
         Rule(
             "A3",
@@ -320,6 +328,20 @@ RULES: dict[str, Rule] = {
             "2026-12-20",
             "PPO-2's Slime runs (from 20 December 18:10)",
             True,
+        ),
+        Rule(
+            "H4",
+            "family",
+            "Figure 2's claims of no difference (small noise on Walker2D; robustness, twice) "
+            "are a family of their own, apart from its tests of a difference.",
+            "PLAN",
+            "2026-12-22",
+            FIGS_2_4,
+            False,
+            amends="H1",
+            why="a test of no difference answers from its raw p; it only widened the others' "
+            "correction",
+            revert=_family_of_figure_2,
         ),
         Rule(
             "H3",
