@@ -334,7 +334,7 @@ RULES: dict[str, Rule] = {
             "family",
             "Figure 2's claims of no difference (small noise on Walker2D; robustness, twice) "
             "are a family of their own, apart from its tests of a difference.",
-            "PLAN",
+            "1dc7238",
             "2026-12-22",
             FIGS_2_4,
             False,
