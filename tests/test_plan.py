@@ -193,3 +193,21 @@ def test_s2_reads_the_exact_rank_sum_p_where_no_value_is_tied():
     assert claims._variant(first, g).test == "rank-sum, normal approx."
     assert claims._variant(amended, g).p == t.exact_pvalue
     assert claims._variant(amended, g).test == "rank-sum, exact"
+
+
+def _rendered(cell: str) -> str:
+    import re
+
+    cell = re.sub(r"\[([^\]]*)\]\([^)]*\)", r"\1", cell)  # a link reads as its text
+    cell = re.sub(r'<a id="[^"]*"></a>', "", cell)
+    return cell.replace("**", "").strip()
+
+
+def test_no_cell_of_the_results_page_is_over_150_characters():
+    """A page a reader of the study reads in ten minutes: the rest goes to the notes."""
+    page = os.path.join(ROOT, "docs", "results.md")
+    long = []
+    for number, line in enumerate(open(page, encoding="utf-8"), 1):
+        if " | " in line and not line.startswith("---"):
+            long += [(number, len(c)) for c in map(_rendered, line.split(" | ")) if len(c) > 150]
+    assert not long, f"cells over 150 characters (line, length): {long}"

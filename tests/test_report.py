@@ -79,7 +79,7 @@ def test_steps_to_the_level_print_censoring_and_compare_training_steps_with_trai
     tmp_path,
 ):
     """The sample-efficiency row: a median that falls on a run that never reached the
-    level is "beyond the budget" (not the budget plus the one the ranks use), and
+    level is "> budget" (not the budget plus the one the ranks use), and
     OpenAI-ES's steps less its post-evaluations (which PPO's counter does not hold) are
     compared beside."""
     from evorobotpy2.analysis import write_csv
@@ -115,9 +115,9 @@ def test_steps_to_the_level_print_censoring_and_compare_training_steps_with_trai
     write_csv(str(tmp_path / derived.STEPS_TO_LEVEL), rows, derived.STEPS_FIELDS)
     m = measures.more_steps()(str(tmp_path))
     assert "2,000,001" not in m.text + m.effect + m.beside
-    assert "OpenAI-ES reached it in 1 of 3 (median beyond the budget (2,000,000))" in m.text
-    assert "PPO-1 in 2 of 2 (median 370,000)" in m.text
-    assert "post-evaluations taken out at their most: median beyond the budget" in m.beside
+    assert "reached by OpenAI-ES 1 of 3 (median > 2,000,000)" in m.text
+    assert "PPO-1 2 of 2 (median 370,000)" in m.text
+    assert "post-evaluations taken out at their most: median > 2,000,000" in m.beside
     assert m.effect.startswith("P(superiority) 0.83; shift at least")
 
 
@@ -482,7 +482,7 @@ def test_render_rewrites_only_the_generated_blocks(tmp_path):
     assert new.startswith("# Results\nprose stays\n") and new.endswith("end\n")
     assert (
         "\nOpenAI-ES v5 | 1 | moves 1 | 1 of 1 = 100% [21%, 100%] | 0 of 1 = 0% [0%, 79%] | "
-        "1: 2.00, 600 steps\n"
+        "1: 2.00 (600)\n"
     ) in new  # it travels 2 m but falls after 600 steps: it does not last
     assert "old" not in new
     with pytest.raises(InputError, match="unknown generated block 'nope'"):
@@ -854,7 +854,7 @@ def test_the_symmetrical_slime_row_reads_the_chosen_readings_agents_after_traini
     )
     one = row()
     assert one.measurement.text.startswith("at the end of training, 1 of 1 score -4 per game")
-    assert "1: -3.00" in one.measurement.text
+    assert "1: -3.00" in one.measurement.beside
     assert "PPO: reading 2 (its slime control passes: 2 of 2)" in one.measurement.beside
     assert "reading 1: at the end of training, 0 of 1" in one.measurement.beside
     assert one.verdict == "underpowered"

@@ -328,13 +328,13 @@ def by_ppo_reading(family: str, make: Callable[[str], Measure]) -> Measure:
 
 def _censored_median(rows: Sequence[dict], steps: Callable[[dict], float]) -> str:
     """The median steps of replications some of which never reached the level (their
-    steps at least the budget): a number, or "beyond the budget" when the median one is
-    censored."""
+    steps at least the budget): a number, or more than the budget when the median one is
+    censored ("> budget")."""
     values = sorted((steps(r) if int(r["reached"]) else math.inf) for r in rows)
     n = len(values)
     middle = values[(n - 1) // 2 : n // 2 + 1]
     if any(math.isinf(v) for v in middle):
-        return f"beyond the budget ({float(rows[0]['budget']):,.0f})"
+        return f"> {float(rows[0]['budget']):,.0f}"
     return f"{float(np.mean(middle)):,.0f}"
 
 
@@ -369,10 +369,9 @@ def more_steps(ppo: str = "PPO-1", version: str = "v0") -> Measure:
         fair = stats.rank_sum(ranked(es, training), ranked(ppo_rows, training))
         reached = lambda rs: sum(int(r["reached"]) for r in rs)  # noqa: E731
         text = (
-            f"steps to a best return of {derived.LEVEL:.0f} (Hopper {version}): OpenAI-ES "
-            f"reached it in {reached(es)} of {len(es)} (median "
-            f"{_censored_median(es, counted)}), {ppo} in "
-            f"{reached(ppo_rows)} of {len(ppo_rows)} (median "
+            f"steps to a best return of {derived.LEVEL:.0f} (Hopper {version}): reached by "
+            f"OpenAI-ES {reached(es)} of {len(es)} (median {_censored_median(es, counted)}), "
+            f"{ppo} {reached(ppo_rows)} of {len(ppo_rows)} (median "
             f"{_censored_median(ppo_rows, counted)})"
         )
         beside = (
@@ -438,10 +437,13 @@ def _slime_share(
     listed = ", ".join(
         f"{seed}: {number(score)}{remark}" for seed, (score, remark) in scores.items()
     )
-    return share_measurement(
+    got = share_measurement(
         f"{when}, {k} of {len(scores)} score {controls.SLIME_LEVEL:g} per game or more over "
-        f"50 {games} ({ppo}; seed: score {listed}; random policy {RANDOM_SLIME_SCORE})",
+        f"50 {games} ({ppo})",
         stats.share(k, len(scores)),
+    )
+    return dataclasses.replace(
+        got, beside=f"{ppo}, seed: score {listed}; random policy {RANDOM_SLIME_SCORE}"
     )
 
 

@@ -122,7 +122,10 @@ def behaviours(data: str, name: str) -> str:
         if ds.walks_at:
             walking = sum(d >= ds.walks_at for _, d, _ in values)
             shares.append(measures.share_text(stats.share(walking, len(values))))
-        each = "; ".join(f"{s}: {_listed(d)}, {n:.0f} steps" for s, d, n in values)
+        each = "; ".join(
+            f"{s}: {_listed(d)}" + ("" if n >= ds.full_episode else f" ({n:.0f})")
+            for s, d, n in values
+        )
         out.append([c, len(values), found, *shares, each])
     at = f"{ds.walks_at:.1f}" if ds.walks_at else f"{STILL_METRES:g}"
     header = [
@@ -134,7 +137,13 @@ def behaviours(data: str, name: str) -> str:
     ]
     if ds.walks_at:
         header.append(f"walks, ≥ {ds.walks_at:.1f} (second reading) [95% Wilson]")
-    return markdown([*header, "per replication"], out)
+    return markdown(
+        [
+            *header,
+            "per replication (seed: distance; its mean episode's steps where it ended early)",
+        ],
+        out,
+    )
 
 
 def learning(data: str, name: str) -> str:
@@ -333,12 +342,12 @@ def steps_to_level(data: str) -> str:
     out = []
     for condition, mine in _grouped(rows, "condition").items():
         each = ", ".join(
-            f"{r['seed']}: {float(r['steps']):,.0f}"
-            + ("" if int(r["reached"]) else " (not reached)")
+            f"{r['seed']}: " + (f"{float(r['steps']):,.0f}" if int(r["reached"]) else "—")
             for r in mine
         )
         out.append([condition, len(mine), sum(int(r["reached"]) for r in mine), each])
-    return markdown(["condition", "n", "reached the level", "steps (seed: steps)"], out)
+    header = ["condition", "n", "reached the level", "steps (seed: steps; —: not reached)"]
+    return markdown(header, out)
 
 
 def same_agents(data: str) -> str:
