@@ -211,3 +211,17 @@ def test_no_cell_of_the_results_page_is_over_150_characters():
         if " | " in line and not line.startswith("---"):
             long += [(number, len(c)) for c in map(_rendered, line.split(" | ")) if len(c) > 150]
     assert not long, f"cells over 150 characters (line, length): {long}"
+
+
+def test_in_short_names_claims_of_the_table_and_says_each_answer():
+    from evorobotpy2.report import inshort
+
+    titles = {c.claim for c in CLAIMS}
+    for _, findings in inshort.FINDINGS:
+        for claim, yes, no in findings:
+            assert claim in titles, claim
+            assert yes and no and yes != no
+    if os.path.isdir(DATA):
+        text = inshort.sentences(DATA)
+        assert text.count("- **") == len(inshort.FINDINGS)
+        assert "openAI" not in text and "pPO" not in text

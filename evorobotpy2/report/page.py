@@ -11,7 +11,7 @@ import re
 from collections.abc import Callable, Mapping, Sequence
 
 from ..errors import InputError
-from . import claims, draw, planpage, scoring, tables
+from . import claims, draw, inshort, planpage, scoring, tables
 from .datasets import DATASETS
 
 STUDY_FIGURES = ("figure1", "figure2", "figure3", "figure4", "figure5", "figure6")
@@ -76,6 +76,7 @@ BLOCKS: dict[str, Callable[[str], str]] = {
     "summary": claims.summary,
     "claims": lambda d: claims.table(d, hours),
     "plan": planpage.section,
+    "in_short": inshort.sentences,
     "costs": tables.costs,
     "cpu_hours": cpu_hours,
     "readings": tables.readings,
