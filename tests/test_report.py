@@ -17,7 +17,17 @@ from scipy import stats as scipy_stats
 from evorobotpy2 import stats
 from evorobotpy2.analysis import read_csv
 from evorobotpy2.errors import InputError
-from evorobotpy2.report import claims, measures, page, protocol2, tables
+from evorobotpy2.report import (
+    archive_tables,
+    claims,
+    efficiency,
+    measures,
+    page,
+    protocol2,
+    slime,
+    slime_tables,
+    tables,
+)
 from evorobotpy2.report.collect import collect
 from evorobotpy2.report.draw import markdown_pictures
 from evorobotpy2.report.verdicts import Measurement, behaviour, verdict
@@ -113,7 +123,7 @@ def test_steps_to_the_level_print_censoring_and_compare_training_steps_with_trai
         for s, st in ((1, 180000.0), (2, 560000.0))
     ]
     write_csv(str(tmp_path / derived.STEPS_TO_LEVEL), rows, derived.STEPS_FIELDS)
-    m = measures.more_steps()(str(tmp_path))
+    m = efficiency.more_steps()(str(tmp_path))
     assert "2,000,001" not in m.text + m.effect + m.beside
     assert "reached by OpenAI-ES 1 of 3 (median > 2,000,000)" in m.text
     assert "PPO-1 2 of 2 (median 370,000)" in m.text
@@ -311,7 +321,7 @@ def test_a_half_trained_archive_still_makes_a_page(tmp_path):
     """Mid-reproduction states: a condition folder holding only a kept checkpoint draws no
     figure-5 panel, and a readings cell with one variant trained shows the other as not
     run yet (both stopped the page with an error while protocol 2 trained)."""
-    from evorobotpy2.report import draw, tables
+    from evorobotpy2.report import draw
 
     started = tmp_path / "slimevolley_standard_es"
     (started / "unfinished" / "S1").mkdir(parents=True)
@@ -321,7 +331,7 @@ def test_a_half_trained_archive_still_makes_a_page(tmp_path):
     fields += ",p_games,best_steps,initial_steps,p_steps"
     row = "standard,1,82,-22.7,-19.6,3e-08,-4.8,-4.8,0.5,716.6,584.8,4e-05"
     (tmp_path / "readings_game_time_learning.csv").write_text(f"{fields}\n{row}\n")
-    table = tables.readings(str(tmp_path))
+    table = slime_tables.readings(str(tmp_path))
     assert "game, time | standard | 1 of 1 |" in table
     assert "game, time | super-symmetric | not run yet" in table
 
@@ -408,7 +418,7 @@ def test_one_agent_kept_by_both_conditions_of_a_seed_is_found_and_said(tmp_path)
     data.mkdir()
     find = lambda c: str(folders[c]) if c in folders else None  # noqa: E731
     derived.same_agents(find, str(data / derived.SAME_AGENTS))
-    table = tables.same_agents(str(data))
+    table = archive_tables.same_agents(str(data))
     assert "\nOpenAI-ES BipedalWalkerHardcore | 3 | 2 | 2, 3\n" in table + "\n"
     assert "Hopper" not in table
     write_rows(
@@ -464,7 +474,7 @@ def test_training_course_names_the_generation_each_kept_agent_dates_from(tmp_pat
         ("2", "1", "100000.0"),
         ("1", "1", "100000.0"),
     ]
-    table = tables.training_course(str(data)).splitlines()
+    table = archive_tables.training_course(str(data)).splitlines()
     assert table[2] == "OpenAI-ES v5 | 2 | 12 | 3, 1 | 1 of 2 | 0.10 to 0.30 | -80.00 | -20.00"
     assert table[3] == "OpenAI-ES v3 | 1 | 12 | 1 | 1 of 1 | 0.10 | -1.00 | -1.00"
     assert table[4] == "all | 3 | 12 |  | 2 of 3 | 0.10 to 0.30 |  | "
@@ -720,7 +730,7 @@ def test_the_ppo_controls_choose_the_reading_by_the_protocols_rule(tmp_path):
     # training has not yet
     assert "1: not by 3,000,000" in table
     # The claims rows follow the choice: the slime row measures reading 2's replications.
-    got = measures.by_ppo_reading("slime", measures.slime_learns)(str(tmp_path))
+    got = measures.by_ppo_reading("slime", slime.slime_learns)(str(tmp_path))
     assert got.text.startswith("at 3·10⁶ steps, 2 of 2 score -4 per game or more")
     assert "PPO: reading 2 (its slime control passes: 2 of 2)" in got.beside
     assert "reading 1: at 3·10⁶ steps, 0 of 1" in got.beside
@@ -847,7 +857,7 @@ def test_the_symmetrical_slime_row_reads_the_chosen_readings_agents_after_traini
     left = page.hours(conditions, 0, {("slimevolley_symmetric_ppo_zoo", 1): 3_500_000})
     assert whole - left == pytest.approx(whole / 10 * 0.35)
     assert f"about {left:,.0f} CPU-hours more to n = 10" in claims.table(str(tmp_path), page.hours)
-    posteval = tmp_path / f"{measures.SLIME_SYMMETRIC}_posteval.csv"
+    posteval = tmp_path / f"{slime.SLIME_SYMMETRIC}_posteval.csv"
     _games(
         posteval,
         {("PPO-2, symmetrical game", 1): [-3, -4, -2], ("PPO-1, symmetrical game", 1): [-5] * 3},

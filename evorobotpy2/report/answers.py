@@ -479,7 +479,7 @@ def variation_thesis(data: str, m: Measurement, verdict: str, adjusted: float | 
     control passes, and most of its agents reach −4 at an n a test can decide) and most
     OpenAI-ES agents stay below −4 there; no when PPO's control fails; inconclusive when
     PPO's row is."""
-    from . import controls, measures
+    from . import controls, measures, slime
 
     if m.direction is None:
         return Answer("not run", "")
@@ -487,7 +487,7 @@ def variation_thesis(data: str, m: Measurement, verdict: str, adjusted: float | 
     o = controls.outcome(data, "slime", reading)
     if o.status == "fails":
         return Answer("no", f"PPO's standard-game control failed (reading {reading})")
-    ppo = ppo_slime(data, measures.by_ppo_reading("slime", measures.slime_learns)(data), "", None)
+    ppo = ppo_slime(data, measures.by_ppo_reading("slime", slime.slime_learns)(data), "", None)
     if m.direction and ppo.word == "no":
         return Answer("no", f"PPO does not learn the standard game either ({ppo.reason})")
     if m.direction and ppo.word == "inconclusive":

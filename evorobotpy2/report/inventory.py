@@ -16,9 +16,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from . import answers as a
+from . import efficiency as ef
 from . import headtohead as h
 from . import measures as m
 from . import protocol2
+from . import slime as sl
 from .verdicts import BIPEDAL_WALKS, Measurement
 
 P34_H, P34_W, P34_B = (
@@ -486,7 +488,7 @@ CLAIMS: list[Claim] = [
         "protocol 2",
         "PPO quickly learns the standard Slime Volley",
         "PPO quickly develops effective agents (figure 5, top)",
-        m.by_ppo_reading("slime", m.slime_learns),
+        m.by_ppo_reading("slime", sl.slime_learns),
         _c("ppo-zoo-slime", "slimevolley_ppo_zoo"),  # the chosen reading's, as below
         TEN_M + ", seed 1",
         answer=a.ppo_slime,
@@ -497,7 +499,7 @@ CLAIMS: list[Claim] = [
         "protocol 2",
         "PPO learns the symmetrical Slime Volley",
         "PPO develops effective agents (figure 5, bottom)",
-        m.by_ppo_reading("slime", m.slime_effective),
+        m.by_ppo_reading("slime", sl.slime_effective),
         # the chosen reading's condition (the Slime control chose reading 2), costed and
         # followed while it trains; reading 1's is measured beside it
         _c("ppo-zoo-slime", "slimevolley_symmetric_ppo_zoo"),
@@ -593,7 +595,7 @@ CLAIMS: list[Claim] = [
         "OpenAI-ES costs less computation per step than PPO, TD3, SAC",
         "ES is less computationally expensive",
         m.by_ppo_reading(
-            "locomotion", lambda ppo: m.cost("costs.csv", "OpenAI-ES", (ppo, "TD3", "SAC"))
+            "locomotion", lambda ppo: ef.cost("costs.csv", "OpenAI-ES", (ppo, "TD3", "SAC"))
         ),
         (),
         "bench_costs",
@@ -617,7 +619,7 @@ CLAIMS: list[Claim] = [
         "costs",
         "OpenAI-ES needs more environment steps",
         "ES is less sample efficient",
-        m.by_ppo_reading("locomotion", lambda ppo: m.more_steps(ppo, "v5")),
+        m.by_ppo_reading("locomotion", lambda ppo: ef.more_steps(ppo, "v5")),
         _c("figure3", "hopper_v5", "hopper_v5_ppo"),
         TWO_M + ", archived curves",
         answer=a.by_ppo_reading("locomotion", lambda _: a.generic),

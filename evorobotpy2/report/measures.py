@@ -10,7 +10,6 @@ replications.
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
 from collections.abc import Callable, Sequence
 
@@ -31,9 +30,6 @@ from .verdicts import (
 )
 
 Measure = Callable[[str], Measurement]
-
-# slimevolleygym's random policy against its baseline, 1000 games (its TRAINING.md)
-RANDOM_SLIME_SCORE = -4.866
 
 
 def _groups(data: str, csv: str, column: str) -> dict[str, list[float]]:
@@ -322,182 +318,6 @@ def by_ppo_reading(family: str, make: Callable[[str], Measure]) -> Measure:
         if tuned:
             notes.append(beside(tuned, make(TUNED_LABEL)(data)))
         return dataclasses.replace(main, beside="; ".join(filter(None, (main.beside, *notes))))
-
-    return measure
-
-
-def _censored_median(rows: Sequence[dict], steps: Callable[[dict], float]) -> str:
-    """The median steps of replications some of which never reached the level (their
-    steps at least the budget): a number, or more than the budget when the median one is
-    censored ("> budget")."""
-    values = sorted((steps(r) if int(r["reached"]) else math.inf) for r in rows)
-    n = len(values)
-    middle = values[(n - 1) // 2 : n // 2 + 1]
-    if any(math.isinf(v) for v in middle):
-        return f"> {float(rows[0]['budget']):,.0f}"
-    return f"{float(np.mean(middle)):,.0f}"
-
-
-def more_steps(ppo: str = "PPO-1", version: str = "v0") -> Measure:
-    """OpenAI-ES needs more environment steps than PPO (the datasets' label ``ppo``) to
-    reach :data:`derived.LEVEL` on Hopper ``version`` (v0: the plan's M3; v5: M4): rank-sum
-    on the steps, a replication that never reaches it ranked above every one that does
-    (censored at the budget); effect: P(superiority), and the Hodges-Lehmann shift as a
-    lower bound (a censored value is at least the budget). Training steps against training
-    steps: OpenAI-ES's counter holds its post-evaluations, so its steps less the most they
-    can be (``post_steps_max``), beside."""
-
-    def measure(data: str) -> Measurement:
-        rows = read_csv(os.path.join(data, derived.STEPS_TO_LEVEL))
-        es = [r for r in rows if r["condition"] == f"OpenAI-ES {version}"]
-        ppo_rows = [r for r in rows if r["condition"] == f"{ppo} {version}"]
-        if not es or not ppo_rows:
-            return Measurement("", "difference", None)
-
-        def training(r: dict) -> float:
-            return float(r["steps"]) - float(r.get("post_steps_max") or 0)
-
-        def ranked(rs: Sequence[dict], steps: Callable[[dict], float]) -> list[float]:
-            # censored: at the budget plus one, above every value a run can reach
-            return [steps(r) if int(r["reached"]) else float(r["budget"]) + 1 for r in rs]
-
-        counted = lambda r: float(r["steps"])  # noqa: E731
-        test = stats.rank_sum(ranked(es, counted), ranked(ppo_rows, counted))
-        bounded = stats.rank_sum(
-            [float(r["steps"]) for r in es], [float(r["steps"]) for r in ppo_rows]
-        )
-        fair = stats.rank_sum(ranked(es, training), ranked(ppo_rows, training))
-        reached = lambda rs: sum(int(r["reached"]) for r in rs)  # noqa: E731
-        text = (
-            f"steps to a best return of {derived.LEVEL:.0f} (Hopper {version}): reached by "
-            f"OpenAI-ES {reached(es)} of {len(es)} (median {_censored_median(es, counted)}), "
-            f"{ppo} {reached(ppo_rows)} of {len(ppo_rows)} (median "
-            f"{_censored_median(ppo_rows, counted)})"
-        )
-        beside = (
-            "each tool's own counter (OpenAI-ES's includes its post-evaluations, "
-            "PPO's does not); OpenAI-ES's training steps alone, its post-evaluations taken "
-            f"out at their most: median {_censored_median(es, training)}, rank-sum p = "
-            f"{p_value(fair.pvalue)}, P(superiority) {fair.superiority:.2f}"
-        )
-        return Measurement(
-            text,
-            "difference",
-            test.superiority > 0.5,
-            "rank-sum",
-            f"{len(es)} vs {len(ppo_rows)}",
-            test.pvalue,
-            effect=f"P(superiority) {test.superiority:.2f}; shift at least "
-            f"{number(bounded.shift)} steps (95% lower bound {number(bounded.interval.low)}; "
-            "runs that never reach it counted at the budget)",
-            smallest_p=test.smallest_p,
-            beside=beside,
-            p_exact=test.exact_pvalue,
-        )
-
-    return measure
-
-
-# bench_costs.py's rows are named by algorithm; its PPO is reading 1's setting.
-# bench/bench_costs.py's row of each PPO reading (its names there predate the labels)
-COST_ROWS = {PPO_LABELS[1]: "PPO", PPO_LABELS[2]: "PPO-zoo", PPO_LABELS[3]: "PPO-zoolr"}
-
-
-def cost(csv: str, cheaper: str, dearer: Sequence[str]) -> Measure:
-    """Seconds per million steps from bench_costs (a CSV: algorithm, seconds; a page name
-    of :data:`COST_ROWS` reads its row)."""
-
-    def measure(data: str) -> Measurement:
-        named = {v: k for k, v in COST_ROWS.items()}
-        rows = {
-            named.get(r["algorithm"], r["algorithm"]): float(r["seconds_per_million_steps"])
-            for r in read_csv(os.path.join(data, csv))
-        }
-        if cheaper not in rows or not all(d in rows for d in dearer):
-            return Measurement("", "cost", None)
-        ratios = ", ".join(f"{d} {rows[d] / rows[cheaper]:.0f}x" for d in dearer)
-        return Measurement(
-            f"seconds per million Hopper steps, one core: {ratios} those of {cheaper}",
-            "cost",
-            all(rows[d] > rows[cheaper] for d in dearer),
-            "cost measurement",
-        )
-
-    return measure
-
-
-def _slime_share(
-    when: str, ppo: str, scores: dict[int, tuple[float, str]], games: str
-) -> Measurement:
-    """The share of replications whose agent scores :data:`controls.SLIME_LEVEL` per game
-    or more (``scores``: seed -> its mean score and a remark), binomial test against ½."""
-    from . import controls
-
-    k = sum(score >= controls.SLIME_LEVEL for score, _ in scores.values())
-    listed = ", ".join(
-        f"{seed}: {number(score)}{remark}" for seed, (score, remark) in scores.items()
-    )
-    got = share_measurement(
-        f"{when}, {k} of {len(scores)} score {controls.SLIME_LEVEL:g} per game or more over "
-        f"50 {games} ({ppo})",
-        stats.share(k, len(scores)),
-    )
-    return dataclasses.replace(
-        got, beside=f"{ppo}, seed: score {listed}; random policy {RANDOM_SLIME_SCORE}"
-    )
-
-
-def slime_learns(ppo: str = "PPO-1") -> Measure:
-    """PPO (the label ``ppo``) learns the standard game quickly: the share of its
-    replications (the control's seeds and any later one with an agent kept at 3·10⁶ steps;
-    docs/reproduce.md, "PPO reading 2") whose agent at 3·10⁶ steps scores −4 per game or
-    more over 50 games, binomial test against ½, with their scores and the random
-    policy's beside."""
-    from . import controls
-
-    reading = next(r for r, label in PPO_LABELS.items() if label == ppo)
-
-    def measure(data: str) -> Measurement:
-        rows = [
-            r
-            for r in read_csv(os.path.join(data, controls.QUICKLY_CSV))
-            if int(r["reading"]) == reading and r["mean"] != ""
-        ]
-        if not rows:
-            return Measurement("", "share", None)
-        scores = {
-            int(r["seed"]): (
-                float(r["mean"]),
-                ""
-                if int(r["judged_at"]) == controls.JUDGED_AT
-                else f" (at {int(r['judged_at']):,})",
-            )
-            for r in rows
-        }
-        return _slime_share("at 3·10⁶ steps", ppo, scores, "games")
-
-    return measure
-
-
-SLIME_SYMMETRIC = "slime_ppo_symmetric"
-
-
-def slime_effective(ppo: str = "PPO-1") -> Measure:
-    """PPO (the label ``ppo``) develops effective agents on the symmetrical game
-    (docs/reproduce.md, "The symmetrical game's row"): the share of its finished
-    replications whose best agent, after the whole training, scores −4 per game or more
-    over its 50 post-evaluation games of the symmetrical game, binomial test against ½."""
-    label = f"{ppo}, symmetrical game"
-
-    def measure(data: str) -> Measurement:
-        games: dict[int, list[float]] = {}
-        for r in read_csv(os.path.join(data, f"{SLIME_SYMMETRIC}_posteval.csv")):
-            if r["condition"] == label:
-                games.setdefault(int(r["seed"]), []).append(float(r["fitness"]))
-        if not games:
-            return Measurement("", "share", None)
-        scores = {seed: (float(np.mean(g)), "") for seed, g in sorted(games.items())}
-        return _slime_share("at the end of training", ppo, scores, "symmetrical games")
 
     return measure
 

@@ -11,7 +11,16 @@ import re
 from collections.abc import Callable, Mapping, Sequence
 
 from ..errors import InputError
-from . import claims, draw, inshort, planpage, scoring, tables
+from . import (
+    archive_tables,
+    claims,
+    draw,
+    inshort,
+    planpage,
+    scoring,
+    slime_tables,
+    tables,
+)
 from .datasets import DATASETS
 
 STUDY_FIGURES = ("figure1", "figure2", "figure3", "figure4", "figure5", "figure6")
@@ -77,13 +86,13 @@ BLOCKS: dict[str, Callable[[str], str]] = {
     "claims": lambda d: claims.table(d, hours),
     "plan": planpage.section,
     "in_short": inshort.sentences,
-    "costs": tables.costs,
+    "costs": archive_tables.costs,
     "cpu_hours": cpu_hours,
-    "readings": tables.readings,
-    "robustness": tables.robustness,
-    "steps_to_level": tables.steps_to_level,
-    "same_agents": tables.same_agents,
-    "training_course": tables.training_course,
+    "readings": slime_tables.readings,
+    "robustness": archive_tables.robustness,
+    "steps_to_level": archive_tables.steps_to_level,
+    "same_agents": archive_tables.same_agents,
+    "training_course": archive_tables.training_course,
     "protocol2_scoring": scoring.table,
     "ppo_controls": tables.ppo_controls,
     "protocol2_figure5": _picture(
@@ -107,12 +116,12 @@ def _register() -> None:
         if ds.column == "distance":
             BLOCKS[f"{name}_behaviour"] = lambda d, n=name: tables.behaviours(d, n)
         if ds.learning:
-            BLOCKS[f"{name}_learning"] = lambda d, n=name: tables.learning(d, n)
+            BLOCKS[f"{name}_learning"] = lambda d, n=name: slime_tables.learning(d, n)
         if name.startswith("protocol2_"):
             reading = name.removeprefix("protocol2_")
-            BLOCKS[f"{name}_tests"] = lambda d, r=reading: tables.protocol2_tests(d, r)
-            BLOCKS[f"{name}_replications"] = lambda d, r=reading: tables.protocol2_replications(
-                d, r
+            BLOCKS[f"{name}_tests"] = lambda d, r=reading: slime_tables.protocol2_tests(d, r)
+            BLOCKS[f"{name}_replications"] = lambda d, r=reading: (
+                slime_tables.protocol2_replications(d, r)
             )
             BLOCKS[f"{name}_figure6"] = _picture(
                 draw.protocol2_figure6_name(name),

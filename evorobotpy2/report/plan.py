@@ -111,11 +111,11 @@ def _one_unit(c: Claim) -> object:
 
 
 def _steps_v0(c: Claim) -> Claim:
-    from . import measures
+    from . import efficiency, measures
 
     return dataclasses.replace(
         c,
-        measure=measures.by_ppo_reading("locomotion", lambda ppo: measures.more_steps(ppo)),
+        measure=measures.by_ppo_reading("locomotion", lambda ppo: efficiency.more_steps(ppo)),
         conditions=(("figure4", "hopper_v0"), ("figure4", "hopper_v0_ppo")),
     )
 
