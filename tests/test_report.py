@@ -743,7 +743,7 @@ def test_a_ppo_row_names_what_the_other_reading_still_lacks(tmp_path):
     replication yet (reading 2's Walker2D v0 control is there, its v5 condition is not),
     and, neither reading passing, what the family's pipeline control says."""
     from evorobotpy2.analysis import write_csv
-    from evorobotpy2.report import controls, inventory
+    from evorobotpy2.report import claim, controls
 
     failing = [("locomotion", r, s, "0.1") for r in (1, 2, 3) for s in (1, 2, 3)]
     _controls_csv(tmp_path, [*failing, ("locomotion pipeline", 0, 1, "")])
@@ -759,10 +759,10 @@ def test_a_ppo_row_names_what_the_other_reading_still_lacks(tmp_path):
         )
         for s in (1, 2, 3)
     ]
-    write_csv(str(tmp_path / inventory.P34_W), rows, ["condition", "seed", "episode", "distance"])
+    write_csv(str(tmp_path / claim.P34_W), rows, ["condition", "seed", "episode", "distance"])
     got = measures.by_ppo_reading(
         "locomotion",
-        lambda ppo: measures.rank_sum(inventory.P34_W, f"{ppo} v0", f"{ppo} v5", "distance"),
+        lambda ppo: measures.rank_sum(claim.P34_W, f"{ppo} v0", f"{ppo} v5", "distance"),
     )(str(tmp_path))
     assert got.text == "median 0.30 (PPO-1 v0) vs 0.00 (PPO-1 v5)"
     assert got.beside.startswith(
