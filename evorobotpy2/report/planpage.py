@@ -19,7 +19,8 @@ def _date(iso: str) -> str:
 
 
 def _users(key: str, claims_: Sequence[Claim]) -> str:
-    n = sum(key in c.rules for c in claims_)
+    """How many rows use the rule, in their primary answer or in their amended one."""
+    n = sum(key in c.rules or key in plan.to_primary(c).rules for c in claims_)
     return f"{n} row{'s' if n != 1 else ''}"
 
 
@@ -57,5 +58,6 @@ def section(data: str, claims_: Sequence[Claim] = CLAIMS) -> str:
     out.append("*Corrections that changed an answer a reader had seen*")
     out.append("")
     for c in plan.CORRECTIONS:
-        out.append(f"- {_date(c.date)} ({c.commit}), {c.row}: {c.was} → {c.now}. {c.why}.")
+        why = c.why[0].upper() + c.why[1:]
+        out.append(f"- {_date(c.date)} ({c.commit}), {c.row}: {c.was} → {c.now}. {why}.")
     return "\n".join(out)
