@@ -398,9 +398,10 @@ def ppo_slime_effective(data: str, m: Measurement, verdict: str, adjusted: float
     return _slime_share(data, m, "after training")
 
 
-def slime_plays(reading: str, label: str) -> Answering:
+def slime_plays(reading: str, label: str, fails: bool = False) -> Answering:
     """OpenAI-ES "solves" a Slime Volley game: whether its best agents play it (win as
-    many points as they lose), with what they learnt beside."""
+    many points as they lose), with what they learnt beside; ``fails``: the claim that
+    they do not (the plan's A4, the same measure for the pair)."""
     from . import protocol2
 
     def answer(data: str, m: Measurement, verdict: str, adjusted: float | None) -> Answer:
@@ -414,7 +415,8 @@ def slime_plays(reading: str, label: str) -> Answering:
             f"{longer} of {len(reps)} rally longer than at the start, {even} win as many "
             f"points as they lose (median score {score}, from −5 to 5)"
         )
-        return Answer("yes" if 2 * even > len(reps) else "no", reason)
+        solves = 2 * even > len(reps)
+        return Answer("yes" if solves != fails else "no", reason)
 
     return answer
 

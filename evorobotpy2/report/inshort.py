@@ -108,6 +108,11 @@ FINDINGS: tuple[tuple[str, tuple[tuple[str, str, str], ...]], ...] = (
                 "super-symmetric OpenAI-ES does not beat the standard one",
             ),
             (
+                "Standard OpenAI-ES fails the standard game",
+                "standard OpenAI-ES fails the standard game (its agents lose most points)",
+                "standard OpenAI-ES does not fail the standard game",
+            ),
+            (
                 "Standard OpenAI-ES solves the symmetrical Slime Volley",
                 "standard OpenAI-ES solves the symmetrical game",
                 "standard OpenAI-ES does not solve the symmetrical game (its agents lose most "

@@ -309,6 +309,21 @@ RULES: dict[str, Rule] = {
             revert=_answer(_test_answer),
         ),
         Rule(
+            "A4",
+            "answer",
+            "OpenAI-ES fails a Slime Volley game when most best agents do not win as many "
+            "points as they lose (A3's measure, for the other claim about the same agents).",
+            "PLAN",
+            "2026-12-22",
+            "protocol 2's replications (17-18 December)",
+            False,
+            amends="P2",
+            why="'solves' and 'fails' are claims about the same agents: one kind of measure",
+            overrides="A3 is primary for 'solves'; judging 'fails' by F5's comparison of two "
+            "games would answer the pair by two standards",
+            revert=_answer(_test_answer),
+        ),
+        Rule(
             "C1",
             "protocol",
             "The PPO the rows read: the reading whose control passes (locomotion: 2 of 3 "

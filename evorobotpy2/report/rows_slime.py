@@ -82,12 +82,13 @@ ROWS: list[Claim] = [
     Claim(
         "5",
         "protocol 2",
-        "Standard OpenAI-ES fails the standard game (does worse there than on the symmetrical one)",
+        "Standard OpenAI-ES fails the standard game",
         "ES fails on the standard game (figure 5, top)",
         protocol2.claim("F5", also=("L1",)),
         conditions("protocol2-survival-lives", "slimevolley_standard_es_survival"),
         TEN_M,
-        rules=PROTOCOL2,
+        answer=a.slime_plays("survival_lives", "standard game, standard", fails=True),
+        rules=PROTOCOL2 + ("A4",),
     ),
     Claim(
         "6",
