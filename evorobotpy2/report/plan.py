@@ -313,7 +313,7 @@ RULES: dict[str, Rule] = {
             "answer",
             "OpenAI-ES fails a Slime Volley game when most best agents do not win as many "
             "points as they lose (A3's measure, for the other claim about the same agents).",
-            "PLAN",
+            "fefd26b",
             "2026-12-22",
             "protocol 2's replications (17-18 December)",
             False,
