@@ -94,6 +94,14 @@ def test_every_rule_was_fixed_by_a_commit_of_the_history_on_its_date():
         )
         assert got.returncode == 0, f"{r.key}: commit {r.commit} not in the history"
         assert got.stdout.strip() == r.date, f"{r.key}: {r.commit} is of {got.stdout.strip()}"
+    for c in plan.CORRECTIONS:
+        got = subprocess.run(
+            ["git", "show", "-s", "--format=%ad", "--date=short", c.commit],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+        )
+        assert got.stdout.strip() == c.date, f"correction of {c.row}: {c.commit}"
 
 
 def test_a_rule_named_by_no_claim_cannot_enter_a_claim():
