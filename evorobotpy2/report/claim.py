@@ -30,6 +30,7 @@ class Claim:
     conditions: tuple[tuple[str, str], ...]  # (reproduce.py figure, condition) behind it
     budget: str
     note: str = ""  # said when it is not run, after its cost
+    tests: str = ""  # what the test verdict is of, where the answer is not the test's
     answer: a.Answering = a.generic  # the plain answer (report/answers.py)
     rules: tuple[str, ...] = ()  # the analysis plan's rules it uses (report/plan.py)
 

@@ -225,6 +225,8 @@ def table(data: str, hours: Hours) -> str:
             n = _held(g.n)
             more = hours(row.claim.conditions, n) if row.claim.conditions else 0.0
             holds = f"underpowered (n = 10 each: about {more:,.0f} CPU-hours more)"
+        if row.claim.tests and row.measurement.direction is not None:
+            holds += f" ({row.claim.tests})"
         p = "" if g.p is None else p_value(g.p)
         if g.p is not None and row.adjusted is not None:
             p += f" / {p_value(row.adjusted)}"

@@ -76,6 +76,7 @@ ROWS: list[Claim] = [
         protocol2.claim("L2"),
         conditions("protocol2-survival-lives", "slimevolley_symmetric_standard_es_survival"),
         TEN_M,
+        tests="of L2: above their initial networks",
         answer=a.slime_plays("survival_lives", "symmetrical, standard"),
         rules=PROTOCOL2 + ("A3",),
     ),
@@ -88,6 +89,7 @@ ROWS: list[Claim] = [
         conditions("protocol2-survival-lives", "slimevolley_standard_es_survival"),
         TEN_M,
         answer=a.slime_plays("survival_lives", "standard game, standard", fails=True),
+        tests="of F5: worse than on the symmetrical game",
         rules=PROTOCOL2 + ("A4",),
     ),
     Claim(
