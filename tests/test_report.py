@@ -799,9 +799,9 @@ def test_reading_3_is_the_locomotors_ppo_when_its_control_passes(tmp_path):
     data = str(tmp_path)
     assert controls.outcome(data, "locomotion", 3).status == "passes"
     assert controls.chosen(data, "locomotion") == 3
-    assert controls.choice_text(data, "locomotion") == (
-        "reading 3 (its locomotion control passes: 2 of 3)"
-    )
+    said = controls.choice_text(data, "locomotion")
+    assert said.startswith("reading 3 (its locomotion control passes: 2 of 3): PPO-3 is ")
+    assert "because its control walks on Walker2D v0" in said
     assert controls.tuned_beside(data, "locomotion") == ""
     assert controls.chosen(data, "slime") == 1
     assert controls.readings("slime") == (1, 2)

@@ -77,6 +77,16 @@ READING_LABELS = {
 # The choice rule's order per family: the first of these readings whose control passes is
 # the family's PPO, else reading 1 (reading 3's rule, fixed before its runs, puts it first).
 PREFERRED = {"locomotion": (3, 2), "slime": (2,)}
+# Each reading in a reader's words, and what each control asks.
+READING_WORDS = {
+    1: "the appendix's settings in one environment",
+    2: "the appendix's settings per environment, in the zoo's environments",
+    3: "reading 2 with the zoo's learning rate (lin_2.5e-4, not the appendix's 0.004)",
+}
+CONTROL_WORDS = {
+    "locomotion": "walks on Walker2D v0 with the bonus",
+    "slime": "reaches −4 per game on the standard game by 3·10⁶ steps",
+}
 # What a family's rows show beside when no reading passes its control (never as the
 # answer): the locomotors, the zoo's tuned PPO (docs/reproduce.md, "PPO reading 3").
 BESIDE = {"locomotion": "the zoo's tuned PPO, not the study's settings"}
@@ -339,7 +349,17 @@ def choice_text(data: str, family: str) -> str:
     reading = chosen(data, family)
     o = outcome(data, control, reading)
     if o.status == "passes":
-        return f"reading {reading} (its {control} control passes: {o.passing} of {o.judged})"
+        failed = [
+            f"PPO-{r}, {READING_WORDS[r]} ({x.passing} of {x.judged})"
+            for r in readings(family)
+            if r != reading and (x := outcome(data, control, r)).status == "fails"
+        ]
+        why = f"; {' and '.join(failed)} fail{'s' if len(failed) == 1 else ''} it" if failed else ""
+        return (
+            f"reading {reading} (its {control} control passes: {o.passing} of {o.judged}): "
+            f"PPO-{reading} is {READING_WORDS[reading]}, the reading the choice rule picks "
+            f"because its control {CONTROL_WORDS[control]}{why}"
+        )
     pending = [r for r in PREFERRED[family] if outcome(data, control, r).status == "incomplete"]
     if pending:
         return f"reading 1 until reading {pending[0]}'s {control} control is complete"
