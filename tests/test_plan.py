@@ -64,8 +64,12 @@ def test_rows_with_amended_rules_show_both_answers_and_the_plan_their_changes():
     rows = claims.evaluate(DATA)
     amended = [r for r in rows if r.rules != r.claim.rules]
     assert amended, "some rows use an amendment that is not primary"
+    now = {r.claim.claim: r for r in claims._answered(DATA, CLAIMS, claims._measured(DATA, CLAIMS))}
     for r in amended:
-        assert r.amended is not None, r.claim.claim
+        # shown beside unless the amended rules answer the same
+        same = now[r.claim.claim].answer == r.answer
+        assert (r.amended is None) == same, r.claim.claim
+    amended = [r for r in amended if r.amended is not None]
     table = claims.table(DATA, lambda conditions, held=0, done=None: 0.0)
     for r in amended:
         assert r.amended is not None and r.amended.text in table

@@ -127,14 +127,16 @@ def _remeasured(
 
 def evaluate(data: str, claims: Sequence[Claim] = CLAIMS) -> list[Row]:
     """Every claim measured from ``data``, answered by the primary rules (the plan's
-    principle), with the amended rules' answer beside where the rules differ."""
+    principle), with the amended rules' answer beside where the rules differ and their
+    answers do (the same answer is not said twice)."""
     got = _measured(data, claims)
     primary = [plan.to_primary(c) for c in claims]
     first = _answered(data, primary, _remeasured(data, claims, primary, got))
     now = _answered(data, claims, got)
+    # the amended rules' answer, where the rules differ and it says something else
     return [
         dataclasses.replace(f, claim=c, amended=n.answer, amended_rules=c.rules)
-        if f.rules != c.rules
+        if f.rules != c.rules and n.answer != f.answer
         else dataclasses.replace(f, claim=c)
         for c, f, n in zip(claims, first, now, strict=True)
     ]
