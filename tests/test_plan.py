@@ -237,3 +237,36 @@ def test_in_short_names_claims_of_the_table_and_says_each_answer():
         text = inshort.sentences(DATA)
         assert text.count("- **") == len(inshort.FINDINGS)
         assert "openAI" not in text and "pPO" not in text
+
+
+def test_the_mirror_rows_and_no_general_superiority_read_the_added_family(tmp_path):
+    """Figure 4's mirror: PPO's v0 agents against OpenAI-ES's v0 agents on the distance,
+    exact rank-sum p (no ties), Holm over the added family; the superiority synthesis says
+    no when one algorithm is ahead in every head-to-head it has."""
+    from scipy.stats import mannwhitneyu
+
+    from evorobotpy2.analysis import CSV_FIELDS, write_csv
+
+    def episodes(groups):
+        return [
+            {"condition": c, "seed": s, "episode": 0, "fitness": d, "steps": 1000, "distance": d}
+            for c, values in groups.items()
+            for s, d in enumerate(values, 1)
+        ]
+
+    es = [0.1 * k for k in range(1, 11)]
+    ppo = [20.0 + k for k in range(1, 5)]
+    for robot in ("hopper", "walker2d"):
+        rows = episodes({"OpenAI-ES v0": es, "PPO-1 v0": ppo})
+        write_csv(str(tmp_path / f"figures34_{robot}_posteval.csv"), rows, CSV_FIELDS)
+    got = {r.claim.claim: r for r in claims.evaluate(str(tmp_path))}
+    hopper = got["With the incentive, PPO travels farther than OpenAI-ES, Hopper"]
+    exact = mannwhitneyu(ppo, es, method="exact").pvalue
+    assert hopper.measurement.test == "rank-sum, exact"
+    assert hopper.measurement.p == pytest.approx(exact)
+    assert hopper.adjusted == pytest.approx(2 * exact)  # Holm over the two mirror rows
+    assert hopper.answer.word == "yes"
+    superiority = got[
+        "Neither algorithm is generally superior (each is ahead in some head-to-head)"
+    ]
+    assert superiority.answer.word == "no" and "PPO is ahead" in superiority.answer.reason
