@@ -88,7 +88,7 @@ def test_rows_with_amended_rules_show_both_answers_and_the_plan_their_changes():
     shutil.which("git") is None or not os.path.isdir(os.path.join(ROOT, ".git")),
     reason="needs git and the project's history",
 )
-def test_every_rule_was_fixed_by_a_commit_of_the_history_on_its_date():
+def test_every_rule_was_fixed_by_a_commit_of_the_history_on_its_date_before_or_after_its_data():
     for r in plan.RULES.values():
         got = subprocess.run(
             ["git", "show", "-s", "--format=%ad", "--date=short", r.commit],
@@ -98,6 +98,18 @@ def test_every_rule_was_fixed_by_a_commit_of_the_history_on_its_date():
         )
         assert got.returncode == 0, f"{r.key}: commit {r.commit} not in the history"
         assert got.stdout.strip() == r.date, f"{r.key}: {r.commit} is of {got.stdout.strip()}"
+
+    def when(commit):
+        out = subprocess.run(
+            ["git", "show", "-s", "--format=%ct", commit], cwd=ROOT, capture_output=True, text=True
+        )
+        assert out.returncode == 0, commit
+        return int(out.stdout)
+
+    assert set(plan.FIRST_DATA) == set(plan.RULES)
+    for r in plan.RULES.values():
+        before = when(r.commit) < when(plan.FIRST_DATA[r.key])
+        assert before == r.before, f"{r.key}: before the data is {before}, the plan says {r.before}"
     for c in plan.CORRECTIONS:
         got = subprocess.run(
             ["git", "show", "-s", "--format=%ad", "--date=short", c.commit],

@@ -143,8 +143,8 @@ RULES: dict[str, Rule] = {
             "agent's post-evaluation episodes or games); every test two-sided.",
             "2dd35a7",
             "2026-12-15",
-            "figures 2-4's runs at n = 5 (seen on 15 December); " + FIGS_2_4,
-            False,
+            "figures 2-4's runs at n = 5 seen; fixed before the n = 10 replications",
+            True,
         ),
         Rule(
             "V1",
@@ -458,6 +458,26 @@ RULES: dict[str, Rule] = {
             False,
         ),
     )
+}
+
+
+# The first commit that holds the data each rule judges (an archive folder's first
+# replication, or, for the costs, docs/data/costs.csv): a rule is "before the data" when
+# its own commit is older (the suite checks every flag against these dates).
+FIGS_2_4_DATA, PROTOCOL2_DATA, BIPEDAL_DATA = "569b565", "3f5e0ca", "6a7fba9"
+PPO1_DATA, PPO2_LOCO_DATA, PPO2_SLIME_DATA = "420b2d8", "3753b7a", "57c4a2d"
+FIRST_DATA: dict[str, str] = {
+    **dict.fromkeys(("U1", "V1", "B1", "S1", "H1", "H4", "M1", "M3", "A1", "A2"), FIGS_2_4_DATA),
+    **dict.fromkeys(("B5", "S2", "M4", "N1", "S3"), FIGS_2_4_DATA),
+    **dict.fromkeys(("P2", "A3", "A4"), PROTOCOL2_DATA),
+    **dict.fromkeys(("B4", "X1"), BIPEDAL_DATA),
+    "H2": PPO1_DATA,
+    "Y1": FIGS_2_4_DATA,
+    "C1": PPO2_LOCO_DATA,
+    "C2": PPO2_SLIME_DATA,
+    "H3": PPO2_SLIME_DATA,
+    "Y2": PPO2_SLIME_DATA,
+    "K1": "793611e",
 }
 
 

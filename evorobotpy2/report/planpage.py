@@ -36,7 +36,8 @@ def section(data: str, claims_: Sequence[Claim] = CLAIMS) -> str:
             when = "before" if r.before else "after"
             head = (
                 f'- <a id="{plan.anchor(r.key)}"></a>**{r.key}** ({_date(r.date)}, {r.commit}; '
-                f"{when} the data it judges: {r.data}; {_users(r.key, claims_)}). {r.says}"
+                f"{when} the data it judges: {r.data}, first in {plan.FIRST_DATA[r.key]}; "
+                f"{_users(r.key, claims_)}). {r.says}"
             )
             if r.amends:
                 head += f" *Amends {r.amends}*: {r.why}."
