@@ -27,7 +27,7 @@ def test_every_claim_names_rules_of_the_plan():
     used = {k for c in CLAIMS for k in c.rules}
     # a rule no row uses is either amended away everywhere (V1) or a new row's (N1)
     idle = {k for k in plan.RULES if k not in used}
-    assert idle <= {"V1", "N1"} | {r.amends for r in plan.RULES.values()}
+    assert idle <= {"V1", "S3"} | {r.amends for r in plan.RULES.values()}
 
 
 def test_every_amendment_has_a_way_back_to_a_rule_of_the_plan():
@@ -251,10 +251,10 @@ def test_in_short_names_claims_of_the_table_and_says_each_answer():
         assert "openAI" not in text and "pPO" not in text
 
 
-def test_the_mirror_rows_and_no_general_superiority_read_the_added_family(tmp_path):
+def test_the_mirror_rows_join_figures_3_4s_family_and_feed_the_superiority_synthesis(tmp_path):
     """Figure 4's mirror: PPO's v0 agents against OpenAI-ES's v0 agents on the distance,
-    exact rank-sum p (no ties), Holm over the added family; the superiority synthesis says
-    no when one algorithm is ahead in every head-to-head it has."""
+    rank-sum (S1's p, S2's exact one beside), corrected in figures 3-4's family (H1); the
+    superiority synthesis says no when one algorithm is ahead in every head-to-head."""
     from scipy.stats import mannwhitneyu
 
     from evorobotpy2.analysis import CSV_FIELDS, write_csv
@@ -273,10 +273,12 @@ def test_the_mirror_rows_and_no_general_superiority_read_the_added_family(tmp_pa
         write_csv(str(tmp_path / f"figures34_{robot}_posteval.csv"), rows, CSV_FIELDS)
     got = {r.claim.claim: r for r in claims.evaluate(str(tmp_path))}
     hopper = got["With the incentive, PPO travels farther than OpenAI-ES, Hopper"]
-    exact = mannwhitneyu(ppo, es, method="exact").pvalue
-    assert hopper.measurement.test == "rank-sum, exact"
-    assert hopper.measurement.p == pytest.approx(exact)
-    assert hopper.adjusted == pytest.approx(2 * exact)  # Holm over the two mirror rows
+    assert hopper.claim.family == "figures 3-4"
+    assert hopper.measurement.test == "rank-sum, normal approx."
+    assert hopper.measurement.p == pytest.approx(mannwhitneyu(ppo, es).pvalue)
+    assert hopper.measurement.p_exact == pytest.approx(mannwhitneyu(ppo, es, method="exact").pvalue)
+    # the only rows of figures 3-4 with data here: Holm over the two mirror rows
+    assert hopper.adjusted == pytest.approx(2 * hopper.measurement.p)
     assert hopper.answer.word == "yes"
     superiority = got[
         "Neither algorithm is generally superior (each is ahead in some head-to-head)"

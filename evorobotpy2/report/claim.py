@@ -45,7 +45,8 @@ BIPEDAL = ("U1", "B1", "B4", "S1", "H1", "A1", "A2", "B5")
 HEAD_TO_HEAD = ("U1", "S1", "S2", "H2", "A1", "A2", "C1")
 SLIME_PPO = ("U1", "S1", "H3", "A1", "C1", "C2")
 PROTOCOL2 = ("U1", "P2", "A1")
-ADDED = ("U1", "S3", "N1", "A1", "C1")  # the head-to-heads added with the plan (N1)
+MIRROR = ("U1", "S1", "S2", "H1", "A1", "C1")  # figure 4's mirror rows, added 22 December
+SLIME_H2H = ("U1", "S1", "S2", "N1", "A1", "C1", "P2")  # the Slime head-to-heads (N1)
 
 
 def conditions(figure: str, *names: str) -> tuple[tuple[str, str], ...]:

@@ -301,9 +301,11 @@ GROUPS = (
     (("figure 2", "figure 2, no difference"), "action noise (figure 2)"),
     ("figures 3-4", "the upright incentive (figures 3-4)"),
     ("head-to-head", "OpenAI-ES against PPO without the incentive (section 5)"),
-    ("head-to-head, added", "OpenAI-ES against PPO, head to head (rows added by the plan)"),
-    ("protocol 2", "environmental variation, Slime Volley (figures 5-6)"),
-    ("costs", "computation and samples (section 2)"),
+    (
+        ("protocol 2", "head-to-head, Slime Volley"),
+        "environmental variation, Slime Volley (figures 5-6)",
+    ),
+    (("costs", "section 2"), "computation, samples and generality (section 2)"),
     ("literature", "from the literature (section 3)"),
 )
 

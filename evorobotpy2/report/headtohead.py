@@ -1,21 +1,22 @@
-"""The head-to-head rows added with the analysis plan (22 December; its rule N1): OpenAI-ES
-against PPO on the same measure, one value per replication, in one Holm family of their
-own (:data:`FAMILY`), corrected here, as protocol 2 corrects its own, so that no row
-fixed before them moves.
+"""The head-to-head rows added with the analysis plan (22 December): OpenAI-ES against
+PPO on the same measure, one value per replication, rank-sum (its p by the plan's S1, the
+exact one beside by S2, as every rank-sum row's), corrected by the claims table:
 
 - figure 4's mirror: with the incentive, PPO's agents travel farther than OpenAI-ES's
-  (Hopper, Walker2D; rank-sum on the distance; the PPO reading C1 chooses);
+  (Hopper, Walker2D; distance; the PPO reading C1 chooses): figure 4's claims, so in
+  figures 3-4's Holm family (H1);
 - figure 5: PPO's finished agents score more per game than OpenAI-ES's best agents (the
   standard game: PPO on it against standard OpenAI-ES on it; the symmetrical game: PPO
-  trained on it against standard OpenAI-ES trained on it), rank-sum on the mean score over
-  50 games. OpenAI-ES's agents are protocol 2's (the survival-lives reading that gives its
-  verdicts; game-lives beside) and play the standard game in their post-evaluation; PPO's
-  symmetrical agents play their own game, which differs from the standard one only in
-  the pairing of serves (said in the row).
+  trained on it against standard OpenAI-ES trained on it), on the mean score over 50
+  games: a family of their own (the plan's N1: no earlier family holds them). OpenAI-ES's
+  agents are protocol 2's (the survival-lives reading that gives its verdicts; game-lives
+  beside) and play the standard game in their post-evaluation; PPO's symmetrical agents
+  play their own game, which differs from the standard one only in the pairing of serves
+  (said in the row).
 
 The syntheses that read them: section 6's thesis (PPO learns the standard game where
-OpenAI-ES does not, from the standard-game row) and section 2's "no general superiority"
-(some head-to-head favours each algorithm).
+OpenAI-ES does not, from the standard-game row, Holm over :data:`SLIME`) and section 2's
+"no general superiority" (some head-to-head favours each algorithm).
 """
 
 from __future__ import annotations
@@ -33,7 +34,8 @@ from .answers import Answer
 from .measures import PPO_LABELS, _groups, leaning, rank_sum_text
 from .verdicts import ALPHA, Measurement, number, p_value
 
-FAMILY = "head-to-head, added"
+FAMILY = "head-to-head, Slime Volley"  # N1
+SLIME = ("slime standard", "slime symmetrical")
 P34 = {"Hopper": "figures34_hopper_posteval.csv", "Walker2D": "figures34_walker2d_posteval.csv"}
 GAMES = {"standard": ("standard game, standard", "standard game"),
          "symmetrical": ("symmetrical, standard", "symmetrical game")}  # fmt: skip
@@ -58,9 +60,8 @@ class Compared:
 
 
 def p_of(t: stats.RankSum) -> float:
-    """The added rows' p (the plan's S3): exact where no value is tied, else the normal
-    approximation's."""
-    return t.exact_pvalue if t.exact_pvalue is not None else t.pvalue
+    """The primary p of a head-to-head (S1: the normal approximation's, as every row's)."""
+    return t.pvalue
 
 
 def _mirror(data: str, robot: str, reading: int) -> Compared | None:
@@ -105,26 +106,30 @@ def _slime(data: str, game: str, reading: int) -> Compared | None:
     return Compared(f"slime {game}", ppo, es, label, f"OpenAI-ES {es_label}", "", beside)
 
 
-def family(data: str) -> dict[str, tuple[Compared, float]]:
-    """The added head-to-heads that have data, name -> (comparison, Holm-adjusted p)."""
+def compared(data: str) -> dict[str, Compared]:
+    """The added head-to-heads that have data, by name."""
     loco, slime = controls.chosen(data, "locomotion"), controls.chosen(data, "slime")
     found = [_mirror(data, robot, loco) for robot in P34] + [
         _slime(data, game, slime) for game in GAMES
     ]
-    held = [c for c in found if c is not None]
+    return {c.name: c for c in found if c is not None}
+
+
+def family(data: str) -> dict[str, tuple[Compared, float]]:
+    """The Slime Volley head-to-heads (N1's family) with their Holm-adjusted p."""
+    held = [c for name, c in compared(data).items() if name in SLIME]
     adjusted = stats.holm([p_of(c.test) for c in held])
     return {c.name: (c, a) for c, a in zip(held, adjusted, strict=True)}
 
 
 def row(name: str) -> Callable[[str], Measurement]:
     """The measurement of one added head-to-head (``mirror Hopper``, ``slime standard``):
-    PPO's replications above OpenAI-ES's, with its adjusted p from :func:`family`."""
+    PPO's replications above OpenAI-ES's; the claims table corrects it in its family."""
 
     def measure(data: str) -> Measurement:
-        got = family(data).get(name)
-        if got is None:
+        c = compared(data).get(name)
+        if c is None:
             return Measurement("", "difference", None)
-        c, adjusted = got
         t = c.test
         text = (
             f"median {number(float(np.median(c.ppo)))}{c.unit} ({c.ppo_label}) vs "
@@ -134,13 +139,13 @@ def row(name: str) -> Callable[[str], Measurement]:
             text,
             "difference",
             leaning(t) > 0,
-            "rank-sum, exact" if t.exact_pvalue is not None else "rank-sum, normal approx.",
+            "rank-sum",
             f"{len(c.ppo)} vs {len(c.es)}",
-            p_of(t),
-            adjusted,
-            rank_sum_text(t, c.unit),
-            t.smallest_p,
-            c.beside,
+            t.pvalue,
+            effect=rank_sum_text(t, c.unit),
+            smallest_p=t.smallest_p,
+            beside=c.beside,
+            p_exact=t.exact_pvalue,
         )
 
     return measure
@@ -172,7 +177,7 @@ def _sides(data: str) -> tuple[int, dict[str, list[str]]]:
     family and the two locomotor head-to-heads (OpenAI-ES against PPO without the incentive,
     distance), with Holm over all of them."""
     reading = controls.chosen(data, "locomotion")
-    found = {name: c for name, (c, _) in family(data).items()}
+    found = dict(compared(data))
     for robot, csv in P34.items():
         groups = _groups(data, csv, "distance")
         ppo = f"{PPO_LABELS[reading]} v5"

@@ -184,8 +184,8 @@ RULES: dict[str, Rule] = {
         Rule(
             "S3",
             "test",
-            "The rows the plan adds (N1) take the exact rank-sum p where no value is tied "
-            "(as S2), from the start.",
+            "Withdrawn the day it was fixed: the added rows took the exact rank-sum p from "
+            "the start; they take S1's, with S2's beside, as every rank-sum row.",
             "003a8d4",
             "2026-12-22",
             "the runs the added rows read (all of them older)",
@@ -439,9 +439,10 @@ RULES: dict[str, Rule] = {
         Rule(
             "N1",
             "family",
-            "A row added after its figure's family was fixed is corrected in a family of "
-            "its own, so that no earlier row's answer moves (the Slime head-to-heads; "
-            "figure 4's mirror).",
+            "Figure 5's two head-to-heads (PPO's agents against OpenAI-ES's on the score per "
+            "game) are a Holm family of their own: no earlier family holds them (protocol 2's "
+            "are its five tests, H3's the PPO rows). Figure 4's mirror rows join figures 3-4's "
+            "(H1).",
             "7b4c799",
             "2026-12-22",
             "the runs the new rows read (all of them older)",

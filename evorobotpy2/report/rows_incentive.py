@@ -8,10 +8,10 @@ from . import answers as a
 from . import headtohead as h
 from . import measures as m
 from .claim import (
-    ADDED,
     BEHAVIOUR,
     BIPEDAL,
     HEAD_TO_HEAD,
+    MIRROR,
     P34_B,
     P34_H,
     P34_W,
@@ -298,24 +298,24 @@ ROWS: list[Claim] = [
     ),
     Claim(
         "4",
-        "head-to-head, added",
+        "figures 3-4",
         "With the incentive, PPO travels farther than OpenAI-ES, Hopper",
         "figure 4: with the incentive PPO's agents walk, OpenAI-ES's stay still",
         h.row("mirror Hopper"),
         conditions("figure4", "hopper_v0", "hopper_v0_ppo"),
         TWO_M,
         answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
-        rules=ADDED,
+        rules=MIRROR,
     ),
     Claim(
         "4",
-        "head-to-head, added",
+        "figures 3-4",
         "With the incentive, PPO travels farther than OpenAI-ES, Walker2D",
         "figure 4: with the incentive PPO's agents walk, OpenAI-ES's stay still",
         h.row("mirror Walker2D"),
         conditions("figure4", "walker2d_v0", "walker2d_v0_ppo"),
         TWO_M,
         answer=a.by_ppo_reading("locomotion", lambda _: a.generic),
-        rules=ADDED,
+        rules=MIRROR,
     ),
 ]

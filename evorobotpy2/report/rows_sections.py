@@ -55,14 +55,14 @@ ROWS: list[Claim] = [
     ),
     Claim(
         "2 (section)",
-        "head-to-head, added",
+        "section 2",
         "Neither algorithm is generally superior (each is ahead in some head-to-head)",
         "the comparisons do not indicate a general superiority of one algorithm over the other",
         h.no_general_superiority,
         (),
         "the head-to-head rows",
         answer=h.superiority_answer,
-        rules=("Y1", "U1", "S1", "N1", "C1"),
+        rules=("Y1", "U1", "S1", "H1", "N1", "C1"),
     ),
     Claim(
         "3 (section)",

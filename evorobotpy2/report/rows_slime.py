@@ -10,8 +10,8 @@ from . import measures as m
 from . import protocol2
 from . import slime as sl
 from .claim import (
-    ADDED,
     PROTOCOL2,
+    SLIME_H2H,
     SLIME_PPO,
     TEN_M,
     Claim,
@@ -46,7 +46,7 @@ ROWS: list[Claim] = [
     ),
     Claim(
         "5",
-        "head-to-head, added",
+        "head-to-head, Slime Volley",
         "PPO outscores OpenAI-ES on the standard Slime Volley",
         "PPO develops effective agents while ES fails (figure 5, top)",
         h.row("slime standard"),
@@ -54,11 +54,11 @@ ROWS: list[Claim] = [
         + conditions("protocol2-survival-lives", "slimevolley_standard_es_survival"),
         TEN_M,
         answer=a.by_ppo_reading("slime", lambda _: a.generic),
-        rules=ADDED + ("P2",),
+        rules=SLIME_H2H,
     ),
     Claim(
         "5",
-        "head-to-head, added",
+        "head-to-head, Slime Volley",
         "PPO outscores OpenAI-ES on the symmetrical Slime Volley",
         "figure 5, bottom: both learn; PPO's curve above ES's",
         h.row("slime symmetrical"),
@@ -66,7 +66,7 @@ ROWS: list[Claim] = [
         + conditions("protocol2-survival-lives", "slimevolley_symmetric_standard_es_survival"),
         TEN_M,
         answer=a.by_ppo_reading("slime", lambda _: a.generic),
-        rules=ADDED + ("P2",),
+        rules=SLIME_H2H,
     ),
     Claim(
         "5",
