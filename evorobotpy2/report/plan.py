@@ -495,6 +495,15 @@ class Correction:
 CORRECTIONS: tuple[Correction, ...] = (
     Correction(
         "2026-12-22",
+        "ebb6414",
+        "With the incentive, PPO travels farther than OpenAI-ES, Walker2D",
+        "yes",
+        "inconclusive",
+        "figure 4's mirror rows are figure 4's claims, so H1's family holds them; for an hour "
+        "of 22 December N1 had given them a family of their own (Holm 0.022, now 0.084)",
+    ),
+    Correction(
+        "2026-12-22",
         "7b4c799",
         "OpenAI-ES walks without the incentive, Hopper",
         "yes",
