@@ -500,7 +500,8 @@ CORRECTIONS: tuple[Correction, ...] = (
         "yes",
         "inconclusive",
         "figure 4's mirror rows are figure 4's claims, so H1's family holds them; for an hour "
-        "of 22 December N1 had given them a family of their own (Holm 0.022, now 0.084)",
+        "of 22 December N1 had given them a family of their own (at n = 3: Holm 0.022 there, "
+        "0.084 in H1's)",
     ),
     Correction(
         "2026-12-22",
