@@ -88,36 +88,30 @@ def test_rows_with_amended_rules_show_both_answers_and_the_plan_their_changes():
     shutil.which("git") is None or not os.path.isdir(os.path.join(ROOT, ".git")),
     reason="needs git and the project's history",
 )
+def _git_show(commit: str, form: str) -> str:
+    """``git show -s --format=FORM`` of ``commit`` ("" when it is not in the history)."""
+    out = subprocess.run(
+        ["git", "show", "-s", f"--format={form}", "--date=short", commit],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    return out.stdout.strip() if out.returncode == 0 else ""
+
+
 def test_every_rule_was_fixed_by_a_commit_of_the_history_on_its_date_before_or_after_its_data():
     for r in plan.RULES.values():
-        got = subprocess.run(
-            ["git", "show", "-s", "--format=%ad", "--date=short", r.commit],
-            cwd=ROOT,
-            capture_output=True,
-            text=True,
-        )
-        assert got.returncode == 0, f"{r.key}: commit {r.commit} not in the history"
-        assert got.stdout.strip() == r.date, f"{r.key}: {r.commit} is of {got.stdout.strip()}"
-
-    def when(commit):
-        out = subprocess.run(
-            ["git", "show", "-s", "--format=%ct", commit], cwd=ROOT, capture_output=True, text=True
-        )
-        assert out.returncode == 0, commit
-        return int(out.stdout)
-
+        day = _git_show(r.commit, "%ad")
+        assert day, f"{r.key}: commit {r.commit} not in the history"
+        assert day == r.date, f"{r.key}: {r.commit} is of {day}"
     assert set(plan.FIRST_DATA) == set(plan.RULES)
     for r in plan.RULES.values():
-        before = when(r.commit) < when(plan.FIRST_DATA[r.key])
+        data = _git_show(plan.FIRST_DATA[r.key], "%ct")
+        assert data, f"{r.key}: data commit {plan.FIRST_DATA[r.key]} not in the history"
+        before = int(_git_show(r.commit, "%ct")) < int(data)
         assert before == r.before, f"{r.key}: before the data is {before}, the plan says {r.before}"
     for c in plan.CORRECTIONS:
-        got = subprocess.run(
-            ["git", "show", "-s", "--format=%ad", "--date=short", c.commit],
-            cwd=ROOT,
-            capture_output=True,
-            text=True,
-        )
-        assert got.stdout.strip() == c.date, f"correction of {c.row}: {c.commit}"
+        assert _git_show(c.commit, "%ad") == c.date, f"correction of {c.row}: {c.commit}"
 
 
 def test_a_rule_named_by_no_claim_cannot_enter_a_claim():

@@ -21,6 +21,7 @@ OpenAI-ES does not, from the standard-game row, Holm over :data:`SLIME`) and sec
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -54,24 +55,19 @@ class Compared:
     unit: str
     beside: str = ""
 
-    @property
+    @functools.cached_property
     def test(self) -> stats.RankSum:
+        """The rank-sum test, computed once (its ``pvalue`` is S1's, as every row's)."""
         return stats.rank_sum(self.ppo, self.es)
 
 
-def p_of(t: stats.RankSum) -> float:
-    """The primary p of a head-to-head (S1: the normal approximation's, as every row's)."""
-    return t.pvalue
-
-
-def _mirror(data: str, robot: str, reading: int) -> Compared | None:
-    ppo = f"{PPO_LABELS[reading]} v0"
+def _distance(data: str, name: str, robot: str, reading: int, version: str) -> Compared | None:
+    """PPO's agents against OpenAI-ES's on the distance, on ``robot``'s ``version``."""
+    ppo, es = f"{PPO_LABELS[reading]} {version}", f"OpenAI-ES {version}"
     groups = _groups(data, P34[robot], "distance")
-    if ppo not in groups or "OpenAI-ES v0" not in groups:
+    if ppo not in groups or es not in groups:
         return None
-    return Compared(
-        f"mirror {robot}", groups[ppo], groups["OpenAI-ES v0"], ppo, "OpenAI-ES v0", " m"
-    )
+    return Compared(name, groups[ppo], groups[es], ppo, es, " m")
 
 
 def _ppo_scores(data: str, game: str, reading: int) -> list[float]:
@@ -98,7 +94,7 @@ def _slime(data: str, game: str, reading: int) -> Compared | None:
         t = stats.rank_sum(ppo, other)
         beside = (
             f"against game-lives' OpenAI-ES ({es_label}): {rank_sum_text(t)}, "
-            f"p = {p_value(p_of(t))} (not in the family)"
+            f"p = {p_value(t.pvalue)} (not in the family)"
         )
     if game == "symmetrical":
         beside += "; PPO's agents scored over 50 symmetrical games, OpenAI-ES's over 50 standard"
@@ -109,7 +105,7 @@ def _slime(data: str, game: str, reading: int) -> Compared | None:
 def compared(data: str) -> dict[str, Compared]:
     """The added head-to-heads that have data, by name."""
     loco, slime = controls.chosen(data, "locomotion"), controls.chosen(data, "slime")
-    found = [_mirror(data, robot, loco) for robot in P34] + [
+    found = [_distance(data, f"mirror {robot}", robot, loco, "v0") for robot in P34] + [
         _slime(data, game, slime) for game in GAMES
     ]
     return {c.name: c for c in found if c is not None}
@@ -118,7 +114,7 @@ def compared(data: str) -> dict[str, Compared]:
 def family(data: str) -> dict[str, tuple[Compared, float]]:
     """The Slime Volley head-to-heads (N1's family) with their Holm-adjusted p."""
     held = [c for name, c in compared(data).items() if name in SLIME]
-    adjusted = stats.holm([p_of(c.test) for c in held])
+    adjusted = stats.holm([c.test.pvalue for c in held])
     return {c.name: (c, a) for c, a in zip(held, adjusted, strict=True)}
 
 
@@ -167,7 +163,7 @@ def thesis(data: str) -> Measurement:
     c, adjusted = got
     text = (
         f"the standard-game head-to-head: PPO ahead of OpenAI-ES, {rank_sum_text(c.test)}, "
-        f"p = {p_value(p_of(c.test))} (Holm {p_value(adjusted)})"
+        f"p = {p_value(c.test.pvalue)} (Holm {p_value(adjusted)})"
     )
     return Measurement(text, "synthesis", _ahead(c, adjusted) == "PPO", "synthesis", "1 row")
 
@@ -178,14 +174,11 @@ def _sides(data: str) -> tuple[int, dict[str, list[str]]]:
     distance), with Holm over all of them."""
     reading = controls.chosen(data, "locomotion")
     found = dict(compared(data))
-    for robot, csv in P34.items():
-        groups = _groups(data, csv, "distance")
-        ppo = f"{PPO_LABELS[reading]} v5"
-        if ppo in groups and "OpenAI-ES v5" in groups:
-            found[f"without {robot}"] = Compared(
-                f"without {robot}", groups[ppo], groups["OpenAI-ES v5"], ppo, "OpenAI-ES v5", " m"
-            )
-    adjusted = stats.holm([p_of(c.test) for c in found.values()])
+    for robot in P34:
+        without = _distance(data, f"without {robot}", robot, reading, "v5")
+        if without is not None:
+            found[without.name] = without
+    adjusted = stats.holm([c.test.pvalue for c in found.values()])
     ahead = {n: _ahead(c, a) for (n, c), a in zip(found.items(), adjusted, strict=True)}
     return len(found), {w: [n for n, a in ahead.items() if a == w] for w in ("OpenAI-ES", "PPO")}
 
